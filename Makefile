@@ -1,0 +1,31 @@
+# SSPQ: set-up, build, tests and the main job. Every target is idempotent.
+PYTHON := /usr/bin/python3
+BUILD  := build
+OUT    := out/demo
+
+.PHONY: setup build test test-cpp test-python demo clean
+
+setup:
+	@bash tools/install_deps.sh
+
+# The helper is built against FreeCAD's interpreter and lands in sspq_workbench/.
+build: setup
+	@test -f $(BUILD)/build.ninja || (mkdir -p $(BUILD) && cmake -S cpp_helper -B $(BUILD) -G Ninja \
+	    -DCMAKE_BUILD_TYPE=Release -DPython_EXECUTABLE=$(PYTHON) > $(BUILD)/configure.log 2>&1 \
+	    || (cat $(BUILD)/configure.log; rm -f $(BUILD)/build.ninja; exit 1))
+	@cmake --build $(BUILD) -j 2
+
+test-cpp: build
+	@cd $(BUILD) && ctest --output-on-failure
+
+test-python: build
+	@$(PYTHON) -m pytest -q tests
+
+test: test-cpp test-python
+
+# The main job on a bundled sample shell; results go to $(OUT).
+demo: build
+	@$(PYTHON) -m sspq_workbench demo -o $(OUT)
+
+clean:
+	rm -rf $(BUILD) sspq_workbench/_sspq*.so

@@ -1,0 +1,45 @@
+cmake_minimum_required(VERSION 3.18)
+project(sspq_helper LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release)
+endif()
+
+# FreeCAD's interpreter is /usr/bin/python3 on Debian; the Makefile passes it explicitly.
+find_package(Python 3 REQUIRED COMPONENTS Interpreter Development.Module)
+find_package(pybind11 2.6 CONFIG REQUIRED)
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(OpenMesh REQUIRED)
+
+# The pipeline stages, one file each, as a static library shared by the module and the tests.
+add_library(sspq_core STATIC
+  src/mesh_error.cpp
+  src/edge_topology.cpp
+  src/validate_mesh.cpp
+  src/mesh_io.cpp
+  src/face_geometry.cpp
+  src/curvature_normal_fit.cpp
+  src/curvature_rusinkiewicz.cpp
+)
+target_include_directories(sspq_core PUBLIC src)
+target_link_libraries(sspq_core PUBLIC Eigen3::Eigen OpenMeshCore)
+set_target_properties(sspq_core PROPERTIES POSITION_INDEPENDENT_CODE ON)
+target_compile_options(sspq_core PRIVATE -Wall -Wextra)
+
+pybind11_add_module(_sspq src/bindings.cpp)
+target_link_libraries(_sspq PRIVATE sspq_core)
+set_target_properties(_sspq PROPERTIES
+  LIBRARY_OUTPUT_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/../sspq_workbench)
+
+enable_testing()
+find_package(GTest REQUIRED)
+add_executable(sspq_cpp_tests
+  tests/test_validate_mesh.cpp
+  tests/test_mesh_io.cpp
+  tests/test_curvature.cpp
+)
+target_link_libraries(sspq_cpp_tests PRIVATE sspq_core GTest::gtest_main)
+include(GoogleTest)
+gtest_discover_tests(sspq_cpp_tests)
