@@ -12,19 +12,20 @@ find_package(Python 3 REQUIRED COMPONENTS Interpreter Development.Module)
 find_package(pybind11 2.6 CONFIG REQUIRED)
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(OpenMesh REQUIRED)
+find_package(OpenMP REQUIRED COMPONENTS CXX)  # per-face loops over 2 cores
 
 # The pipeline stages, one file each, as a static library shared by the module and the tests.
 add_library(sspq_core STATIC
-  src/mesh_error.cpp
   src/edge_topology.cpp
   src/validate_mesh.cpp
   src/mesh_io.cpp
   src/face_geometry.cpp
+  src/vertex_ring_faces.cpp
   src/curvature_normal_fit.cpp
   src/curvature_rusinkiewicz.cpp
 )
 target_include_directories(sspq_core PUBLIC src)
-target_link_libraries(sspq_core PUBLIC Eigen3::Eigen OpenMeshCore)
+target_link_libraries(sspq_core PUBLIC Eigen3::Eigen OpenMeshCore OpenMP::OpenMP_CXX)
 set_target_properties(sspq_core PROPERTIES POSITION_INDEPENDENT_CODE ON)
 target_compile_options(sspq_core PRIVATE -Wall -Wextra)
 

@@ -20,3 +20,7 @@ class MeshIOError(SSPQError, OSError):
 
 class HelperNotBuiltError(SSPQError, ImportError):
     """The compiled helper `sspq_workbench._sspq` is missing or does not load."""
+
+
+class TriangulationWarning(UserWarning):
+    """Polygons of an input mesh were split into triangles."""

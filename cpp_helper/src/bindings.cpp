@@ -1,0 +1,147 @@
+// Python bindings of the helper (module sspq_workbench._sspq).
+//
+// Arrays in, arrays out: V as an (n, 3) float array, F as an (m, 3) integer array. Every
+// argument is checked here before any stage runs, and every C++ exception becomes an
+// exception of sspq_workbench.errors, so no input can take the Python process down.
+// Long computations release the GIL.
+#include <pybind11/eigen.h>
+#include <pybind11/numpy.h>
+#include <pybind11/pybind11.h>
+#include <pybind11/stl.h>
+
+#include <limits>
+#include <sstream>
+
+#include "curvature_normal_fit.h"
+#include "curvature_rusinkiewicz.h"
+#include "mesh_error.h"
+#include "mesh_io.h"
+#include "validate_mesh.h"
+
+namespace py = pybind11;
+using namespace sspq;
+
+namespace {
+
+std::string shape_of(const py::array& a) {
+  std::ostringstream s;
+  s << "(";
+  for (py::ssize_t i = 0; i < a.ndim(); ++i) s << (i ? ", " : "") << a.shape(i);
+  s << (a.ndim() == 1 ? ",)" : ")");
+  return s.str();
+}
+
+Vertices vertices_from(const py::array& array) {
+  if (array.ndim() != 2 || array.shape(1) != 3)
+    throw InvalidMeshError("vertices must have shape (n, 3), got " + shape_of(array));
+  const char kind = array.dtype().kind();
+  if (kind != 'f' && kind != 'i' && kind != 'u')
+    throw InvalidMeshError("vertices must be numbers, got dtype " +
+                           std::string(py::str(array.dtype())));
+  const auto values = py::array_t<double, py::array::c_style | py::array::forcecast>(array);
+  return Eigen::Map<const Vertices>(values.data(), values.shape(0), 3);
+}
+
+Faces faces_from(const py::array& array) {
+  if (array.ndim() != 2 || array.shape(1) != 3)
+    throw InvalidMeshError("faces must have shape (m, 3) (triangles), got " + shape_of(array));
+  const char kind = array.dtype().kind();
+  if (kind != 'i' && kind != 'u')
+    throw InvalidMeshError("face indices must be integers, got dtype " +
+                           std::string(py::str(array.dtype())));
+  const auto wide = py::array_t<long long, py::array::c_style | py::array::forcecast>(array);
+  Faces F(wide.shape(0), 3);
+  const long long* p = wide.data();
+  for (Eigen::Index k = 0; k < F.size(); ++k) {
+    if (p[k] < 0 || p[k] > std::numeric_limits<int>::max()) {
+      std::ostringstream s;
+      s << "face " << k / 3 << " refers to vertex " << p[k] << ", which is out of range";
+      throw InvalidMeshError(s.str());
+    }
+    F.data()[k] = static_cast<int>(p[k]);
+  }
+  return F;
+}
+
+py::tuple curvature(const py::array& V_in, const py::array& F_in, const std::string& method) {
+  if (method != "paper" && method != "ring" && method != "rusinkiewicz")
+    throw std::invalid_argument("unknown curvature method '" + method +
+                                "': use 'paper', 'ring' or 'rusinkiewicz'");
+  const Vertices V = vertices_from(V_in);
+  const Faces F = faces_from(F_in);
+  auto compute = [&] {
+    py::gil_scoped_release release;
+    const EdgeTopology topology = validate_mesh(V, F);
+    if (method == "rusinkiewicz") return curvature_rusinkiewicz(V, F);
+    return curvature_normal_fit(V, F, topology,
+                                method == "paper" ? NormalFitNeighbourhood::edge_neighbours
+                                                  : NormalFitNeighbourhood::vertex_ring);
+  };
+  const PrincipalCurvature c = compute();
+  py::array_t<std::uint8_t> support(static_cast<py::ssize_t>(c.support.size()));
+  std::copy(c.support.begin(), c.support.end(),
+            reinterpret_cast<CurvatureSupport*>(support.mutable_data()));
+  return py::make_tuple(c.k1, c.k2, c.d1, c.d2, support);
+}
+
+py::dict validate(const py::array& V_in, const py::array& F_in) {
+  const Vertices V = vertices_from(V_in);
+  const Faces F = faces_from(F_in);
+  EdgeTopology topology;
+  {
+    py::gil_scoped_release release;
+    topology = validate_mesh(V, F);
+  }
+  py::dict info;
+  info["face_across"] = topology.face_across;
+  info["boundary_edges"] = topology.boundary_edge_count;
+  info["interior_edges"] = topology.interior_edge_count;
+  return info;
+}
+
+py::tuple read_mesh_file(const std::string& path) {
+  MeshData data;
+  {
+    py::gil_scoped_release release;
+    data = read_mesh(path);
+  }
+  return py::make_tuple(data.V, data.F, data.triangulated_polygons);
+}
+
+void write_mesh_file(const std::string& path, const py::array& V_in, const py::array& F_in) {
+  const Vertices V = vertices_from(V_in);
+  const Faces F = faces_from(F_in);
+  py::gil_scoped_release release;
+  validate_mesh(V, F);
+  write_mesh(path, V, F);
+}
+
+}  // namespace
+
+PYBIND11_MODULE(_sspq, m) {
+  m.doc() = "SSPQ compiled helper: mesh checks, mesh I/O and the pipeline stages.";
+
+  // Translate into the package's exception classes (one set of types for Python and C++).
+  const py::module_ errors = py::module_::import("sspq_workbench.errors");
+  static py::object invalid_mesh = errors.attr("InvalidMeshError");
+  static py::object mesh_io = errors.attr("MeshIOError");
+  py::register_exception_translator([](std::exception_ptr p) {
+    try {
+      if (p) std::rethrow_exception(p);
+    } catch (const InvalidMeshError& e) {
+      PyErr_SetString(invalid_mesh.ptr(), e.what());
+    } catch (const MeshIOError& e) {
+      PyErr_SetString(mesh_io.ptr(), e.what());
+    }
+  });
+
+  m.def("validate_mesh", &validate, py::arg("V"), py::arg("F"),
+        "Checks a triangle mesh; returns its edge adjacency ('face_across', m x 3, -1 on "
+        "the boundary) and edge counts. Raises InvalidMeshError naming what is wrong.");
+  m.def("curvature", &curvature, py::arg("V"), py::arg("F"), py::arg("method"),
+        "Per-face principal curvatures: (k1, k2, d1, d2, support), k1 <= k2, C dr = dn.");
+  m.def("read_mesh", &read_mesh_file, py::arg("path"),
+        "Reads OBJ/PLY/OFF/STL: (V, F, number of polygons that were triangulated).");
+  m.def("write_mesh", &write_mesh_file, py::arg("path"), py::arg("V"), py::arg("F"),
+        "Writes OBJ/PLY/OFF (17 digits) or binary STL.");
+}

@@ -1,0 +1,24 @@
+"""SSPQ: planar quadrilateral glass panels for self-supporting shells (a FreeCAD workbench).
+
+The console API; none of it needs FreeCAD's GUI, and all of it works in FreeCAD's Python
+console and in /usr/bin/python3. Lengths are in the mesh's unit (FreeCAD: millimetres).
+
+    import sspq_workbench as sspq
+    V, F = sspq.sample("dome", faces=20000)          # a self-supporting shell, in mm
+    k1, k2, d1, d2 = sspq.curvature(V, F)           # per-face principal curvatures (1/mm)
+    sspq.write_mesh("dome.obj", V, F)
+"""
+
+from .curvature import METHODS as CURVATURE_METHODS
+from .curvature import PrincipalCurvature, curvature
+from .errors import HelperNotBuiltError, InvalidMeshError, MeshIOError, SSPQError, TriangulationWarning
+from .mesh_io import read_mesh, write_mesh
+from .samples import sample, sample_names
+
+__version__ = "0.1.0"
+
+__all__ = [
+    "CURVATURE_METHODS", "HelperNotBuiltError", "InvalidMeshError", "MeshIOError",
+    "PrincipalCurvature", "SSPQError", "TriangulationWarning", "curvature", "read_mesh",
+    "sample", "sample_names", "write_mesh",
+]
