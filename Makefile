@@ -3,7 +3,7 @@ PYTHON := /usr/bin/python3
 BUILD  := build
 OUT    := out/demo
 
-.PHONY: setup build test test-cpp test-python demo clean
+.PHONY: setup build test test-cpp test-python demo install-freecad clean
 
 setup:
 	@bash tools/install_deps.sh
@@ -26,6 +26,12 @@ test: test-cpp test-python
 # The main job on a bundled sample shell; results go to $(OUT).
 demo: build
 	@$(PYTHON) -m sspq_workbench demo -o $(OUT)
+
+# Links this checkout into FreeCAD's user Mod folder as SSPQ (the usual developer install).
+install-freecad: build
+	@mod=$$(freecadcmd -c "import FreeCAD; print('MODDIR=' + FreeCAD.getUserAppDataDir() + 'Mod')" \
+	    | sed -n 's/^MODDIR=//p'); \
+	mkdir -p "$$mod" && ln -sfn "$(CURDIR)" "$$mod/SSPQ" && echo "linked $$mod/SSPQ -> $(CURDIR)"
 
 clean:
 	rm -rf $(BUILD) sspq_workbench/_sspq*.so

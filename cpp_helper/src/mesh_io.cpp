@@ -89,15 +89,17 @@ MeshData read_mesh(const std::string& path) {
   }
   if (!ok) throw MeshIOError("cannot read '" + path + "': not a valid mesh file" +
                              (errors.empty() ? std::string() : " (" + errors + ")"));
-  if (!errors.empty())
-    throw InvalidMeshError("'" + path + "' has faces that cannot be used: " + errors);
+  const std::string openmesh_says = errors.empty() ? "" : " (OpenMesh: " + errors + ")";
   for (const auto fh : mesh.faces())
     if (mesh.status(fh).fixed_nonmanifold()) {
       std::ostringstream s;
       s << "'" << path << "': face " << fh.idx()
-        << " makes a non-manifold edge or vertex, or is oriented against its neighbours";
+        << " makes a non-manifold edge or vertex, or is oriented against its neighbours"
+        << openmesh_says;
       throw InvalidMeshError(s.str());
     }
+  if (!errors.empty())
+    throw InvalidMeshError("'" + path + "' has faces that cannot be used" + openmesh_says);
 
   if (extension_of(path) == "obj") {
     const size_t in_file = obj_face_lines(path);

@@ -1,0 +1,132 @@
+"""The command line: `/usr/bin/python3 -m sspq_workbench COMMAND ...`.
+
+Each command is a `configure_<name>(parser)` that declares its options and a
+`run_<name>(args)` that does the work; `main` wires them up. Errors of the input become one
+line on stderr and exit status 2, never a traceback.
+"""
+
+import argparse
+import json
+import os
+import sys
+import time
+
+import numpy as np
+
+from .errors import SSPQError
+
+
+def configure_sample(parser):
+    parser.add_argument("name", nargs="?", help="sample name (see --list)")
+    parser.add_argument("-o", "--output", help="mesh file to write (.obj, .ply, .off, .stl)")
+    parser.add_argument("--faces", type=int, default=None,
+                        help="approximate number of triangles (default: the sample's own)")
+    parser.add_argument("--list", action="store_true", help="list the samples and exit")
+
+
+def run_sample(args):
+    from .mesh_io import write_mesh
+    from .samples import sample, sample_descriptions
+
+    if args.list:
+        for name, description in sample_descriptions().items():
+            print(f"{name:12s} {description}")
+        return 0
+    if not args.name or not args.output:
+        raise SSPQError("give a sample NAME and -o FILE, or --list")
+    options = {} if args.faces is None else {"faces": args.faces}
+    V, F = sample(args.name, **options)
+    write_mesh(args.output, V, F)
+    print(f"{args.name}: {len(V)} vertices, {len(F)} faces -> {args.output}")
+    return 0
+
+
+def configure_curvature(parser):
+    from .curvature import DEFAULT_METHOD, METHODS
+
+    parser.add_argument("mesh", help="triangle mesh (.obj, .ply, .off, .stl)")
+    parser.add_argument("--method", choices=METHODS, default=DEFAULT_METHOD,
+                        help=f"estimator (default: {DEFAULT_METHOD})")
+    parser.add_argument("-o", "--output", required=True,
+                        help="result file (.npz with k1, k2, d1, d2 per face)")
+
+
+def run_curvature(args):
+    from .mesh_io import read_mesh
+
+    V, F = read_mesh(args.mesh)
+    summary, seconds = _curvature_to_file(V, F, args.method, args.output)
+    _print_curvature_summary(args.mesh, summary, seconds)
+    return 0
+
+
+def _curvature_to_file(V, F, method, path):
+    """Computes the curvature, writes it as .npz and returns (summary dict, seconds)."""
+    from .curvature import curvature
+
+    start = time.perf_counter()
+    k1, k2, d1, d2 = curvature(V, F, method=method)
+    seconds = time.perf_counter() - start
+    np.savez(path, k1=k1, k2=k2, d1=d1, d2=d2, method=method)
+    summary = {"faces": int(len(F)), "method": method}
+    for name, k in (("k1", k1), ("k2", k2)):
+        summary[name] = {"min": float(k.min()), "median": float(np.median(k)),
+                         "max": float(k.max())}
+    return summary, seconds
+
+
+def _print_curvature_summary(source, summary, seconds):
+    print(f"{source}: {summary['faces']} faces, method {summary['method']}, "
+          f"{seconds * 1e3:.1f} ms")
+    print("curvature in 1/(length unit of the mesh):   min       median    max")
+    for name in ("k1", "k2"):
+        s = summary[name]
+        print(f"  {name}  {s['min']:12.4e} {s['median']:12.4e} {s['max']:12.4e}")
+
+
+def configure_demo(parser):
+    parser.add_argument("-o", "--output", default="out/demo", help="folder for the results")
+    parser.add_argument("--sample", default="dome",
+                        help="bundled sample shell to run on (resources/samples)")
+
+
+def run_demo(args):
+    """The main job on a bundled sample shell: what the pipeline can do so far."""
+    from .mesh_io import read_mesh, write_mesh
+    from .samples import bundled_sample_path
+
+    source = bundled_sample_path(args.sample)
+    os.makedirs(args.output, exist_ok=True)
+    V, F = read_mesh(source)
+    mesh_path = os.path.join(args.output, "shell.obj")
+    write_mesh(mesh_path, V, F)
+    summary, seconds = _curvature_to_file(V, F, "paper", os.path.join(args.output, "curvature.npz"))
+    _print_curvature_summary(source, summary, seconds)
+    summary["source"] = source
+    summary["units"] = {"length": "mm", "curvature": "1/mm"}
+    summary["timings_s"] = {"curvature": seconds}
+    with open(os.path.join(args.output, "summary.json"), "w") as out:
+        json.dump(summary, out, indent=2)
+    print(f"results in {os.path.abspath(args.output)}: shell.obj, curvature.npz, summary.json")
+    return 0
+
+
+COMMANDS = {
+    "sample": (configure_sample, run_sample, "write a sample shell or test surface"),
+    "curvature": (configure_curvature, run_curvature, "per-face principal curvatures"),
+    "demo": (configure_demo, run_demo, "the main job on a bundled sample shell"),
+}
+
+
+def main(argv=None):
+    parser = argparse.ArgumentParser(prog="python3 -m sspq_workbench",
+                                     description="SSPQ: planar quad panels for shells.")
+    commands = parser.add_subparsers(dest="command", required=True)
+    for name, (configure, _run, help_text) in COMMANDS.items():
+        configure(commands.add_parser(name, help=help_text, description=help_text))
+    args = parser.parse_args(argv)
+    try:
+        return COMMANDS[args.command][1](args)
+    except (SSPQError, ValueError, OSError) as exc:
+        print(f"error: {exc}", file=sys.stderr)
+        return 2

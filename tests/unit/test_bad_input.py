@@ -1,0 +1,79 @@
+"""Every bad mesh raises InvalidMeshError naming what is wrong and where, both through the
+Python checks and directly in the helper (which must never crash the interpreter)."""
+
+import numpy as np
+import pytest
+
+import sspq_workbench as sspq
+from sspq_workbench._native import helper
+
+# Two triangles sharing the edge (1, 2), consistently oriented, normals +z.
+V = np.array([[0, 0, 0], [1, 0, 0], [0, 1, 0], [1, 1, 0]], dtype=float)
+F = np.array([[0, 1, 2], [2, 1, 3]])
+
+
+def with_vertex(i, value):
+    W = V.copy()
+    W[i] = value
+    return W
+
+
+BAD_MESHES = {
+    "vertices 2-D with 2 columns": (V[:, :2], F, r"vertices must have shape \(n, 3\), got \(4, 2\)"),
+    "faces of quads": (V, np.array([[0, 1, 3, 2]]), r"faces must have shape \(m, 3\)"),
+    "faces 1-D": (V, np.array([0, 1, 2]), r"faces must have shape \(m, 3\)"),
+    "no vertices": (np.zeros((0, 3)), F, "no vertices"),
+    "no faces": (V, np.zeros((0, 3), dtype=int), "no faces"),
+    "NaN": (with_vertex(3, [1, np.nan, 0]), F, "vertex 3 has a NaN"),
+    "infinity": (with_vertex(2, [0, np.inf, 0]), F, "vertex 2 has a NaN or infinite"),
+    "index too large": (V, np.array([[0, 1, 2], [2, 1, 9]]), "face 1 refers to vertex 9"),
+    "negative index": (V, np.array([[0, 1, -1], [2, 1, 3]]), "face 0 refers to vertex -1"),
+    "fractional index": (V, np.array([[0, 1, 2.5], [2, 1, 3]]), "face indices must be integers"),
+    "vertex used twice": (V, np.array([[0, 1, 2], [2, 1, 1]]), "face 1 uses a vertex twice"),
+    "collinear face": (with_vertex(3, [2, -1, 0]), F, r"face 1 \(vertices 2, 1, 3\) is degenerate"),
+    "coincident corners": (with_vertex(3, [1, 0, 0]), F, "face 1 .* is degenerate"),
+    "duplicate face": (V, np.array([[0, 1, 2], [0, 2, 1]]), "faces 0 and 1 are duplicates"),
+    "flipped face": (V, np.array([[0, 1, 2], [1, 2, 3]]), "inconsistent orientation: faces 0 and 1"),
+    "non-manifold edge": (np.vstack([V, [[0, 0, 1]]]), np.array([[0, 1, 2], [2, 1, 3], [1, 2, 4]]),
+                          r"non-manifold edge \(1, 2\): shared by 3 faces"),
+}
+
+
+@pytest.mark.parametrize("name", BAD_MESHES)
+def test_python_api_rejects_bad_mesh(name):
+    bad_V, bad_F, message = BAD_MESHES[name]
+    with pytest.raises(sspq.InvalidMeshError, match=message):
+        sspq.curvature(bad_V, bad_F)
+
+
+@pytest.mark.parametrize("name", BAD_MESHES)
+def test_helper_rejects_bad_mesh_without_python_checks(name):
+    bad_V, bad_F, message = BAD_MESHES[name]
+    if name == "fractional index":
+        message = "face indices must be integers, got dtype float64"
+    with pytest.raises(sspq.InvalidMeshError, match=message):
+        helper.curvature(np.asarray(bad_V), np.asarray(bad_F), "paper")
+
+
+def test_invalid_mesh_error_is_a_value_error():
+    with pytest.raises(ValueError):
+        sspq.curvature(V, np.array([[0, 1, 2], [2, 1, 9]]))
+
+
+def test_unknown_method_is_a_value_error():
+    with pytest.raises(ValueError, match="unknown curvature method 'best'"):
+        sspq.curvature(V, F, method="best")
+    with pytest.raises(ValueError, match="unknown curvature method 'best'"):
+        helper.curvature(V, F, "best")
+
+
+def test_random_garbage_never_crashes_the_helper():
+    rng = np.random.default_rng(7)
+    for _ in range(300):
+        n = int(rng.integers(1, 12))
+        bad_V = rng.normal(size=(n, 3))
+        bad_F = rng.integers(-2, n + 2, size=(int(rng.integers(1, 12)), 3))
+        try:
+            helper.curvature(bad_V, bad_F, "paper")
+        except sspq.InvalidMeshError as exc:
+            assert str(exc)

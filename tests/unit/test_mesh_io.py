@@ -1,0 +1,77 @@
+"""Mesh files: round trips in every format, triangulation of polygons, clear errors."""
+
+import numpy as np
+import pytest
+
+import sspq_workbench as sspq
+
+# An octahedron: closed, outward-oriented, coordinates with many digits (mm).
+OCTAHEDRON_V = 1234.567891 * np.array(
+    [[1, 0, 0], [-1, 0, 0], [0, 1, 0], [0, -1, 0], [0, 0, 1], [0, 0, -1]], dtype=float)
+OCTAHEDRON_F = np.array([[0, 2, 4], [2, 1, 4], [1, 3, 4], [3, 0, 4],
+                         [2, 0, 5], [1, 2, 5], [3, 1, 5], [0, 3, 5]])
+# OpenMesh 9 stores coordinates in single precision on reading and writing.
+SINGLE_PRECISION = 6e-8
+
+
+@pytest.mark.parametrize("extension", ["obj", "ply", "off", "stl", "OBJ"])
+def test_round_trip(tmp_path, extension):
+    path = tmp_path / f"octahedron.{extension}"
+    sspq.write_mesh(path, OCTAHEDRON_V, OCTAHEDRON_F)
+    V, F = sspq.read_mesh(path)
+    assert V.dtype == np.float64 and F.dtype == np.int32
+    assert V.shape == (6, 3) and F.shape == (8, 3)
+    # Same triangles in the same orientation (STL may renumber the vertices).
+    np.testing.assert_allclose(V[F], OCTAHEDRON_V[OCTAHEDRON_F],
+                               rtol=0, atol=1234.57 * SINGLE_PRECISION)
+
+
+def test_polygons_are_triangulated_with_a_warning(tmp_path):
+    path = tmp_path / "quads.obj"
+    path.write_text("v 0 0 0\nv 1000 0 0\nv 1000 1000 0\nv 0 1000 0\nv 2000 0 0\nv 2000 1000 0\n"
+                    "f 1 2 3 4\nf 2 5 6 3\n")
+    with pytest.warns(sspq.TriangulationWarning, match="2 polygons"):
+        V, F = sspq.read_mesh(path)
+    assert F.shape == (4, 3)
+    # The triangles cover the two unit squares: total area 2e6 mm^2, all facing +z.
+    cross = np.cross(V[F[:, 1]] - V[F[:, 0]], V[F[:, 2]] - V[F[:, 0]])
+    assert np.all(cross[:, 2] > 0)
+    assert 0.5 * cross[:, 2].sum() == pytest.approx(2e6)
+
+
+def test_missing_file_and_unknown_format(tmp_path):
+    with pytest.raises(sspq.MeshIOError, match="cannot open"):
+        sspq.read_mesh(tmp_path / "missing.obj")
+    with pytest.raises(sspq.MeshIOError, match="extension must be"):
+        sspq.read_mesh(tmp_path / "shell.3dm")
+    with pytest.raises(sspq.MeshIOError, match="extension must be"):
+        sspq.write_mesh(tmp_path / "shell.3dm", OCTAHEDRON_V, OCTAHEDRON_F)
+    with pytest.raises(sspq.MeshIOError, match="cannot write"):
+        sspq.write_mesh(tmp_path / "no" / "such" / "folder.obj", OCTAHEDRON_V, OCTAHEDRON_F)
+
+
+def test_garbage_file_is_an_io_error(tmp_path):
+    path = tmp_path / "garbage.ply"
+    path.write_bytes(b"\x00\x01 not a ply file")
+    with pytest.raises(sspq.MeshIOError):
+        sspq.read_mesh(path)
+
+
+@pytest.mark.parametrize("text, message", [
+    ("v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 2\nf 1 2 3\n", "only 1 can be used"),
+    ("v 0 0 0\nv 1 0 0\nv 0 1 0\nv 1 1 0\nv 0 0 1\nf 1 2 3\nf 3 2 4\nf 2 3 5\n", "non-manifold"),
+    ("v 0 0 0\nv 1 0 0\nv 0 1 0\nv 1 1 0\nf 1 2 3\nf 2 3 4\n", "oriented against"),
+])
+def test_unusable_faces_are_reported_not_dropped(tmp_path, text, message):
+    path = tmp_path / "bad.obj"
+    path.write_text(text)
+    with pytest.raises(sspq.InvalidMeshError, match=message):
+        sspq.read_mesh(path)
+
+
+def test_invalid_mesh_is_not_written(tmp_path):
+    path = tmp_path / "flipped.obj"
+    flipped = np.array([[0, 2, 4], [2, 4, 1]])  # both traverse the edge 2 -> 4
+    with pytest.raises(sspq.InvalidMeshError, match="inconsistent orientation"):
+        sspq.write_mesh(path, OCTAHEDRON_V, flipped)
+    assert not path.exists()
