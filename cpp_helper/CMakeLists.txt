@@ -20,7 +20,7 @@ add_library(sspq_core STATIC
   src/validate_mesh.cpp
   src/mesh_io.cpp
   src/face_geometry.cpp
-  src/vertex_ring_faces.cpp
+  src/vertex_faces.cpp
   src/curvature_normal_fit.cpp
   src/curvature_rusinkiewicz.cpp
 )

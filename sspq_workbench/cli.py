@@ -92,6 +92,7 @@ def configure_demo(parser):
 
 def run_demo(args):
     """The main job on a bundled sample shell: what the pipeline can do so far."""
+    from .curvature import DEFAULT_METHOD
     from .mesh_io import read_mesh, write_mesh
     from .samples import bundled_sample_path
 
@@ -100,7 +101,7 @@ def run_demo(args):
     V, F = read_mesh(source)
     mesh_path = os.path.join(args.output, "shell.obj")
     write_mesh(mesh_path, V, F)
-    summary, seconds = _curvature_to_file(V, F, "paper", os.path.join(args.output, "curvature.npz"))
+    summary, seconds = _curvature_to_file(V, F, DEFAULT_METHOD, os.path.join(args.output, "curvature.npz"))
     _print_curvature_summary(source, summary, seconds)
     summary["source"] = source
     summary["units"] = {"length": "mm", "curvature": "1/mm"}

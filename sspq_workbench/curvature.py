@@ -1,14 +1,21 @@
 """Per-face principal curvatures and directions (paper Sec. 3.2).
 
-Methods (all per face, computed by the helper):
+Methods (all per face, computed by the helper; see cpp_helper/src/curvature_*.h):
+  "ring"          the default: the paper's idea (differences of face normals, which are
+                  more accurate than vertex normals) fitted over every face sharing a
+                  vertex, with each face observed where its normal is exact for the local
+                  quadric rather than at its circumcenter.
   "paper"         Algorithm 2 as printed: the normals and circumcenters of the faces across
-                  the three edges. Boundary faces with fewer than two edge neighbours, and
-                  faces whose neighbours give a rank-deficient system, use their vertex ring.
-  "ring"          the same normal-difference fit over every face sharing a vertex.
+                  the three edges. Boundary faces and faces whose neighbours give a
+                  rank-deficient system use their vertex ring.
   "rusinkiewicz"  Rusinkiewicz (2004): vertex-normal differences along the face's own edges;
                   the paper's baseline.
-Which is the default, and why, is stated in DEFAULT_METHOD's comment; the measurements are
-in docs/benchmarks/curvature.md.
+Why "ring" is the default: on the torus study of the paper's Fig. 8 and on the saddle it is
+the most accurate of the three and of libigl's quadric fit, and it converges on irregular
+meshes, where the printed method and Rusinkiewicz's do not; the printed method also keeps a
+10% bias of the larger curvature on the torus at every resolution
+(docs/benchmarks/curvature.md). Within two rings of an open boundary every method is
+one-sided and less accurate.
 
 Sign convention: C dr = dn (the unit normal's change along a tangent displacement). With
 normals pointing out of a sphere of radius R, k1 = k2 = +1/R; a dome whose faces are
@@ -22,8 +29,8 @@ import numpy as np
 
 from .mesh_arrays import as_triangle_mesh
 
-METHODS = ("paper", "ring", "rusinkiewicz")
-DEFAULT_METHOD = "paper"
+METHODS = ("ring", "paper", "rusinkiewicz")
+DEFAULT_METHOD = "ring"
 
 
 class PrincipalCurvature(NamedTuple):

@@ -74,8 +74,8 @@ py::tuple curvature(const py::array& V_in, const py::array& F_in, const std::str
     const EdgeTopology topology = validate_mesh(V, F);
     if (method == "rusinkiewicz") return curvature_rusinkiewicz(V, F);
     return curvature_normal_fit(V, F, topology,
-                                method == "paper" ? NormalFitNeighbourhood::edge_neighbours
-                                                  : NormalFitNeighbourhood::vertex_ring);
+                                method == "paper" ? NormalFitMethod::paper
+                                                  : NormalFitMethod::ring);
   };
   const PrincipalCurvature c = compute();
   py::array_t<std::uint8_t> support(static_cast<py::ssize_t>(c.support.size()));

@@ -37,7 +37,7 @@ PrincipalCurvature curvature_rusinkiewicz(const Vertices& V, const Faces& F) {
       rhs(2 * c + 1) = dn.dot(e2);
     }
     // The three edges of a non-degenerate triangle span the plane: full rank.
-    const Eigen::Vector3d x = (A.transpose() * A).ldlt().solve(A.transpose() * rhs);
+    const Eigen::Vector3d x = (A.transpose() * A).inverse() * (A.transpose() * rhs);
     result.set_from_tensor(f, x(0), x(1), x(2), e1, e2);
     result.support[static_cast<size_t>(f)] = CurvatureSupport::edge_neighbours;
   }

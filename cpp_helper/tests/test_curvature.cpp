@@ -1,9 +1,12 @@
 #include <gtest/gtest.h>
 
+#include <algorithm>
+
 #include "curvature_normal_fit.h"
 #include "curvature_rusinkiewicz.h"
 #include "test_meshes.h"
 #include "validate_mesh.h"
+#include "vertex_faces.h"
 
 using namespace sspq;
 
@@ -13,8 +16,8 @@ PrincipalCurvature estimate(const test::Mesh& m, const std::string& method) {
   const EdgeTopology t = validate_mesh(m.V, m.F);
   if (method == "rusinkiewicz") return curvature_rusinkiewicz(m.V, m.F);
   return curvature_normal_fit(m.V, m.F, t,
-                              method == "paper" ? NormalFitNeighbourhood::edge_neighbours
-                                                : NormalFitNeighbourhood::vertex_ring);
+                              method == "paper" ? NormalFitMethod::paper
+                                                : NormalFitMethod::ring);
 }
 
 const char* kMethods[] = {"paper", "ring", "rusinkiewicz"};
@@ -82,5 +85,22 @@ TEST(Curvature, BoundaryFacesFallBackToTheirVertexRing) {
                                         : CurvatureSupport::edge_neighbours);
     EXPECT_LT(c.k1(f), 0.0) << "face " << f;  // z = x^2 - y^2, normals up: k1 < 0 < k2
     EXPECT_GT(c.k2(f), 0.0) << "face " << f;
+  }
+}
+
+TEST(VertexFaces, RingVisitsEveryFaceSharingAVertexOnce) {
+  const test::Mesh s = test::icosphere(2, 1.0);
+  const VertexFaces around = vertex_faces(s.F, static_cast<int>(s.V.rows()));
+  for (int f = 0; f < s.F.rows(); ++f) {
+    std::vector<int> visited, expected;
+    around.for_each_ring_face(s.F, f, [&](int g) { visited.push_back(g); });
+    for (int g = 0; g < s.F.rows(); ++g) {
+      bool shares = false;
+      for (int a = 0; a < 3; ++a)
+        for (int b = 0; b < 3; ++b) shares = shares || s.F(f, a) == s.F(g, b);
+      if (g != f && shares) expected.push_back(g);
+    }
+    std::sort(visited.begin(), visited.end());
+    EXPECT_EQ(visited, expected) << "face " << f;
   }
 }
