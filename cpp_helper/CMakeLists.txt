@@ -19,6 +19,8 @@ add_library(sspq_core STATIC
   src/edge_topology.cpp
   src/validate_mesh.cpp
   src/mesh_io.cpp
+  src/mesh_io_text.cpp
+  src/mesh_io_openmesh.cpp
   src/face_geometry.cpp
   src/vertex_faces.cpp
   src/curvature_normal_fit.cpp

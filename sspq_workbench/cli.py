@@ -62,6 +62,7 @@ def run_curvature(args):
 
 def _curvature_to_file(V, F, method, path):
     """Computes the curvature, writes it as .npz and returns (summary dict, seconds)."""
+    from . import _native  # noqa: F401  (load the helper before the clock starts)
     from .curvature import curvature
 
     start = time.perf_counter()

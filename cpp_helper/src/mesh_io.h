@@ -1,17 +1,17 @@
-// mesh_io: reading and writing triangle meshes in OBJ, PLY, OFF and STL (through OpenMesh).
+// mesh_io: reading and writing triangle meshes in OBJ, OFF, PLY and STL.
 //
 // read_mesh: the format is taken from the file extension (case-insensitive). Polygons with
-//   more than three corners are triangulated (OpenMesh's fan triangulation, fine for the
+//   more than three corners are fan-triangulated from their first corner (exact for the
 //   convex panels design tools export); `triangulated_polygons` counts them so that the
-//   caller can warn. Vertex order is the file's (STL has no shared vertices: OpenMesh merges
-//   equal points). Throws MeshIOError for a missing or unreadable file or an unknown
-//   extension, and InvalidMeshError for faces OpenMesh cannot take as they are (a face using
-//   a vertex twice, an index out of range, a non-manifold or inconsistently oriented face),
-//   rather than silently dropping or detaching them as OpenMesh would.
+//   caller can warn. Vertex order is the file's (STL has no shared vertices: equal points
+//   are merged). Throws MeshIOError for a missing, unreadable or malformed file or an
+//   unknown extension, and InvalidMeshError for faces that cannot be used (fewer than three
+//   corners, an index out of range, and in PLY/STL a face OpenMesh cannot take: a vertex
+//   used twice, a non-manifold or inconsistently oriented face), never dropping them.
 // write_mesh: OBJ, OFF and PLY as text, STL as binary. Throws MeshIOError on failure.
-// Precision: OpenMesh 9 passes coordinates through single precision both when reading and
-// when writing, whatever the mesh's point type: a round trip keeps about 7 significant
-// digits (0.6 micrometres on a 10 m shell in mm). Every later stage computes in double.
+// Precision: OBJ and OFF are read and written by the project in double precision (the
+//   shortest decimal that reads back exactly); PLY and STL go through OpenMesh 9, which
+//   passes coordinates through single precision (about 7 significant digits).
 #pragma once
 #include <string>
 

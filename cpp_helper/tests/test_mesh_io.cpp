@@ -19,10 +19,10 @@ fs::path temp_path(const std::string& name) {
 
 }  // namespace
 
-// OpenMesh 9 reads and writes coordinates in single precision (see mesh_io.h).
-TEST(MeshIO, TextFormatsRoundTripInSinglePrecision) {
-  const test::Mesh s = test::icosphere(2, 1234.5678);
-  for (const std::string ext : {"obj", "ply", "off"}) {
+TEST(MeshIO, ObjAndOffRoundTripExactly) {
+  test::Mesh s = test::icosphere(2, 1234.5678);
+  s.V(0, 0) = 0.1 + 0.2;  // not a short decimal
+  for (const std::string ext : {"obj", "off"}) {
     const fs::path p = temp_path("sphere." + ext);
     write_mesh(p.string(), s.V, s.F);
     const MeshData back = read_mesh(p.string());
@@ -30,11 +30,21 @@ TEST(MeshIO, TextFormatsRoundTripInSinglePrecision) {
     EXPECT_EQ(back.triangulated_polygons, 0) << ext;
     ASSERT_EQ(back.V.rows(), s.V.rows()) << ext;
     ASSERT_EQ(back.F.rows(), s.F.rows()) << ext;
-    EXPECT_LE((back.V - s.V).cwiseAbs().maxCoeff(), 1234.5678 * 6e-8) << ext;
-    EXPECT_GT((back.V - s.V).cwiseAbs().maxCoeff(), 0.0) << ext  // if 0, update mesh_io.h
-                                                          << ": OpenMesh now keeps doubles";
+    EXPECT_TRUE((back.V.array() == s.V.array()).all()) << ext;
     EXPECT_TRUE((back.F.array() == s.F.array()).all()) << ext;
   }
+}
+
+// OpenMesh 9 reads and writes PLY coordinates in single precision (see mesh_io.h).
+TEST(MeshIO, PlyRoundTripsInSinglePrecision) {
+  const test::Mesh s = test::icosphere(2, 1234.5678);
+  const fs::path p = temp_path("sphere.ply");
+  write_mesh(p.string(), s.V, s.F);
+  const MeshData back = read_mesh(p.string());
+  fs::remove(p);
+  ASSERT_EQ(back.V.rows(), s.V.rows());
+  EXPECT_TRUE((back.F.array() == s.F.array()).all());
+  EXPECT_LE((back.V - s.V).cwiseAbs().maxCoeff(), 1234.5678 * 6e-8);
 }
 
 TEST(MeshIO, StlRoundTripsInSinglePrecision) {
@@ -51,33 +61,55 @@ TEST(MeshIO, StlRoundTripsInSinglePrecision) {
       EXPECT_LE((back.V.row(back.F(f, c)) - s.V.row(s.F(f, c))).norm(), 1000.0 * 1e-7);
 }
 
-TEST(MeshIO, QuadsAreTriangulatedAndCounted) {
+TEST(MeshIO, PolygonsAreFanTriangulatedAndCounted) {
   const fs::path p = temp_path("quads.obj");
-  std::ofstream(p) << "v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nv 2 0 0\nv 2 1 0\n"
-                      "f 1 2 3 4\nf 2 5 6 3\n";
+  std::ofstream(p) << "# two quads and a pentagon\nv 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\n"
+                      "v 2 0 0\nv 2 1 0\nv 3 0 0\nv 3 1 0\nv 2.5 2 0\n"
+                      "vn 0 0 1\nf 1//1 2//1 3//1 4//1\nf 2/1 5/1 6/1 3/1\nf 5 -3 -2 -1 6\n";
   const MeshData m = read_mesh(p.string());
   fs::remove(p);
-  EXPECT_EQ(m.triangulated_polygons, 2);
-  EXPECT_EQ(m.F.rows(), 4);
-  EXPECT_EQ(m.V.rows(), 6);
+  EXPECT_EQ(m.triangulated_polygons, 3);
+  ASSERT_EQ(m.F.rows(), 2 + 2 + 3);
+  EXPECT_EQ(m.V.rows(), 9);
+  Faces expected(7, 3);
+  expected << 0, 1, 2, 0, 2, 3, 1, 4, 5, 1, 5, 2, 4, 6, 7, 4, 7, 8, 4, 8, 5;
+  EXPECT_TRUE((m.F.array() == expected.array()).all()) << m.F;
 }
 
-TEST(MeshIO, BadFilesRaiseInsteadOfDroppingFaces) {
+TEST(MeshIO, BadFilesRaiseWithTheLine) {
   EXPECT_THROW(read_mesh("/nonexistent/shell.obj"), MeshIOError);
   EXPECT_THROW(read_mesh(temp_path("shell.xyz").string()), MeshIOError);
-
-  const fs::path bad = temp_path("nonmanifold.obj");
-  std::ofstream(bad) << "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 1 1 0\nv 0 0 1\n"
-                        "f 1 2 3\nf 3 2 4\nf 2 3 5\n";
-  EXPECT_THROW(read_mesh(bad.string()), InvalidMeshError);
-  fs::remove(bad);
-
-  // OBJ and OFF report a face using a vertex twice differently inside OpenMesh.
-  for (const std::string text : {"v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 2\nf 1 2 3\n",
-                                 "OFF\n3 2 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 1\n3 0 1 2\n"}) {
-    const fs::path twice = temp_path(text[0] == 'v' ? "twice.obj" : "twice.off");
-    std::ofstream(twice) << text;
-    EXPECT_THROW(read_mesh(twice.string()), InvalidMeshError) << twice;
-    fs::remove(twice);
+  const std::pair<std::string, std::string> bad[] = {
+      {"bad_index.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 4\n"},
+      {"two_corners.obj", "v 0 0 0\nv 1 0 0\nf 1 2\n"},
+      {"bad_index.off", "OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 3\n"},
+  };
+  for (const auto& [name, text] : bad) {
+    const fs::path p = temp_path(name);
+    std::ofstream(p) << text;
+    EXPECT_THROW(read_mesh(p.string()), InvalidMeshError) << name;
+    fs::remove(p);
   }
+  const std::pair<std::string, std::string> malformed[] = {
+      {"short_vertex.obj", "v 0 0\n"},
+      {"letters.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 x\n"},
+      {"truncated.off", "OFF\n3 1 0\n0 0 0\n1 0 0\n"},
+      {"not_off.off", "PLY\n"},
+  };
+  for (const auto& [name, text] : malformed) {
+    const fs::path p = temp_path(name);
+    std::ofstream(p) << text;
+    EXPECT_THROW(read_mesh(p.string()), MeshIOError) << name;
+    fs::remove(p);
+  }
+}
+
+TEST(MeshIO, PlyFacesOpenMeshCannotTakeAreReportedNotDetached) {
+  const fs::path p = temp_path("nonmanifold.ply");
+  std::ofstream(p) << "ply\nformat ascii 1.0\nelement vertex 5\nproperty float x\n"
+                      "property float y\nproperty float z\nelement face 3\n"
+                      "property list uchar int vertex_indices\nend_header\n"
+                      "0 0 0\n1 0 0\n0 1 0\n1 1 0\n0 0 1\n3 0 1 2\n3 2 1 3\n3 1 2 4\n";
+  EXPECT_THROW(read_mesh(p.string()), InvalidMeshError);
+  fs::remove(p);
 }

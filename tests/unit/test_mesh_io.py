@@ -10,20 +10,29 @@ OCTAHEDRON_V = 1234.567891 * np.array(
     [[1, 0, 0], [-1, 0, 0], [0, 1, 0], [0, -1, 0], [0, 0, 1], [0, 0, -1]], dtype=float)
 OCTAHEDRON_F = np.array([[0, 2, 4], [2, 1, 4], [1, 3, 4], [3, 0, 4],
                          [2, 0, 5], [1, 2, 5], [3, 1, 5], [0, 3, 5]])
-# OpenMesh 9 stores coordinates in single precision on reading and writing.
+# OpenMesh 9, which reads and writes PLY and STL, stores coordinates in single precision.
 SINGLE_PRECISION = 6e-8
 
 
-@pytest.mark.parametrize("extension", ["obj", "ply", "off", "stl", "OBJ"])
-def test_round_trip(tmp_path, extension):
+@pytest.mark.parametrize("extension, tolerance", [("obj", 0.0), ("OBJ", 0.0), ("off", 0.0),
+                                                  ("ply", SINGLE_PRECISION),
+                                                  ("stl", SINGLE_PRECISION)])
+def test_round_trip(tmp_path, extension, tolerance):
     path = tmp_path / f"octahedron.{extension}"
     sspq.write_mesh(path, OCTAHEDRON_V, OCTAHEDRON_F)
     V, F = sspq.read_mesh(path)
     assert V.dtype == np.float64 and F.dtype == np.int32
     assert V.shape == (6, 3) and F.shape == (8, 3)
     # Same triangles in the same orientation (STL may renumber the vertices).
-    np.testing.assert_allclose(V[F], OCTAHEDRON_V[OCTAHEDRON_F],
-                               rtol=0, atol=1234.57 * SINGLE_PRECISION)
+    np.testing.assert_allclose(V[F], OCTAHEDRON_V[OCTAHEDRON_F], rtol=0, atol=1234.57 * tolerance)
+
+
+def test_sample_shell_stays_an_exact_equilibrium_through_obj(tmp_path):
+    net = sspq.samples.shell("dome", faces=2000)
+    path = tmp_path / "dome.obj"
+    sspq.write_mesh(path, net.V, net.F)
+    V, F = sspq.read_mesh(path)
+    assert np.array_equal(V, net.V) and np.array_equal(F, net.F)
 
 
 def test_polygons_are_triangulated_with_a_warning(tmp_path):
@@ -58,9 +67,11 @@ def test_garbage_file_is_an_io_error(tmp_path):
 
 
 @pytest.mark.parametrize("text, message", [
-    ("v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 2\nf 1 2 3\n", "only 1 can be used"),
-    ("v 0 0 0\nv 1 0 0\nv 0 1 0\nv 1 1 0\nv 0 0 1\nf 1 2 3\nf 3 2 4\nf 2 3 5\n", "non-manifold"),
-    ("v 0 0 0\nv 1 0 0\nv 0 1 0\nv 1 1 0\nf 1 2 3\nf 2 3 4\n", "oriented against"),
+    ("v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 2\nf 1 2 3\n", "face 0 uses a vertex twice"),
+    ("v 0 0 0\nv 1 0 0\nv 0 1 0\nv 1 1 0\nv 0 0 1\nf 1 2 3\nf 3 2 4\nf 2 3 5\n",
+     r"non-manifold edge \(1, 2\)"),
+    ("v 0 0 0\nv 1 0 0\nv 0 1 0\nv 1 1 0\nf 1 2 3\nf 2 3 4\n", "inconsistent orientation"),
+    ("v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 7\n", "line 4: face 0 refers to vertex 7"),
 ])
 def test_unusable_faces_are_reported_not_dropped(tmp_path, text, message):
     path = tmp_path / "bad.obj"
