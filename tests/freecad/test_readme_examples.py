@@ -1,0 +1,49 @@
+"""The README's console and command-line examples run as written."""
+
+import os
+import re
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+ROOT = Path(__file__).resolve().parents[2]
+README = (ROOT / "README.md").read_text()
+
+
+def code_blocks(language):
+    return re.findall(rf"```{language}\n(.*?)```", README, flags=re.S)
+
+
+def test_console_example(freecad, tmp_path, monkeypatch):
+    (example,) = code_blocks("python")
+    monkeypatch.chdir(tmp_path)
+    namespace = {}
+    exec(compile(example, "README.md", "exec"), namespace)
+    assert (tmp_path / "dome.obj").is_file()
+    assert len(namespace["k1"]) == len(namespace["shell"].Mesh.Topology[1])
+    freecad.closeDocument(namespace["doc"].Name)
+
+
+def test_command_line_examples(tmp_path):
+    commands = [line for block in code_blocks("sh") for line in block.splitlines()
+                if line.startswith("/usr/bin/python3 -m sspq_workbench")]
+    assert len(commands) >= 4
+    env = dict(os.environ, PYTHONPATH=str(ROOT))
+    for command in commands:
+        result = subprocess.run([sys.executable] + command.split()[1:], cwd=tmp_path,
+                                env=env, capture_output=True, text=True, timeout=120)
+        assert result.returncode == 0, f"{command}\n{result.stderr}"
+        assert "Traceback" not in result.stderr
+    assert (tmp_path / "dome_curvature.npz").is_file()
+    assert (tmp_path / "out" / "demo" / "summary.json").is_file()
+
+
+def test_command_line_error_is_one_line(tmp_path):
+    result = subprocess.run([sys.executable, "-m", "sspq_workbench", "curvature",
+                             "missing.obj", "-o", "k.npz"], cwd=tmp_path,
+                            env=dict(os.environ, PYTHONPATH=str(ROOT)),
+                            capture_output=True, text=True, timeout=60)
+    assert result.returncode == 2
+    assert result.stderr.strip().splitlines() == ["error: cannot open 'missing.obj' for reading"]
