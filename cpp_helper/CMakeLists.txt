@@ -30,6 +30,9 @@ target_include_directories(sspq_core PUBLIC src)
 target_link_libraries(sspq_core PUBLIC Eigen3::Eigen OpenMeshCore OpenMP::OpenMP_CXX)
 set_target_properties(sspq_core PROPERTIES POSITION_INDEPENDENT_CODE ON)
 target_compile_options(sspq_core PRIVATE -Wall -Wextra)
+# GCC 12 at -O3 reports a false 'may be used uninitialized' inside OpenMesh's property vectors.
+set_source_files_properties(src/mesh_io_openmesh.cpp PROPERTIES COMPILE_OPTIONS
+                            -Wno-maybe-uninitialized)
 
 pybind11_add_module(_sspq src/bindings.cpp)
 target_link_libraries(_sspq PRIVATE sspq_core)

@@ -111,7 +111,8 @@ def check_commands_with_defaults(doc):
     check(shell.ViewObject.Coloring, "the view shows the face colours (Coloring is on)")
     check(doc.UndoNames[:2] == ["Curvature", "Sample shell"],
           f"each command is one undo step ({doc.UndoNames})")
-    check(f"Curvature (paper): dome: {faces} faces; min/median/max k1 " in report_text(),
+    from sspq_workbench.curvature import DEFAULT_METHOD
+    check(f"Curvature ({DEFAULT_METHOD}): dome: {faces} faces; min/median/max k1 " in report_text(),
           "SSPQ_Curvature printed its summary to the Report view")
     FreeCADGui.Selection.clearSelection()
     return shell
