@@ -10,12 +10,15 @@ Methods (all per face, computed by the helper; see cpp_helper/src/curvature_*.h)
                   rank-deficient system use their vertex ring.
   "rusinkiewicz"  Rusinkiewicz (2004): vertex-normal differences along the face's own edges;
                   the paper's baseline.
-Why "ring" is the default: on the torus study of the paper's Fig. 8 and on the saddle it is
-the most accurate of the three and of libigl's quadric fit, and it converges on irregular
-meshes, where the printed method and Rusinkiewicz's do not; the printed method also keeps a
-10% bias of the larger curvature on the torus at every resolution
-(docs/benchmarks/curvature.md). Within two rings of an open boundary every method is
-one-sided and less accurate.
+Why "ring" is the default (docs/benchmarks/curvature.md, the torus study of the paper's
+Fig. 8): it is the only one of the three that converges on irregular and anisotropic
+meshes, and from about 2k faces on it is the most accurate of them; the printed method
+swaps the principal directions on stretched meshes and keeps a 10% bias of the larger
+curvature at every resolution, and Rusinkiewicz's directions stop converging on irregular
+meshes. libigl's 2-ring quadric fit is more accurate still on fine meshes, but 15 times
+slower. On coarse meshes (fewer than about 40 vertices around the smallest radius of
+curvature) Rusinkiewicz's values are the better ones. Within two rings of an open boundary
+every method is one-sided and less accurate.
 
 Sign convention: C dr = dn (the unit normal's change along a tangent displacement). With
 normals pointing out of a sphere of radius R, k1 = k2 = +1/R; a dome whose faces are
