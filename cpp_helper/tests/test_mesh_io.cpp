@@ -3,6 +3,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <vector>
 
 #include "mesh_error.h"
 #include "mesh_io.h"
@@ -76,32 +77,31 @@ TEST(MeshIO, PolygonsAreFanTriangulatedAndCounted) {
   EXPECT_TRUE((m.F.array() == expected.array()).all()) << m.F;
 }
 
+// Writes each (file name, text) and expects read_mesh to throw Error for it.
+template <class Error>
+void expect_each_file_throws(const std::vector<std::pair<std::string, std::string>>& files) {
+  for (const auto& [name, text] : files) {
+    const fs::path p = temp_path(name);
+    std::ofstream(p) << text;
+    EXPECT_THROW(read_mesh(p.string()), Error) << name;
+    fs::remove(p);
+  }
+}
+
 TEST(MeshIO, BadFilesRaiseWithTheLine) {
   EXPECT_THROW(read_mesh("/nonexistent/shell.obj"), MeshIOError);
   EXPECT_THROW(read_mesh(temp_path("shell.xyz").string()), MeshIOError);
-  const std::pair<std::string, std::string> bad[] = {
+  expect_each_file_throws<InvalidMeshError>({
       {"bad_index.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 4\n"},
       {"two_corners.obj", "v 0 0 0\nv 1 0 0\nf 1 2\n"},
       {"bad_index.off", "OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 3\n"},
-  };
-  for (const auto& [name, text] : bad) {
-    const fs::path p = temp_path(name);
-    std::ofstream(p) << text;
-    EXPECT_THROW(read_mesh(p.string()), InvalidMeshError) << name;
-    fs::remove(p);
-  }
-  const std::pair<std::string, std::string> malformed[] = {
+  });
+  expect_each_file_throws<MeshIOError>({
       {"short_vertex.obj", "v 0 0\n"},
       {"letters.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 x\n"},
       {"truncated.off", "OFF\n3 1 0\n0 0 0\n1 0 0\n"},
       {"not_off.off", "PLY\n"},
-  };
-  for (const auto& [name, text] : malformed) {
-    const fs::path p = temp_path(name);
-    std::ofstream(p) << text;
-    EXPECT_THROW(read_mesh(p.string()), MeshIOError) << name;
-    fs::remove(p);
-  }
+  });
 }
 
 TEST(MeshIO, PlyFacesOpenMeshCannotTakeAreReportedNotDetached) {

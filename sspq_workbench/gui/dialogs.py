@@ -23,8 +23,7 @@ def ask_sample_shell(names, default_name, default_faces):
     faces_box.setToolTip("Approximate number of triangles of the generated mesh")
     form.addRow("Shell:", name_box)
     form.addRow("Faces (about):", faces_box)
-    _add_buttons(dialog, form)
-    if dialog.exec_() != QtGui.QDialog.Accepted:
+    if not _run_with_buttons(dialog, form):
         return None
     return name_box.currentText(), faces_box.value()
 
@@ -43,8 +42,7 @@ def ask_curvature_options(quantities, methods, default_method):
     method_box.setCurrentIndex(max(0, method_box.findText(default_method)))
     form.addRow("Colour by:", quantity_box)
     form.addRow("Method:", method_box)
-    _add_buttons(dialog, form)
-    if dialog.exec_() != QtGui.QDialog.Accepted:
+    if not _run_with_buttons(dialog, form):
         return None
     return quantity_box.currentData(), method_box.currentText()
 
@@ -57,9 +55,11 @@ def ask_mesh_file():
     return path or None
 
 
-def _add_buttons(dialog, form):
+def _run_with_buttons(dialog, form):
+    """Add OK and Cancel below the form, run the dialog; True if OK was pressed."""
     buttons = QtGui.QDialogButtonBox(
         QtGui.QDialogButtonBox.Ok | QtGui.QDialogButtonBox.Cancel, parent=dialog)
     buttons.accepted.connect(dialog.accept)
     buttons.rejected.connect(dialog.reject)
     form.addRow(buttons)
+    return dialog.exec_() == QtGui.QDialog.Accepted
