@@ -17,7 +17,8 @@ struct DoubleTraits : OpenMesh::DefaultTraits {
 using OpenMeshPolyMesh = OpenMesh::PolyMesh_ArrayKernelT<DoubleTraits>;
 
 // OpenMesh reports dropped faces only on its global error stream: capture it while it
-// works. The stream is global, hence the lock.
+// works, and silence its log stream ("[STLWriter] : write binary file"), which would reach
+// FreeCAD's console. The streams are global, hence the lock.
 std::mutex openmesh_stream_lock;
 
 class CapturedOpenMeshErrors {
@@ -25,8 +26,10 @@ class CapturedOpenMeshErrors {
   CapturedOpenMeshErrors() : lock_(openmesh_stream_lock) {
     ::omerr().disconnect(std::cerr);
     ::omerr().connect(text_);
+    ::omlog().disable();
   }
   ~CapturedOpenMeshErrors() {
+    ::omlog().enable();
     ::omerr().flush();
     ::omerr().disconnect(text_);
     ::omerr().connect(std::cerr);
