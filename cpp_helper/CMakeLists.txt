@@ -18,6 +18,7 @@ find_package(OpenMP REQUIRED COMPONENTS CXX)  # per-face loops over 2 cores
 add_library(sspq_core STATIC
   src/edge_topology.cpp
   src/validate_mesh.cpp
+  src/polygon_mesh.cpp
   src/mesh_io.cpp
   src/mesh_io_text.cpp
   src/mesh_io_openmesh.cpp

@@ -13,12 +13,14 @@ from .curvature import METHODS as CURVATURE_METHODS
 from .curvature import PrincipalCurvature, curvature
 from .errors import HelperNotBuiltError, InvalidMeshError, MeshIOError, SSPQError, TriangulationWarning
 from .mesh_io import read_mesh, write_mesh
+from .polygon_mesh import PolygonMesh, read_polygon_mesh, write_polygon_mesh
 from .samples import sample, sample_names
 
 __version__ = "0.1.0"
 
 __all__ = [
     "CURVATURE_METHODS", "HelperNotBuiltError", "InvalidMeshError", "MeshIOError",
-    "PrincipalCurvature", "SSPQError", "TriangulationWarning", "curvature", "read_mesh",
-    "sample", "sample_names", "write_mesh",
+    "PolygonMesh", "PrincipalCurvature", "SSPQError", "TriangulationWarning", "curvature",
+    "read_mesh", "read_polygon_mesh", "sample", "sample_names", "write_mesh",
+    "write_polygon_mesh",
 ]

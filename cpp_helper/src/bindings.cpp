@@ -108,12 +108,37 @@ py::tuple read_mesh_file(const std::string& path) {
   return py::make_tuple(data.V, data.F, data.triangulated_polygons);
 }
 
+py::tuple read_polygon_mesh_file(const std::string& path) {
+  PolygonMesh mesh;
+  {
+    py::gil_scoped_release release;
+    mesh = read_polygon_mesh(path);
+  }
+  const auto as_array = [](const std::vector<int>& v) {
+    return py::array_t<int>(static_cast<py::ssize_t>(v.size()), v.data());
+  };
+  return py::make_tuple(mesh.V, as_array(mesh.start), as_array(mesh.index));
+}
+
 void write_mesh_file(const std::string& path, const py::array& V_in, const py::array& F_in) {
   const Vertices V = vertices_from(V_in);
   const Faces F = faces_from(F_in);
   py::gil_scoped_release release;
   validate_mesh(V, F);
-  write_mesh(path, V, F);
+  write_polygon_mesh(path, polygon_mesh_from_triangles(V, F));
+}
+
+void write_polygon_mesh_file(const std::string& path, const py::array& V_in,
+                             const py::array_t<int, py::array::c_style | py::array::forcecast>& start,
+                             const py::array_t<int, py::array::c_style | py::array::forcecast>& index) {
+  if (start.ndim() != 1 || index.ndim() != 1 || start.shape(0) < 1)
+    throw InvalidMeshError("a polygon mesh needs 1-D face offsets and corner indices");
+  PolygonMesh mesh;
+  mesh.V = vertices_from(V_in);
+  mesh.start.assign(start.data(), start.data() + start.shape(0));
+  mesh.index.assign(index.data(), index.data() + index.shape(0));
+  py::gil_scoped_release release;
+  write_polygon_mesh(path, mesh);
 }
 
 }  // namespace
@@ -143,5 +168,10 @@ PYBIND11_MODULE(_sspq, m) {
   m.def("read_mesh", &read_mesh_file, py::arg("path"),
         "Reads OBJ/PLY/OFF/STL: (V, F, number of polygons that were triangulated).");
   m.def("write_mesh", &write_mesh_file, py::arg("path"), py::arg("V"), py::arg("F"),
-        "Writes OBJ/PLY/OFF (17 digits) or binary STL.");
+        "Writes a triangle mesh: OBJ/OFF exactly, PLY in single precision, binary STL.");
+  m.def("read_polygon_mesh", &read_polygon_mesh_file, py::arg("path"),
+        "Reads OBJ/PLY/OFF/STL as written: (V, face offsets (m + 1), corner indices).");
+  m.def("write_polygon_mesh", &write_polygon_mesh_file, py::arg("path"), py::arg("V"),
+        py::arg("start"), py::arg("index"),
+        "Writes a polygon mesh given as V, face offsets and corner indices (STL: triangles).");
 }

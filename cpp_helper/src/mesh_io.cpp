@@ -27,38 +27,41 @@ Format format_of(const std::string& path) {
 
 }  // namespace
 
-MeshData read_mesh(const std::string& path) {
+PolygonMesh read_polygon_mesh(const std::string& path) {
   const Format format = format_of(path);
   if (!std::ifstream(path).good()) throw MeshIOError("cannot open '" + path + "' for reading");
-  const PolygonMesh polygons = format == Format::obj   ? read_obj(path)
-                               : format == Format::off ? read_off(path)
-                                                       : read_with_openmesh(path);
+  return format == Format::obj   ? read_obj(path)
+         : format == Format::off ? read_off(path)
+                                 : read_with_openmesh(path);
+}
+
+MeshData read_mesh(const std::string& path) {
+  const PolygonMesh polygons = read_polygon_mesh(path);
   // Fan triangulation from each polygon's first corner: exact for the convex (planar)
   // panels design tools export.
   MeshData data;
   data.V = polygons.V;
-  const size_t face_count = polygons.start.size() - 1;
   size_t triangles = 0;
-  for (size_t f = 0; f < face_count; ++f) {
-    const int corners = polygons.start[f + 1] - polygons.start[f];
-    triangles += static_cast<size_t>(corners - 2);
-    if (corners > 3) ++data.triangulated_polygons;
+  for (int f = 0; f < polygons.face_count(); ++f) {
+    triangles += static_cast<size_t>(polygons.corner_count(f) - 2);
+    if (polygons.corner_count(f) > 3) ++data.triangulated_polygons;
   }
   data.F.resize(static_cast<Eigen::Index>(triangles), 3);
   Eigen::Index t = 0;
-  for (size_t f = 0; f < face_count; ++f) {
+  for (int f = 0; f < polygons.face_count(); ++f) {
     const int* corner = polygons.index.data() + polygons.start[f];
-    for (int k = 1; k + 1 < polygons.start[f + 1] - polygons.start[f]; ++k)
+    for (int k = 1; k + 1 < polygons.corner_count(f); ++k)
       data.F.row(t++) << corner[0], corner[k], corner[k + 1];
   }
   return data;
 }
 
-void write_mesh(const std::string& path, const Vertices& V, const Faces& F) {
+void write_polygon_mesh(const std::string& path, const PolygonMesh& mesh) {
   const Format format = format_of(path);
-  if (format == Format::obj) return write_obj(path, V, F);
-  if (format == Format::off) return write_off(path, V, F);
-  write_with_openmesh(path, V, F);
+  check_polygon_mesh(mesh);
+  if (format == Format::obj) return write_obj(path, mesh);
+  if (format == Format::off) return write_off(path, mesh);
+  write_with_openmesh(path, mesh);
 }
 
 }  // namespace sspq

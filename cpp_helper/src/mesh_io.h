@@ -8,14 +8,17 @@
 //   unknown extension, and InvalidMeshError for faces that cannot be used (fewer than three
 //   corners, an index out of range, and in PLY/STL a face OpenMesh cannot take: a vertex
 //   used twice, a non-manifold or inconsistently oriented face), never dropping them.
-// write_mesh: OBJ, OFF and PLY as text, STL as binary. Throws MeshIOError on failure.
+// read_polygon_mesh: the same, without the triangulation (faces as written in the file).
+// write_polygon_mesh: OBJ, OFF and PLY as text, STL as binary (triangles only). Checks the
+//   mesh with check_polygon_mesh first; throws MeshIOError on failure. Triangle meshes are
+//   written through polygon_mesh_from_triangles.
 // Precision: OBJ and OFF are read and written by the project in double precision (the
 //   shortest decimal that reads back exactly); PLY and STL go through OpenMesh 9, which
 //   passes coordinates through single precision (about 7 significant digits).
 #pragma once
 #include <string>
 
-#include "triangle_mesh.h"
+#include "polygon_mesh.h"
 
 namespace sspq {
 
@@ -26,6 +29,7 @@ struct MeshData {
 };
 
 MeshData read_mesh(const std::string& path);
-void write_mesh(const std::string& path, const Vertices& V, const Faces& F);
+PolygonMesh read_polygon_mesh(const std::string& path);
+void write_polygon_mesh(const std::string& path, const PolygonMesh& mesh);
 
 }  // namespace sspq

@@ -1,17 +1,10 @@
 // Internal to mesh_io: polygon meshes as read from or written to one file format.
 #pragma once
 #include <string>
-#include <vector>
 
-#include "triangle_mesh.h"
+#include "polygon_mesh.h"
 
 namespace sspq {
-
-// Faces as CSR arrays: the corners of face f are index[start[f] .. start[f + 1]), 0-based.
-struct PolygonMesh {
-  Vertices V;
-  std::vector<int> start{0}, index;
-};
 
 // OBJ and OFF as text in double precision (written with the shortest decimal that reads
 // back to the same double). OBJ: `v x y z` and `f a b c ...` with 1-based or negative
@@ -21,12 +14,13 @@ struct PolygonMesh {
 // line number.
 PolygonMesh read_obj(const std::string& path);
 PolygonMesh read_off(const std::string& path);
-void write_obj(const std::string& path, const Vertices& V, const Faces& F);
-void write_off(const std::string& path, const Vertices& V, const Faces& F);
+void write_obj(const std::string& path, const PolygonMesh& mesh);
+void write_off(const std::string& path, const PolygonMesh& mesh);
 
 // PLY (text or binary) and STL through OpenMesh, which passes coordinates through single
-// precision (STL stores single precision anyway).
+// precision (STL stores single precision anyway). STL holds triangles only: writing a
+// polygon to it throws MeshIOError.
 PolygonMesh read_with_openmesh(const std::string& path);
-void write_with_openmesh(const std::string& path, const Vertices& V, const Faces& F);
+void write_with_openmesh(const std::string& path, const PolygonMesh& mesh);
 
 }  // namespace sspq

@@ -90,26 +90,35 @@ PolygonMesh read_with_openmesh(const std::string& path) {
   return out;
 }
 
-void write_with_openmesh(const std::string& path, const Vertices& V, const Faces& F) {
+void write_with_openmesh(const std::string& path, const PolygonMesh& polygons) {
+  const bool stl = is_stl(path);
   OpenMeshPolyMesh mesh;
   std::vector<OpenMeshPolyMesh::VertexHandle> handles;
-  handles.reserve(static_cast<size_t>(V.rows()));
-  for (Eigen::Index v = 0; v < V.rows(); ++v)
-    handles.push_back(mesh.add_vertex(OpenMeshPolyMesh::Point(V(v, 0), V(v, 1), V(v, 2))));
+  handles.reserve(static_cast<size_t>(polygons.V.rows()));
+  for (Eigen::Index v = 0; v < polygons.V.rows(); ++v)
+    handles.push_back(mesh.add_vertex(
+        OpenMeshPolyMesh::Point(polygons.V(v, 0), polygons.V(v, 1), polygons.V(v, 2))));
   std::string errors;
   bool ok;
   {
     CapturedOpenMeshErrors capture;
-    for (Eigen::Index f = 0; f < F.rows(); ++f) {
-      const auto fh = mesh.add_face(handles[F(f, 0)], handles[F(f, 1)], handles[F(f, 2)]);
-      if (!fh.is_valid()) {
+    std::vector<OpenMeshPolyMesh::VertexHandle> corners;
+    for (int f = 0; f < polygons.face_count(); ++f) {
+      if (stl && polygons.corner_count(f) != 3)
+        throw MeshIOError("cannot write '" + path + "': STL holds triangles only, and face " +
+                          std::to_string(f) + " has " + std::to_string(polygons.corner_count(f)) +
+                          " corners (write OBJ, OFF or PLY)");
+      corners.clear();
+      for (int k = polygons.start[f]; k < polygons.start[f + 1]; ++k)
+        corners.push_back(handles[polygons.index[k]]);
+      if (!mesh.add_face(corners).is_valid()) {
         std::ostringstream s;
         s << "face " << f << " cannot be added (non-manifold vertex or edge)";
         throw InvalidMeshError(s.str());
       }
     }
     OpenMesh::IO::Options options;
-    if (is_stl(path)) options += OpenMesh::IO::Options::Binary;
+    if (stl) options += OpenMesh::IO::Options::Binary;
     ok = OpenMesh::IO::write_mesh(mesh, path, options, 17);  // all digits OpenMesh keeps
     errors = capture.text();
   }

@@ -47,6 +47,12 @@ void put_point(std::ostream& out, const Vertices& V, Eigen::Index v) {
   }
 }
 
+// The corners of face f, each plus `base` (OBJ counts from 1, OFF from 0).
+void put_corners(std::ostream& out, const PolygonMesh& mesh, int f, int base) {
+  for (int k = mesh.start[f]; k < mesh.start[f + 1]; ++k) out << ' ' << mesh.index[k] + base;
+  out << '\n';
+}
+
 Vertices to_vertices(const std::vector<double>& xyz) {
   return Eigen::Map<const Vertices>(xyz.data(), static_cast<Eigen::Index>(xyz.size() / 3), 3);
 }
@@ -158,28 +164,32 @@ PolygonMesh read_off(const std::string& path) {
   return mesh;
 }
 
-void write_obj(const std::string& path, const Vertices& V, const Faces& F) {
+void write_obj(const std::string& path, const PolygonMesh& mesh) {
   std::ofstream out = open_for_writing(path);
-  out << "# SSPQ: " << V.rows() << " vertices, " << F.rows() << " faces\n";
-  for (Eigen::Index v = 0; v < V.rows(); ++v) {
+  out << "# SSPQ: " << mesh.V.rows() << " vertices, " << mesh.face_count() << " faces\n";
+  for (Eigen::Index v = 0; v < mesh.V.rows(); ++v) {
     out << 'v';
-    put_point(out, V, v);
+    put_point(out, mesh.V, v);
     out << '\n';
   }
-  for (Eigen::Index f = 0; f < F.rows(); ++f)
-    out << "f " << F(f, 0) + 1 << ' ' << F(f, 1) + 1 << ' ' << F(f, 2) + 1 << '\n';
+  for (int f = 0; f < mesh.face_count(); ++f) {
+    out << 'f';
+    put_corners(out, mesh, f, 1);
+  }
   finish_writing(out, path);
 }
 
-void write_off(const std::string& path, const Vertices& V, const Faces& F) {
+void write_off(const std::string& path, const PolygonMesh& mesh) {
   std::ofstream out = open_for_writing(path);
-  out << "OFF\n" << V.rows() << ' ' << F.rows() << " 0\n";
-  for (Eigen::Index v = 0; v < V.rows(); ++v) {
-    put_point(out, V, v);
+  out << "OFF\n" << mesh.V.rows() << ' ' << mesh.face_count() << " 0\n";
+  for (Eigen::Index v = 0; v < mesh.V.rows(); ++v) {
+    put_point(out, mesh.V, v);
     out << '\n';
   }
-  for (Eigen::Index f = 0; f < F.rows(); ++f)
-    out << "3 " << F(f, 0) << ' ' << F(f, 1) << ' ' << F(f, 2) << '\n';
+  for (int f = 0; f < mesh.face_count(); ++f) {
+    out << mesh.corner_count(f);
+    put_corners(out, mesh, f, 0);
+  }
   finish_writing(out, path);
 }
 

@@ -25,7 +25,7 @@ TEST(MeshIO, ObjAndOffRoundTripExactly) {
   s.V(0, 0) = 0.1 + 0.2;  // not a short decimal
   for (const std::string ext : {"obj", "off"}) {
     const fs::path p = temp_path("sphere." + ext);
-    write_mesh(p.string(), s.V, s.F);
+    write_polygon_mesh(p.string(), polygon_mesh_from_triangles(s.V, s.F));
     const MeshData back = read_mesh(p.string());
     fs::remove(p);
     EXPECT_EQ(back.triangulated_polygons, 0) << ext;
@@ -40,7 +40,7 @@ TEST(MeshIO, ObjAndOffRoundTripExactly) {
 TEST(MeshIO, PlyRoundTripsInSinglePrecision) {
   const test::Mesh s = test::icosphere(2, 1234.5678);
   const fs::path p = temp_path("sphere.ply");
-  write_mesh(p.string(), s.V, s.F);
+  write_polygon_mesh(p.string(), polygon_mesh_from_triangles(s.V, s.F));
   const MeshData back = read_mesh(p.string());
   fs::remove(p);
   ASSERT_EQ(back.V.rows(), s.V.rows());
@@ -51,7 +51,7 @@ TEST(MeshIO, PlyRoundTripsInSinglePrecision) {
 TEST(MeshIO, StlRoundTripsInSinglePrecision) {
   const test::Mesh s = test::icosphere(1, 1000.0);
   const fs::path p = temp_path("sphere.STL");
-  write_mesh(p.string(), s.V, s.F);
+  write_polygon_mesh(p.string(), polygon_mesh_from_triangles(s.V, s.F));
   const MeshData back = read_mesh(p.string());
   fs::remove(p);
   ASSERT_EQ(back.V.rows(), s.V.rows());  // equal points merged again

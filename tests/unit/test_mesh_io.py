@@ -86,3 +86,41 @@ def test_invalid_mesh_is_not_written(tmp_path):
     with pytest.raises(sspq.InvalidMeshError, match="inconsistent orientation"):
         sspq.write_mesh(path, OCTAHEDRON_V, flipped)
     assert not path.exists()
+
+
+def quads_and_a_pentagon():
+    V = np.array([[0, 0, 0], [1, 0, 0], [1, 1, 0], [0, 1, 0], [2, 0, 0], [2, 1, 0],
+                  [3, 0, 0], [3, 1, 0], [2.5, 2, 0]], dtype=float) * 1000.0 / 3.0
+    return sspq.PolygonMesh.from_faces(V, [[0, 1, 2, 3], [1, 4, 5, 2], [4, 6, 7, 8, 5]])
+
+
+@pytest.mark.parametrize("extension, tolerance", [("obj", 0.0), ("off", 0.0),
+                                                  ("ply", SINGLE_PRECISION)])
+def test_polygon_mesh_round_trip(tmp_path, extension, tolerance):
+    mesh = quads_and_a_pentagon()
+    path = tmp_path / f"panels.{extension}"
+    sspq.write_polygon_mesh(path, mesh)
+    back = sspq.read_polygon_mesh(path)
+    assert back.faces() == [[0, 1, 2, 3], [1, 4, 5, 2], [4, 6, 7, 8, 5]]
+    np.testing.assert_allclose(back.V, mesh.V, rtol=0, atol=1000.0 * tolerance)
+    assert back.corner_counts().tolist() == [4, 4, 5]
+
+
+def test_polygons_cannot_go_to_stl(tmp_path):
+    with pytest.raises(sspq.MeshIOError, match="STL holds triangles only, and face 0 has 4"):
+        sspq.write_polygon_mesh(tmp_path / "panels.stl", quads_and_a_pentagon())
+
+
+@pytest.mark.parametrize("faces, message", [
+    ([[0, 1]], "face 0 has 2 corners"),
+    ([[0, 1, 2, 3], [1, 4, 9]], "face 1 refers to vertex 9"),
+])
+def test_bad_polygon_meshes_are_rejected(faces, message):
+    with pytest.raises(sspq.InvalidMeshError, match=message):
+        sspq.PolygonMesh.from_faces(quads_and_a_pentagon().V, faces)
+
+
+def test_helper_rejects_a_polygon_using_a_vertex_twice(tmp_path):
+    mesh = sspq.PolygonMesh.from_faces(quads_and_a_pentagon().V, [[0, 1, 2, 1]])
+    with pytest.raises(sspq.InvalidMeshError, match="face 0 uses vertex 1 twice"):
+        sspq.write_polygon_mesh(tmp_path / "bad.obj", mesh)
