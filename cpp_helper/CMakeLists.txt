@@ -26,10 +26,28 @@ add_library(sspq_core STATIC
   src/vertex_faces.cpp
   src/curvature_normal_fit.cpp
   src/curvature_rusinkiewicz.cpp
+  src/face_transport.cpp
+  src/principal_alignment_weight.cpp
+  src/hermitian_multigrid.cpp
+  src/cross_field_smooth.cpp
+  src/cross_field_energy.cpp
+  src/comb_cross_field.cpp
+  src/cross_field_matching.cpp
+  src/vertex_index.cpp
+  src/cross_field_singularities.cpp
+  src/cancel_singularity_pairs.cpp
+  src/principal_cross_field.cpp
+  src/free_faces.cpp
+  src/conjugate_directions.cpp
 )
 target_include_directories(sspq_core PUBLIC src)
 target_link_libraries(sspq_core PUBLIC Eigen3::Eigen OpenMeshCore OpenMP::OpenMP_CXX)
 set_target_properties(sspq_core PROPERTIES POSITION_INDEPENDENT_CODE ON)
+# CHOLMOD (SuiteSparse) for the sparse Hermitian system of the cross field.
+find_path(CHOLMOD_INCLUDE_DIR cholmod.h PATH_SUFFIXES suitesparse REQUIRED)
+find_library(CHOLMOD_LIBRARY cholmod REQUIRED)
+target_include_directories(sspq_core PUBLIC ${CHOLMOD_INCLUDE_DIR})
+target_link_libraries(sspq_core PUBLIC ${CHOLMOD_LIBRARY})
 target_compile_options(sspq_core PRIVATE -Wall -Wextra)
 # GCC 12 at -O3 reports a false 'may be used uninitialized' inside OpenMesh's property vectors.
 set_source_files_properties(src/mesh_io_openmesh.cpp PROPERTIES COMPILE_OPTIONS
@@ -46,6 +64,8 @@ add_executable(sspq_cpp_tests
   tests/test_validate_mesh.cpp
   tests/test_mesh_io.cpp
   tests/test_curvature.cpp
+  tests/test_cross_field.cpp
+  tests/test_conjugate_directions.cpp
 )
 target_link_libraries(sspq_cpp_tests PRIVATE sspq_core GTest::gtest_main)
 include(GoogleTest)

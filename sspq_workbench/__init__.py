@@ -6,12 +6,16 @@ console and in /usr/bin/python3. Lengths are in the mesh's unit (FreeCAD: millim
     import sspq_workbench as sspq
     V, F = sspq.sample("dome", faces=20000)          # a self-supporting shell, in mm
     k1, k2, d1, d2 = sspq.curvature(V, F)           # per-face principal curvatures (1/mm)
+    field = sspq.conjugate_field(V, F)              # smoothed conjugate cross field
     sspq.write_mesh("dome.obj", V, F)
 """
 
+from .conjugate_field import MODES as FIELD_MODES
+from .conjugate_field import ConjugateField, conjugate_field
 from .curvature import METHODS as CURVATURE_METHODS
 from .curvature import PrincipalCurvature, curvature
-from .errors import HelperNotBuiltError, InvalidMeshError, MeshIOError, SSPQError, TriangulationWarning
+from .errors import (HelperNotBuiltError, InvalidMeshError, MeshIOError, SSPQError,
+                     TriangulationWarning)
 from .mesh_io import read_mesh, write_mesh
 from .polygon_mesh import PolygonMesh, read_polygon_mesh, write_polygon_mesh
 from .samples import sample, sample_names
@@ -19,8 +23,8 @@ from .samples import sample, sample_names
 __version__ = "0.1.0"
 
 __all__ = [
-    "CURVATURE_METHODS", "HelperNotBuiltError", "InvalidMeshError", "MeshIOError",
-    "PolygonMesh", "PrincipalCurvature", "SSPQError", "TriangulationWarning", "curvature",
-    "read_mesh", "read_polygon_mesh", "sample", "sample_names", "write_mesh",
-    "write_polygon_mesh",
+    "conjugate_field", "ConjugateField", "curvature", "CURVATURE_METHODS", "FIELD_MODES",
+    "HelperNotBuiltError", "InvalidMeshError", "MeshIOError", "PolygonMesh",
+    "PrincipalCurvature", "read_mesh", "read_polygon_mesh", "sample", "sample_names",
+    "SSPQError", "TriangulationWarning", "write_mesh", "write_polygon_mesh",
 ]

@@ -113,10 +113,65 @@ def run_demo(args):
     return 0
 
 
+def configure_field(parser):
+    from .conjugate_field import (DEFAULT_ALIGNMENT, DEFAULT_CANCEL_DISTANCE, DEFAULT_EPS,
+                                  DEFAULT_MODE, MODES)
+    from .curvature import DEFAULT_METHOD, METHODS
+
+    parser.add_argument("mesh", help="triangle mesh (.obj, .ply, .off, .stl)")
+    parser.add_argument("-o", "--output", required=True,
+                        help="result file (.npz with u, v, free, matching, singularities, "
+                             "the curvature, measures and timings)")
+    parser.add_argument("--mode", choices=MODES, default=DEFAULT_MODE,
+                        help=f"field on free faces (default: {DEFAULT_MODE})")
+    parser.add_argument("--eps", type=float, default=DEFAULT_EPS,
+                        help="largest max|k|/min|k| of a free face (default: sqrt(3))")
+    parser.add_argument("--alignment", type=float, default=DEFAULT_ALIGNMENT,
+                        help=f"pull towards the principal directions (default: "
+                             f"{DEFAULT_ALIGNMENT:g})")
+    parser.add_argument("--cancel-distance", type=float, default=DEFAULT_CANCEL_DISTANCE,
+                        help="cancel opposite singularity pairs closer than this fraction of "
+                             f"the bounding-box diagonal (default: {DEFAULT_CANCEL_DISTANCE}; "
+                             "0: off)")
+    parser.add_argument("--curvature-method", choices=METHODS, default=DEFAULT_METHOD,
+                        help=f"curvature estimator (default: {DEFAULT_METHOD})")
+
+
+def run_field(args):
+    from .conjugate_field import conjugate_field
+    from .mesh_io import read_mesh
+
+    V, F = read_mesh(args.mesh)
+    field = conjugate_field(V, F, eps=args.eps, mode=args.mode, alignment=args.alignment,
+                            cancel_distance=args.cancel_distance,
+                            curvature_method=args.curvature_method)
+    field.save(args.output)
+    m, t = field.measures, field.timings
+    print(f"{args.mesh}: {m['faces']} faces, mode {field.mode}, eps {field.eps:.4g}, "
+          f"{m['free_faces']} free ({100 * m['free_share']:.1f}%)")
+    print(f"singularities: raw {m['raw_singularities']} ({m['raw_interior_singularities']} "
+          f"interior), after smoothing {m['solved_singularities']}, after "
+          f"{m['cancelled_pairs']} pair cancellations {m['singularities']} "
+          f"({m['interior_singularities']} interior); index sum {m['index_sum']:g}, "
+          f"Euler characteristic {m['euler_characteristic']}")
+    print(f"conjugacy error |u'Cv|/(|C||u||v|): mean {m['conjugacy_error_mean']:.3e}, "
+          f"max {m['conjugacy_error_max']:.3e}, max on free faces "
+          f"{m['conjugacy_error_max_free']:.3e}")
+    print(f"alignment to the principal directions on fixed faces: mean "
+          f"{m['alignment_error_fixed_mean_deg']:.2f}, 95% {m['alignment_error_fixed_p95_deg']:.2f}"
+          f", max {m['alignment_error_fixed_max_deg']:.2f} degrees")
+    print(f"smoothness energy: raw {m['raw_smoothness_energy']:.4g}, field "
+          f"{m['smoothness_energy']:.4g}")
+    print(f"time: curvature {t['curvature'] * 1e3:.1f} ms, smoothing {t['smoothing'] * 1e3:.1f} "
+          f"ms, conjugate {t['conjugate'] * 1e3:.1f} ms -> {args.output}")
+    return 0
+
+
 COMMANDS = {
     "sample": (configure_sample, run_sample, "write a sample shell or test surface"),
     "curvature": (configure_curvature, run_curvature, "per-face principal curvatures"),
     "demo": (configure_demo, run_demo, "the main job on a bundled sample shell"),
+    "field": (configure_field, run_field, "conjugate direction field (smoothed cross, stretch)"),
 }
 
 
