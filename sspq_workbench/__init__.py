@@ -7,6 +7,7 @@ console and in /usr/bin/python3. Lengths are in the mesh's unit (FreeCAD: millim
     V, F = sspq.sample("dome", faces=20000)          # a self-supporting shell, in mm
     k1, k2, d1, d2 = sspq.curvature(V, F)           # per-face principal curvatures (1/mm)
     field = sspq.conjugate_field(V, F)              # smoothed conjugate cross field
+    print(sspq.check_self_supporting(V, F).report_line())  # does it still stand?
     sspq.write_mesh("dome.obj", V, F)
 """
 
@@ -19,12 +20,14 @@ from .errors import (HelperNotBuiltError, InvalidMeshError, MeshIOError, SSPQErr
 from .mesh_io import read_mesh, write_mesh
 from .polygon_mesh import PolygonMesh, read_polygon_mesh, write_polygon_mesh
 from .samples import sample, sample_names
+from .self_support import SelfSupportResult, check_self_supporting, vertices_below
 
 __version__ = "0.1.0"
 
 __all__ = [
-    "conjugate_field", "ConjugateField", "curvature", "CURVATURE_METHODS", "FIELD_MODES",
-    "HelperNotBuiltError", "InvalidMeshError", "MeshIOError", "PolygonMesh",
-    "PrincipalCurvature", "read_mesh", "read_polygon_mesh", "sample", "sample_names",
-    "SSPQError", "TriangulationWarning", "write_mesh", "write_polygon_mesh",
+    "check_self_supporting", "conjugate_field", "ConjugateField", "curvature",
+    "CURVATURE_METHODS", "FIELD_MODES", "HelperNotBuiltError", "InvalidMeshError",
+    "MeshIOError", "PolygonMesh", "PrincipalCurvature", "read_mesh", "read_polygon_mesh",
+    "sample", "sample_names", "SelfSupportResult", "SSPQError", "TriangulationWarning",
+    "vertices_below", "write_mesh", "write_polygon_mesh",
 ]

@@ -113,6 +113,66 @@ def run_demo(args):
     return 0
 
 
+def configure_check(parser):
+    from .self_support import DEFAULT_TOLERANCE, MATERIALS, METRES_PER_UNIT
+
+    parser.add_argument("mesh", help="triangle or polygon mesh (.obj, .off, .ply, .stl)")
+    where = parser.add_mutually_exclusive_group()
+    where.add_argument("--supports-below", type=float, metavar="Z",
+                       help="support the vertices with z <= Z (default: the boundary vertices)")
+    where.add_argument("--supports-file", metavar="FILE",
+                       help="text file of supported vertex indices (0-based, whitespace-separated)")
+    parser.add_argument("--material", choices=sorted(MATERIALS), default="shell",
+                        help="self-weight defaults: " + "; ".join(
+                            f"{name}: {m.description}" for name, m in sorted(MATERIALS.items())))
+    parser.add_argument("--thickness", type=float, help="thickness in the mesh's length unit "
+                                                        "(default: the material's)")
+    parser.add_argument("--density", type=float, help="density in kg/m^3 (default: the material's)")
+    parser.add_argument("--length-unit", choices=sorted(METRES_PER_UNIT), default="mm",
+                        help="length unit of the mesh (default: mm)")
+    parser.add_argument("--max-force-density", type=float, metavar="W",
+                        help="upper bound of the force densities, N per length unit")
+    parser.add_argument("--tolerance", type=float, default=DEFAULT_TOLERANCE,
+                        help="largest relative residual at a vertex that still counts as "
+                             f"self-supporting (default: {DEFAULT_TOLERANCE})")
+    parser.add_argument("--json", metavar="OUT.json", help="write the summary as JSON")
+
+
+def run_check(args):
+    from .polygon_mesh import read_polygon_mesh
+    from .self_support import check_self_supporting, vertices_below
+
+    mesh = read_polygon_mesh(args.mesh)
+    V, faces = mesh.V, mesh.faces()
+    supports = "boundary"
+    if args.supports_below is not None:
+        supports = vertices_below(V, args.supports_below)
+    elif args.supports_file is not None:
+        supports = _read_vertex_indices(args.supports_file)
+    result = check_self_supporting(V, faces, supports=supports, thickness=args.thickness,
+                                   density=args.density, material=args.material,
+                                   length_unit=args.length_unit,
+                                   max_force_density=args.max_force_density,
+                                   tolerance=args.tolerance)
+    print(f"{args.mesh}: {len(V)} vertices, {len(faces)} faces: {result.report_line()}")
+    if args.json:
+        summary = dict(result.to_dict(), source=args.mesh)
+        with open(args.json, "w") as out:
+            json.dump(summary, out, indent=2)
+    return 0
+
+
+def _read_vertex_indices(path):
+    """The integers in the text file `path`, as an int64 array; SSPQError if it holds
+    anything else."""
+    with open(path) as stream:
+        fields = stream.read().split()
+    try:
+        return np.array([int(field) for field in fields], dtype=np.int64)
+    except ValueError as exc:
+        raise SSPQError(f"{path}: supported vertices must be integers ({exc})") from None
+
+
 def configure_field(parser):
     from .conjugate_field import (DEFAULT_ALIGNMENT, DEFAULT_CANCEL_DISTANCE, DEFAULT_EPS,
                                   DEFAULT_MODE, MODES)
@@ -171,6 +231,7 @@ COMMANDS = {
     "sample": (configure_sample, run_sample, "write a sample shell or test surface"),
     "curvature": (configure_curvature, run_curvature, "per-face principal curvatures"),
     "demo": (configure_demo, run_demo, "the main job on a bundled sample shell"),
+    "check": (configure_check, run_check, "is a triangle or polygon mesh self-supporting?"),
     "field": (configure_field, run_field, "conjugate direction field (smoothed cross, stretch)"),
 }
 

@@ -21,33 +21,66 @@ class PolygonMesh:
     index: np.ndarray
 
     def __post_init__(self):
-        V = np.ascontiguousarray(self.V, dtype=np.float64)
-        start = np.ascontiguousarray(self.start, dtype=np.int32)
-        index = np.ascontiguousarray(self.index, dtype=np.int32)
+        try:
+            V = np.ascontiguousarray(self.V, dtype=np.float64)
+        except (TypeError, ValueError) as exc:
+            raise InvalidMeshError(f"vertices are not an array of numbers: {exc}") from None
+        start, index = (np.asarray(a) for a in (self.start, self.index))
+        if start.dtype.kind not in "iu" or (index.size and index.dtype.kind not in "iu"):
+            raise InvalidMeshError("face indices must be integers")
+        start = np.ascontiguousarray(start, dtype=np.int32)
+        index = np.ascontiguousarray(index, dtype=np.int32)
         if V.ndim != 2 or V.shape[1] != 3:
             raise InvalidMeshError(f"vertices must have shape (n, 3), got {V.shape}")
+        if len(V) == 0:
+            raise InvalidMeshError("the mesh has no vertices")
+        bad = ~np.isfinite(V).all(axis=1)
+        if bad.any():
+            raise InvalidMeshError(f"vertex {int(np.flatnonzero(bad)[0])} has a NaN or infinite "
+                                   f"coordinate ({int(bad.sum())} such vertices)")
         if start.ndim != 1 or len(start) < 2 or start[0] != 0 or start[-1] != len(index):
-            raise InvalidMeshError("face offsets must run from 0 to the number of corners")
+            raise InvalidMeshError("the mesh has no faces" if len(start) < 2 else
+                                   "face offsets must run from 0 to the number of corners")
         corners = np.diff(start)
         if np.any(corners < 3):
             f = int(np.flatnonzero(corners < 3)[0])
             raise InvalidMeshError(f"face {f} has {corners[f]} corners; a face needs at least three")
-        if index.size and (index.min() < 0 or index.max() >= len(V)):
-            k = int(np.flatnonzero((index < 0) | (index >= len(V)))[0])
-            f = int(np.searchsorted(start, k, side="right") - 1)
-            raise InvalidMeshError(f"face {f} refers to vertex {index[k]}, but the mesh has "
-                                   f"{len(V)} vertices")
+        face_of_corner = np.repeat(np.arange(len(corners)), corners)
+        out_of_range = (index < 0) | (index >= len(V))
+        if out_of_range.any():
+            k = int(np.flatnonzero(out_of_range)[0])
+            raise InvalidMeshError(f"face {face_of_corner[k]} refers to vertex {index[k]}, but the "
+                                   f"mesh has {len(V)} vertices (valid indices 0..{len(V) - 1})")
+        # A vertex twice in one face: sort the corners by (face, vertex), compare neighbours.
+        order = np.lexsort((index, face_of_corner))
+        twice = (np.diff(index[order]) == 0) & (np.diff(face_of_corner[order]) == 0)
+        if twice.any():
+            k = order[np.flatnonzero(twice)[0]]
+            raise InvalidMeshError(f"face {face_of_corner[k]} uses vertex {index[k]} twice")
         for name, value in (("V", V), ("start", start), ("index", index)):
             object.__setattr__(self, name, value)
 
     @classmethod
     def from_faces(cls, V, faces):
-        """From V and a sequence of faces, each a sequence of vertex indices."""
-        faces = [list(face) for face in faces]
-        start = np.zeros(len(faces) + 1, dtype=np.int32)
+        """From V and faces given as an (m, k) integer array (all faces with k corners) or
+        as a sequence of index sequences (polygons of any size)."""
+        if isinstance(faces, np.ndarray):
+            if faces.ndim != 2:
+                raise InvalidMeshError(f"faces must have shape (m, k) or be a list of index "
+                                       f"lists, got shape {faces.shape}")
+            if faces.dtype.kind == "f" and np.all(faces == np.round(faces)):
+                faces = faces.astype(np.int64)
+            start = faces.shape[1] * np.arange(len(faces) + 1)
+            return cls(V, start, faces.ravel())
+        try:
+            faces = [list(face) for face in faces]
+        except TypeError:
+            raise InvalidMeshError("faces must be an (m, k) array or a list of index lists, "
+                                   f"got {type(faces).__name__}") from None
+        start = np.zeros(len(faces) + 1, dtype=np.int64)
         start[1:] = np.cumsum([len(face) for face in faces])
-        index = np.fromiter((i for face in faces for i in face), dtype=np.int32, count=start[-1])
-        return cls(V, start, index)
+        index = np.array([i for face in faces for i in face])
+        return cls(V, start, index if index.size else np.zeros(0, dtype=np.int64))
 
     @property
     def face_count(self):

@@ -120,7 +120,31 @@ def test_bad_polygon_meshes_are_rejected(faces, message):
         sspq.PolygonMesh.from_faces(quads_and_a_pentagon().V, faces)
 
 
-def test_helper_rejects_a_polygon_using_a_vertex_twice(tmp_path):
-    mesh = sspq.PolygonMesh.from_faces(quads_and_a_pentagon().V, [[0, 1, 2, 1]])
-    with pytest.raises(sspq.InvalidMeshError, match="face 0 uses vertex 1 twice"):
-        sspq.write_polygon_mesh(tmp_path / "bad.obj", mesh)
+@pytest.mark.parametrize("faces, message", [
+    ([[0, 1, 2, 1]], "face 0 uses vertex 1 twice"),
+    ([[0, 1, 2], [3, 4]], "face 1 has 2 corners"),
+    ([[0, 1, 9]], "face 0 refers to vertex 9"),
+])
+def test_python_and_helper_reject_the_same_bad_polygons(tmp_path, faces, message):
+    from sspq_workbench._native import helper
+
+    V = quads_and_a_pentagon().V
+    with pytest.raises(sspq.InvalidMeshError, match=message):
+        sspq.PolygonMesh.from_faces(V, faces)
+    start = np.concatenate([[0], np.cumsum([len(f) for f in faces])])
+    index = np.concatenate([np.asarray(f) for f in faces])
+    with pytest.raises(sspq.InvalidMeshError, match=message):
+        helper.write_polygon_mesh(str(tmp_path / "bad.obj"), V, start, index)
+    assert not (tmp_path / "bad.obj").exists()
+
+
+def test_polygon_mesh_from_an_array_and_bad_vertices():
+    V = quads_and_a_pentagon().V
+    mesh = sspq.PolygonMesh.from_faces(V, np.array([[0, 1, 2, 3], [1, 4, 5, 2]]))
+    assert mesh.faces() == [[0, 1, 2, 3], [1, 4, 5, 2]]
+    with pytest.raises(sspq.InvalidMeshError, match="vertex 2 has a NaN"):
+        sspq.PolygonMesh.from_faces(np.where(np.arange(9)[:, None] == 2, np.nan, V), [[0, 1, 2]])
+    with pytest.raises(sspq.InvalidMeshError, match="must be integers"):
+        sspq.PolygonMesh.from_faces(V, np.array([[0, 1, 2.5]]))
+    with pytest.raises(sspq.InvalidMeshError, match="no faces"):
+        sspq.PolygonMesh.from_faces(V, [])

@@ -1,0 +1,80 @@
+"""Polygon meshes as flat arrays: validation, edges, vector areas and normals.
+
+A polygon mesh is V, an (n, 3) float64 array of vertex positions (any length unit), and
+its faces, kept as `corners`, the vertex index of every face corner in face order, one
+face after the other (int64), and `starts`, the offset of each face's first corner in
+`corners`, with a last entry len(corners) (int64, m + 1 entries). Face f has the corners
+corners[starts[f]:starts[f + 1]]. A triangle mesh is the case of three corners per face.
+"""
+
+import numpy as np
+
+from ..errors import InvalidMeshError
+from ..polygon_mesh import PolygonMesh
+
+
+def as_polygon_mesh(V, faces):
+    """Validate a mesh given as V (n, 3) and faces, either an (m, k) integer array (all
+    faces with k >= 3 corners) or a sequence of index sequences (polygons of any size).
+
+    Returns (V (n, 3) float64, corners (c,) int64, starts (m + 1,) int64), see the module
+    docstring. Raises InvalidMeshError naming the first bad vertex or face: every check of
+    sspq_workbench.PolygonMesh, and vertices used by no face (the equilibrium of a vertex
+    without edges is undefined)."""
+    mesh = PolygonMesh.from_faces(V, faces)
+    unused = np.flatnonzero(np.bincount(mesh.index, minlength=len(mesh.V)) == 0)
+    if len(unused):
+        raise InvalidMeshError(f"vertex {int(unused[0])} is used by no face ({len(unused)} such "
+                               "vertices); remove unreferenced vertices first")
+    return mesh.V, mesh.index.astype(np.int64), mesh.start.astype(np.int64)
+
+
+def face_corner_pairs(corners, starts):
+    """The directed boundary edges of every face: (tail (c,), head (c,)) int64, corner k of
+    face f to corner k + 1 (the last corner to the first), in the order of `corners`."""
+    sizes = np.diff(starts)
+    position = np.arange(len(corners)) - np.repeat(starts[:-1], sizes)
+    head = corners[np.repeat(starts[:-1], sizes) + (position + 1) % np.repeat(sizes, sizes)]
+    return corners, head
+
+
+def mesh_edges(corners, starts):
+    """The edges of the polygon mesh (polygon sides only, no diagonals).
+
+    Returns (edges (k, 2) int64 with edges[:, 0] < edges[:, 1], sorted; edge_of_corner (c,)
+    int64, the edge from each corner to the next corner of its face; faces_per_edge (k,)
+    int64, how many faces share each edge: 1 on the boundary)."""
+    tail, head = face_corner_pairs(corners, starts)
+    pairs = np.sort(np.column_stack((tail, head)), axis=1)
+    edges, edge_of_corner, faces_per_edge = np.unique(pairs, axis=0, return_inverse=True,
+                                                      return_counts=True)
+    return edges, edge_of_corner.ravel(), faces_per_edge
+
+
+def boundary_vertices(corners, starts, n_vertices):
+    """Boolean (n,): the vertices on an edge that only one face has."""
+    edges, _, faces_per_edge = mesh_edges(corners, starts)
+    on_boundary = np.zeros(n_vertices, dtype=bool)
+    on_boundary[edges[faces_per_edge == 1].ravel()] = True
+    return on_boundary
+
+
+def face_vector_areas(V, corners, starts):
+    """(m, 3) float64: per face, half the sum of p_k x p_(k+1) over its corners (squared
+    length unit). Its length is the area of a planar polygon (for a non-planar one, the
+    area of its projection on the best plane) and its direction the face normal, by the
+    right-hand rule of the corner order."""
+    tail, head = face_corner_pairs(corners, starts)
+    # Relative to each face's first corner, so that far-from-origin meshes keep their digits.
+    origin = V[np.repeat(corners[starts[:-1]], np.diff(starts))]
+    cross = np.cross(V[tail] - origin, V[head] - origin)
+    return 0.5 * np.add.reduceat(cross, starts[:-1], axis=0)
+
+
+def vertex_normals(V, corners, starts, vector_areas):
+    """(n, 3) float64 unit normals: the sum of the vector areas of the faces around each
+    vertex, normalised (a vertex whose faces cancel gets the zero vector)."""
+    summed = np.zeros_like(V)
+    np.add.at(summed, corners, np.repeat(vector_areas, np.diff(starts), axis=0))
+    length = np.linalg.norm(summed, axis=1)
+    return np.divide(summed, length[:, None], out=np.zeros_like(summed), where=length[:, None] > 0)

@@ -1,0 +1,380 @@
+"""Compression-only force densities that best balance vertical loads on a fixed mesh.
+
+The thrust network (Block & Ochsendorf 2007; Vouga et al. 2012) of a mesh puts a force
+density w_e >= 0 (compression) on every edge e = (i, j); at each free (unsupported)
+vertex the edge forces w_e (v_i - v_j) and the load -P_i e_z should cancel:
+
+    sum_j w_ij (v_j - v_i) = -P_i e_z          (three rows per free vertex)
+
+i.e. A w = b with the equilibrium matrix A (3 n_free x k). The geometry is kept as it is
+(the notes' fixed-geometry formulation), so the fit is the box-constrained linear least
+squares problem
+
+    minimise 1/2 |A w - b|^2  subject to  0 <= w_e <= w_max.
+
+Solver. scipy has no sparse bounded least-squares solver fast enough: lsq_linear's
+trf/lsmr takes about a minute on a 20k-face shell, because A is about as ill-conditioned
+as a Laplacian, and its bvls is dense. Active-set and pivoting methods (tried: block
+principal pivoting) cycle, because the problem is degenerate: a triangle mesh has about
+2 x (boundary vertices) more edges than free equations, so an exact thrust network has a
+whole family of solutions. This module uses a primal-dual interior-point method with
+Mehrotra's predictor-corrector and Gondzio's centrality correctors, which is immune to
+that. Each Newton step solves (A^T A + Sigma) dw = r, Sigma the diagonal of the bounds'
+barrier: a sparse positive definite matrix over the edges (an edge couples with the
+edges at its free ends), factorised by SuperLU without pivoting in a nested-dissection
+order of the edges computed once; the correctors reuse the factorisation. The method
+starts from the unconstrained (Tikhonov-shifted) solution clipped to positive values and
+takes about 6-10 steps on an exact network and 10-20 on a shell that cannot stand. The
+result is then polished: on the edges that the interior point leaves inside the bounds,
+proximal (iterated Tikhonov) least-squares steps remove what the stopping tolerance left
+of the residual, dropping the edges they push out of the box (one factorisation per
+round, at most POLISH_ROUNDS), so that an exact thrust network comes out with a relative
+residual of about 1e-13. Everything is computed in units of the mean edge length and the
+mean free load, so the result does not depend on the units of the input.
+"""
+
+from dataclasses import dataclass
+
+import numpy as np
+import scipy.sparse as sp
+from scipy.sparse.csgraph import connected_components
+from scipy.sparse.linalg import splu
+
+ORDERING_LEAF_SIZE = 16       # graph nodes per leaf of the nested dissection
+REGULARISATION = 1e-10        # Tikhonov shift of the unconstrained and polishing solves,
+                              # relative to the mean diagonal of A^T A
+START_FLOOR = 0.1             # starting w is at least this times the mean |unconstrained w|
+START_DUAL = 0.01             # starting multipliers, relative to max |A^T b|
+GAP_TOLERANCE = 1e-10         # the method stops when the duality gap is below this times
+GAP_RELATIVE = 1e-6           # 1/2 |b|^2 plus this times the objective 1/2 |A w - b|^2,
+DUAL_TOLERANCE = 1e-7         # and the dual residual below this times max |A^T b|
+STEP_TO_BOUNDARY = 0.99       # fraction of the step to the boundary of the positive orthant
+MAX_ITERATIONS = 80
+MAX_STALLED_STEPS = 4         # steps without a better iterate after which it stops, counted
+STALL_ZONE = 1e3              # once the merit (1 at the tolerance) is below this
+MAX_CORRECTORS = 3            # Gondzio centrality correctors per step, at most
+POLISH_STEPS = 2              # proximal steps per factorisation of the polish
+POLISH_ROUNDS = 4             # factorisations of the polish, at most
+
+
+@dataclass(frozen=True)
+class ForceDensityFit:
+    """Force densities fitted to a mesh.
+
+    force_density (k,) float64, N per length unit, one per edge given to the fit; 0 on the
+    edges between two supported vertices, which carry no unknown (their force goes straight
+    into the supports). iterations: interior-point steps taken. converged: whether the
+    interior-point method met its tolerances (if not, the residual of force_density is still
+    what it is, an upper bound of the least residual)."""
+    force_density: np.ndarray
+    iterations: int
+    converged: bool
+
+
+def fit_force_densities(V, edges, loads, supported, max_force_density=None):
+    """Least-squares compression-only force densities for vertical loads on a fixed mesh.
+
+    V (n, 3) float64 vertex positions (length unit L); edges (k, 2) int vertex pairs;
+    loads (n,) float64 vertical loads P_i >= 0 in newtons, acting downwards (-z);
+    supported (n,) bool, vertices held by the supports (no equilibrium asked there);
+    max_force_density: None or an upper bound of every w_e, N/L.
+    Returns a ForceDensityFit (force densities in N/L)."""
+    free = ~supported
+    row_of_vertex = np.full(len(V), -1)
+    row_of_vertex[free] = np.arange(np.count_nonzero(free))
+    unknown = free[edges[:, 0]] | free[edges[:, 1]]
+    fitted = edges[unknown]
+
+    length_scale = np.linalg.norm(V[fitted[:, 1]] - V[fitted[:, 0]], axis=1).mean()
+    load_scale = loads[free].mean()
+    A = equilibrium_matrix(V / length_scale, fitted, row_of_vertex)
+    b = np.zeros(A.shape[0])
+    b[2::3] = -loads[free] / load_scale
+    upper = None if max_force_density is None else max_force_density * length_scale / load_scale
+
+    w, iterations, converged = bounded_least_squares(A, b, upper, 0.5 * (V[fitted[:, 0]] +
+                                                                       V[fitted[:, 1]]))
+    force_density = np.zeros(len(edges))
+    force_density[unknown] = w * load_scale / length_scale
+    return ForceDensityFit(force_density, iterations, converged)
+
+
+def equilibrium_matrix(V, edges, row_of_vertex):
+    """Sparse (3 n_free, k) CSR matrix A with (A w)[3 r + c] = sum_j w_ij (v_j - v_i)_c at the
+    free vertex i of row r = row_of_vertex[i] (-1 for a supported vertex, which has no
+    rows). V (n, 3) positions, edges (k, 2) int."""
+    d = V[edges[:, 1]] - V[edges[:, 0]]
+    rows, cols, values = [], [], []
+    for end, sign in ((0, 1.0), (1, -1.0)):
+        row = row_of_vertex[edges[:, end]]
+        has_rows = np.flatnonzero(row >= 0)
+        for c in range(3):
+            rows.append(3 * row[has_rows] + c)
+            cols.append(has_rows)
+            values.append(sign * d[has_rows, c])
+    n_rows = 3 * (row_of_vertex.max() + 1)
+    return sp.csr_matrix((np.concatenate(values), (np.concatenate(rows), np.concatenate(cols))),
+                         shape=(n_rows, len(edges)))
+
+
+def _free_vertex_adjacency(edges, row_of_vertex):
+    """Sparse boolean adjacency (n_free, n_free) of the free vertices through `edges`."""
+    i, j = row_of_vertex[edges[:, 0]], row_of_vertex[edges[:, 1]]
+    both = (i >= 0) & (j >= 0)
+    n = row_of_vertex.max() + 1
+    pairs = (np.concatenate([i[both], j[both]]), np.concatenate([j[both], i[both]]))
+    return sp.csr_matrix((np.ones(2 * both.sum(), dtype=bool), pairs), shape=(n, n))
+
+
+def nested_dissection_order(points, adjacency, leaf_size=ORDERING_LEAF_SIZE):
+    """Fill-reducing elimination order of a graph whose nodes have positions (geometric
+    nested dissection): split the nodes at the median of their longest coordinate range,
+    take as separator the nodes of one half adjacent to the other, order both halves
+    recursively, then the separator.
+
+    points (n, 3) node positions (vertices, or edge midpoints); adjacency (n, n) sparse
+    symmetric. Returns a permutation (n,) int64. On these meshes it gives SuperLU about
+    a third less fill and time than its own MMD_AT_PLUS_A ordering."""
+    in_right = np.zeros(len(points))
+    order = []
+
+    def dissect(nodes):
+        if len(nodes) <= leaf_size:
+            order.append(nodes)
+            return
+        coords = points[nodes]
+        axis = np.argmax(coords.max(axis=0) - coords.min(axis=0))
+        left = coords[:, axis] < np.median(coords[:, axis])
+        if left.all() or not left.any():
+            order.append(nodes)
+            return
+        right = nodes[~left]
+        in_right[right] = 1.0
+        touches_right = adjacency[nodes[left]] @ in_right > 0
+        in_right[right] = 0.0
+        dissect(nodes[left][~touches_right])
+        dissect(right)
+        order.append(nodes[left][touches_right])
+
+    dissect(np.arange(len(points)))
+    return np.concatenate(order).astype(np.int64)
+
+
+def factorize_spd(M, order):
+    """Factorise the sparse symmetric positive definite M in the elimination `order`
+    (a permutation of its rows). Returns solve(y) -> M^-1 y. SuperLU without pivoting:
+    positive definiteness makes pivoting unnecessary, and pivoting would destroy the
+    ordering's sparsity."""
+    inverse = np.empty_like(order)
+    inverse[order] = np.arange(len(order))
+    permuted = M.tocsr()[order][:, order].tocsc()
+    lu = splu(permuted, permc_spec="NATURAL",
+              options={"SymmetricMode": True, "DiagPivotThresh": 0.0})
+    return lambda y: lu.solve(y[order])[inverse]
+
+
+def bounded_least_squares(A, b, upper, column_points):
+    """Minimise 1/2 |A x - b|^2 subject to 0 <= x (<= upper where upper is not None) by the
+    interior-point method and polish described in the module docstring.
+
+    A (p, k) sparse, b (p,), upper None or a positive float, column_points (k, 3): a
+    position for each column (the edge midpoints), for the elimination order.
+    Returns (x (k,), interior-point steps, converged)."""
+    At = A.T.tocsr()
+    normal = (At @ A).tocsr()
+    order = nested_dissection_order(column_points, normal.astype(bool))
+    shift = REGULARISATION * normal.diagonal().mean()
+
+    def factor(diagonal):
+        """solve(y) -> (A^T A + diag(diagonal))^-1 y."""
+        return factorize_spd(normal + sp.diags(diagonal), order)
+
+    k = A.shape[1]
+    scale = np.abs(At @ b).max()
+    unconstrained = factor(np.full(k, shift))(At @ b)
+    floor = START_FLOOR * np.abs(unconstrained).mean()
+    if upper is not None:
+        floor = min(floor, 0.1 * upper)
+    x = np.clip(unconstrained, floor, np.inf if upper is None else upper - floor)
+    bound = _Box(x, upper, START_DUAL * scale)
+
+    # Rounding in the Newton solves grows as the iterates approach the bounds (Sigma spans
+    # ever more orders of magnitude); past that point the iteration can stall or drift, so
+    # the best iterate is kept, and the method stops when it has not improved for a few
+    # steps near the tolerance.
+    best = None
+    steps = stalled = 0
+    while True:
+        residual = A @ x - b
+        dual_residual = At @ residual - bound.z + bound.v
+        gap = bound.gap(x)
+        merit = max(gap / (GAP_TOLERANCE * 0.5 * (b @ b) + GAP_RELATIVE * 0.5 * (residual @ residual)),
+                    np.abs(dual_residual).max() / (DUAL_TOLERANCE * scale))
+        if best is None or merit < best[0]:
+            best, stalled = (merit, x, bound.z, bound.v), 0
+        elif merit < STALL_ZONE:
+            stalled += 1
+        if merit <= 1.0 or steps == MAX_ITERATIONS or stalled == MAX_STALLED_STEPS:
+            break
+        steps += 1
+        newton = factor(bound.barrier_hessian(x))
+
+        def direction(tau_lower, tau_upper):
+            """Newton step (dx, dz, dv) towards the complementarity targets tau, and the
+            largest alpha <= 1 that keeps x + alpha dx (and the multipliers) inside."""
+            dx = newton(-dual_residual + bound.complementarity_rhs(x, tau_lower, tau_upper))
+            dz, dv = bound.dual_steps(x, dx, tau_lower, tau_upper)
+            return (dx, dz, dv), bound.step_to_boundary(x, dx, dz, dv)
+
+        (dx, dz, dv), alpha = direction(0.0, 0.0)  # Mehrotra's predictor
+        mu = gap / bound.pairs
+        mu_affine = bound.gap(x + alpha * dx, bound.z + alpha * dz, bound.v + alpha * dv) / bound.pairs
+        target = (mu_affine / mu) ** 3 * mu
+        tau = (target - dx * dz, target + dx * dv)
+        step, alpha = direction(*tau)
+        for _ in range(MAX_CORRECTORS):
+            # Gondzio's centrality correctors: move the products that a longer step would
+            # give into [0.1, 10] x target, for as long as that lengthens the step.
+            trial = min(1.0, 1.5 * alpha + 0.1)
+            products = bound.products(x + trial * step[0], bound.z + trial * step[1],
+                                      bound.v + trial * step[2])
+            corrected = tuple(t + np.maximum(np.clip(p, 0.1 * target, 10 * target) - p, -10 * target)
+                              for t, p in zip(tau, products))
+            candidate, candidate_alpha = direction(*corrected)
+            if candidate_alpha < 1.01 * alpha:
+                break
+            step, alpha, tau = candidate, candidate_alpha, corrected
+        alpha = min(1.0, STEP_TO_BOUNDARY * alpha)
+        x = x + alpha * step[0]
+        bound.z, bound.v = bound.z + alpha * step[1], bound.v + alpha * step[2]
+    merit, x, bound.z, bound.v = best
+    return _polish(A, b, x, bound, normal, order, shift), steps, merit <= 1.0
+
+
+class _Box:
+    """The bounds 0 <= x (<= upper) of the interior-point method and their multipliers:
+    z >= 0 for x >= 0 and v >= 0 for x <= upper (v is all zeros without an upper bound)."""
+
+    def __init__(self, x, upper, dual_start):
+        self.upper = upper
+        self.z = np.full(len(x), dual_start)
+        self.v = np.zeros(len(x)) if upper is None else np.full(len(x), dual_start)
+        self.pairs = len(x) if upper is None else 2 * len(x)
+
+    def slack(self, x):
+        """upper - x, or +inf without an upper bound."""
+        return np.full(len(x), np.inf) if self.upper is None else self.upper - x
+
+    def gap(self, x, z=None, v=None):
+        """Complementarity x.z + (upper - x).v."""
+        z = self.z if z is None else z
+        v = self.v if v is None else v
+        return x @ z + (0.0 if self.upper is None else self.slack(x) @ v)
+
+    def products(self, x, z, v):
+        """The complementarity products (x z, (upper - x) v); the second is 0 without an
+        upper bound."""
+        return x * z, (np.zeros(len(x)) if self.upper is None else self.slack(x) * v)
+
+    def barrier_hessian(self, x):
+        """Sigma = z / x + v / (upper - x), the diagonal the bounds add to A^T A."""
+        return self.z / x + (0.0 if self.upper is None else self.v / self.slack(x))
+
+    def complementarity_rhs(self, x, tau_lower, tau_upper):
+        """(tau_lower - x z) / x - (tau_upper - t v) / t: the bounds' part of the Newton
+        right-hand side for complementarity targets tau (t = upper - x)."""
+        rhs = (tau_lower - x * self.z) / x
+        if self.upper is not None:
+            t = self.slack(x)
+            rhs -= (tau_upper - t * self.v) / t
+        return rhs
+
+    def dual_steps(self, x, dx, tau_lower, tau_upper):
+        """(dz, dv) that go with the primal step dx."""
+        dz = (tau_lower - x * self.z - self.z * dx) / x
+        if self.upper is None:
+            return dz, np.zeros(len(x))
+        t = self.slack(x)
+        return dz, (tau_upper - t * self.v + self.v * dx) / t
+
+    def step_to_boundary(self, x, dx, dz, dv):
+        """Largest alpha <= 1 that keeps x, upper - x, z and v non-negative."""
+        alpha = 1.0
+        for value, step in ((x, dx), (self.slack(x), -dx), (self.z, dz), (self.v, dv)):
+            shrinking = step < 0
+            if shrinking.any():
+                alpha = min(alpha, float(np.min(-value[shrinking] / step[shrinking])))
+        return alpha
+
+    def inside(self, x):
+        """Boolean mask of the components the interior point leaves off their bounds:
+        x above its multiplier z, and upper - x above v."""
+        return (x > self.z) & (self.slack(x) > self.v)
+
+
+def _polish(A, b, x, bound, normal, order, shift):
+    """Proximal least-squares steps, (A_P^T A_P + shift I) d = A_P^T (b - A x), on the set P
+    of components the interior point leaves inside the bounds, the others put on their
+    bound. Components that the steps push out of the box are clipped and leave P, and P is
+    refactorised (at most POLISH_ROUNDS times): where the optimum is degenerate (an exact
+    network whose unloaded edges end with both x and z near 0) the interior point cannot
+    tell all of them from loaded ones. normal = A^T A, order its elimination order.
+    Returns the iterate with the smallest residual: a polished one, or x itself."""
+    inside = bound.inside(x)
+    upper = np.inf if bound.upper is None else bound.upper
+    polished = np.where(inside, x, 0.0)
+    polished[~inside & (bound.slack(x) <= bound.v)] = upper
+    rank = np.empty(len(order), dtype=np.int64)
+    rank[order] = np.arange(len(order))
+    best, best_residual = x, np.linalg.norm(A @ x - b)
+    for _ in range(POLISH_ROUNDS):
+        columns = np.flatnonzero(inside)
+        if len(columns) == 0:
+            break
+        solve = factorize_spd(normal[columns][:, columns] + shift * sp.identity(len(columns)),
+                              np.argsort(rank[columns]))
+        A_inside = A[:, columns]
+        for _ in range(POLISH_STEPS):
+            polished[columns] += solve(A_inside.T @ (b - A @ polished))
+        leaving = inside & ((polished < 0.0) | (polished > upper))
+        polished = np.clip(polished, 0.0, upper)
+        residual = np.linalg.norm(A @ polished - b)
+        if residual <= best_residual:
+            best, best_residual = polished.copy(), residual
+        if not leaving.any():
+            break
+        inside &= ~leaving
+    return best
+
+
+def equilibrium_heights(V, edges, force_density, loads, supported):
+    """Heights z' (n,) (length unit L) that put every free vertex into vertical equilibrium
+    with the given force densities, plan positions and supports unchanged:
+    sum_j w_ij (z'_j - z'_i) = -P_i at free vertices, z'_i = z_i at supported ones.
+
+    V (n, 3), edges (k, 2), force_density (k,) N/L, loads (n,) N, supported (n,) bool.
+    Returns None if some free vertex has no path of edges with w > 0 to a support: then no
+    heights balance it (the system is singular)."""
+    loaded = edges[force_density > 0]
+    w = force_density[force_density > 0]
+    n = len(V)
+    graph = sp.csr_matrix((np.ones(len(loaded)), (loaded[:, 0], loaded[:, 1])), shape=(n, n))
+    _, component = connected_components(graph, directed=False)
+    if not np.isin(component[~supported], component[supported]).all():
+        return None
+
+    free = ~supported
+    row_of_vertex = np.full(n, -1)
+    row_of_vertex[free] = np.arange(np.count_nonzero(free))
+    # Weighted Laplacian: diagonal sum_j w_ij, off-diagonal -w_ij, split into free and
+    # supported columns; the supported heights move to the right-hand side.
+    i, j = loaded[:, 0], loaded[:, 1]
+    laplacian = sp.csr_matrix((np.concatenate([-w, -w, w, w]),
+                               (np.concatenate([i, j, i, j]), np.concatenate([j, i, i, j]))),
+                              shape=(n, n))
+    free_block = laplacian[free][:, free]
+    rhs = loads[free] - laplacian[free][:, supported] @ V[supported, 2]
+    order = nested_dissection_order(V[free], _free_vertex_adjacency(loaded, row_of_vertex))
+    heights = V[:, 2].copy()
+    heights[free] = factorize_spd(free_block, order)(rhs)
+    return heights
