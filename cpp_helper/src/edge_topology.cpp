@@ -78,8 +78,7 @@ EdgeTopology edge_topology(const Faces& F, int vertex_count) {
           std::ostringstream s;
           s << "inconsistent orientation: faces " << a.face << " and " << b.face
             << " both traverse " << edge_name(a.from, a.to)
-            << " in the same direction; orient all faces consistently (e.g. flip face "
-            << b.face << ")";
+            << " in the same direction: one of them is flipped; orient all faces consistently";
           throw InvalidMeshError(s.str());
         }
         topo.face_across(a.face, a.corner) = b.face;
