@@ -24,3 +24,16 @@ class HelperNotBuiltError(SSPQError, ImportError):
 
 class TriangulationWarning(UserWarning):
     """Polygons of an input mesh were split into triangles."""
+
+
+class ParameterisationError(SSPQError, ValueError):
+    """No integer-grid map or quad mesh can be made: a degenerate field, or a panel size the
+    shell cannot hold."""
+
+
+class Cancelled(SSPQError):
+    """A long computation was stopped at the request of the user (see progress.Progress)."""
+
+
+class FreeCADMissingError(SSPQError, ImportError):
+    """FreeCAD's modules (FreeCAD, Part, ...) cannot be imported in this interpreter."""

@@ -1,8 +1,10 @@
 """The SSPQ workbench's commands, registered with FreeCADGui on import.
 
-Each command asks for its options, then calls a factory of sspq_workbench.document inside
-one undo transaction. Errors that SSPQ anticipates (SSPQError: invalid meshes, unreadable
-files, a missing helper) go to the Report view as one line and undo the partial changes.
+Each command asks for its options (a dialog, or for the field a task panel), then calls a
+non-GUI factory (sspq_workbench.document, field_object, self_support_display) inside one
+undo transaction. Errors that SSPQ anticipates (SSPQError: invalid meshes, unreadable files,
+a missing helper, Cancelled; ValueError: a bad parameter) go to the Report view as one line
+and undo the partial changes. Long stages show FreeCAD's progress bar (gui.progress).
 """
 
 import warnings
@@ -12,8 +14,9 @@ import FreeCADGui
 
 from sspq_workbench import CURVATURE_METHODS, sample_names
 from sspq_workbench import document
-from sspq_workbench.errors import SSPQError
+from sspq_workbench.errors import Cancelled, SSPQError
 from sspq_workbench.gui import dialogs
+from sspq_workbench.gui import progress as gui_progress
 from sspq_workbench.gui.resources import icon_path
 
 # False: commands open no dialog and use their defaults (SSPQ_ImportMesh, which has none,
@@ -30,10 +33,13 @@ def _run_in_transaction(doc, title, action):
     try:
         result = action()
         doc.recompute()
-    except SSPQError as exc:
+    except (SSPQError, ValueError) as exc:
         doc.abortTransaction()
+        doc.recompute()
         # One line, whatever line breaks the message (e.g. from a file reader) carries.
-        FreeCAD.Console.PrintError(f"{title}: {' '.join(str(exc).split())}\n")
+        report = FreeCAD.Console.PrintWarning if isinstance(exc, Cancelled) else \
+            FreeCAD.Console.PrintError
+        report(f"{title}: {' '.join(str(exc).split())}\n")
         return None
     except BaseException:
         doc.abortTransaction()
@@ -149,9 +155,100 @@ class CurvatureCommand:
             FreeCAD.Console.PrintMessage(f"Curvature ({method}): {summary.report_line()}\n")
 
 
+def _single_selected_mesh():
+    meshes = _selected_meshes()
+    return meshes[0] if len(meshes) == 1 else None
+
+
+class FieldCommand:
+    """Add the conjugate direction field of the selected mesh as a parametric Field."""
+
+    def GetResources(self):
+        return {
+            "Pixmap": icon_path("SSPQ_Field.svg"),
+            "MenuText": "Conjugate field",
+            "ToolTip": "Compute the smoothed conjugate direction field of the selected mesh "
+                       "as a parametric Field object: u/v segments, free (green) and fixed "
+                       "(brown) faces, singularities coloured by index",
+        }
+
+    def IsActive(self):
+        return _single_selected_mesh() is not None
+
+    def Activated(self):
+        from sspq_workbench import field_object
+        from sspq_workbench.gui import task_panels
+
+        mesh = _single_selected_mesh()
+        if mesh is None:
+            return
+        if ask_for_options:
+            task_panels.show(lambda: task_panels.FieldTaskPanel(mesh_obj=mesh))
+            return
+        doc = mesh.Document
+        progress = gui_progress.FreeCADProgress("SSPQ field")
+        obj = _run_in_transaction(
+            doc, "Field", lambda: field_object.make_field(doc, mesh, progress=progress))
+        if obj is not None:
+            mesh.ViewObject.Visibility = False
+            FreeCAD.Console.PrintMessage(f"Field: {obj.Summary}\n")
+
+
+class CheckSelfSupportCommand:
+    """Check whether the selected mesh can stand in pure compression, and show where not."""
+
+    def GetResources(self):
+        return {
+            "Pixmap": icon_path("SSPQ_CheckSelfSupport.svg"),
+            "MenuText": "Check self-support",
+            "ToolTip": "Fit a compression-only thrust network to the self-weight of the selected "
+                       "mesh (supported along its boundary): faces coloured by relative "
+                       "residual (green balanced, red twice the tolerance), edges by force "
+                       "density; one summary line in the Report view",
+        }
+
+    def IsActive(self):
+        return _single_selected_mesh() is not None
+
+    def Activated(self):
+        from sspq_workbench import self_support_display
+        from sspq_workbench.freecad_mesh import mesh_to_arrays
+        from sspq_workbench.self_support import check_self_supporting
+
+        mesh = _single_selected_mesh()
+        if mesh is None:
+            return
+        doc = mesh.Document
+        progress = gui_progress.FreeCADProgress("SSPQ self-support check")
+
+        def action():
+            with progress.run(["thrust network fit", "display"]):
+                progress.stage("thrust network fit")
+                V, F = mesh_to_arrays(mesh)
+                result = check_self_supporting(V, F)
+                progress.stage("display")
+                self_support_display.show_self_support(
+                    doc, V, F, result, label=f"{mesh.Label}: self-support check")
+            return result
+
+        result = _run_in_transaction(doc, "Check self-support", action)
+        if result is not None:
+            mesh.ViewObject.Visibility = False
+            FreeCAD.Console.PrintMessage(
+                f"Self-support check of {mesh.Label}: {result.report_line()}\n")
+
+
 FreeCADGui.addCommand("SSPQ_SampleShell", SampleShellCommand())
 FreeCADGui.addCommand("SSPQ_ImportMesh", ImportMeshCommand())
 FreeCADGui.addCommand("SSPQ_Curvature", CurvatureCommand())
+FreeCADGui.addCommand("SSPQ_Field", FieldCommand())
+FreeCADGui.addCommand("SSPQ_CheckSelfSupport", CheckSelfSupportCommand())
 
-TOOLBAR = ["SSPQ_SampleShell", "SSPQ_ImportMesh", "SSPQ_Curvature"]
+# Recomputes of Field objects show FreeCAD's progress bar; stored colours are redrawn when
+# a document is opened (field_view's observer).
+gui_progress.install()
+from sspq_workbench.gui import field_view  # noqa: E402,F401  (registers the observer)
+
+TOOLBAR = ["SSPQ_SampleShell", "SSPQ_ImportMesh", "SSPQ_Curvature", "SSPQ_Field",
+           "SSPQ_CheckSelfSupport"]
 MENU = TOOLBAR
