@@ -25,7 +25,7 @@ test: test-cpp test-python
 
 # The main job on a bundled sample shell; results go to $(OUT).
 demo: build
-	@$(PYTHON) -m sspq_workbench demo -o $(OUT)
+	@$(PYTHON) -m sspq_workbench convert -o $(OUT)
 
 # Links this checkout into FreeCAD's user Mod folder as SSPQ (the usual developer install).
 install-freecad: build

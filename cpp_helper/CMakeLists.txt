@@ -39,6 +39,12 @@ add_library(sspq_core STATIC
   src/principal_cross_field.cpp
   src/free_faces.cpp
   src/conjugate_directions.cpp
+  src/polygon_vertex_rings.cpp
+  src/polygon_planes.cpp
+  src/quad_mesh_measures.cpp
+  src/polyline_fairness.cpp
+  src/reference_surface.cpp
+  src/planarize_quad_mesh.cpp
 )
 target_include_directories(sspq_core PUBLIC src)
 target_link_libraries(sspq_core PUBLIC Eigen3::Eigen OpenMeshCore OpenMP::OpenMP_CXX)
@@ -48,6 +54,9 @@ find_path(CHOLMOD_INCLUDE_DIR cholmod.h PATH_SUFFIXES suitesparse REQUIRED)
 find_library(CHOLMOD_LIBRARY cholmod REQUIRED)
 target_include_directories(sspq_core PUBLIC ${CHOLMOD_INCLUDE_DIR})
 target_link_libraries(sspq_core PUBLIC ${CHOLMOD_LIBRARY})
+# CGAL (AABB trees: closest points on the reference surface for the planariser).
+find_package(CGAL REQUIRED)
+target_link_libraries(sspq_core PUBLIC CGAL::CGAL)
 target_compile_options(sspq_core PRIVATE -Wall -Wextra)
 # GCC 12 at -O3 reports a false 'may be used uninitialized' inside OpenMesh's property vectors.
 set_source_files_properties(src/mesh_io_openmesh.cpp PROPERTIES COMPILE_OPTIONS
@@ -65,6 +74,7 @@ add_executable(sspq_cpp_tests
   tests/test_mesh_io.cpp
   tests/test_curvature.cpp
   tests/test_cross_field.cpp
+  tests/test_planarize.cpp
   tests/test_conjugate_directions.cpp
 )
 target_link_libraries(sspq_cpp_tests PRIVATE sspq_core GTest::gtest_main)

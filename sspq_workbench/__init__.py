@@ -9,25 +9,31 @@ console and in /usr/bin/python3. Lengths are in the mesh's unit (FreeCAD: millim
     field = sspq.conjugate_field(V, F)              # smoothed conjugate cross field
     print(sspq.check_self_supporting(V, F).report_line())  # does it still stand?
     sspq.write_mesh("dome.obj", V, F)
+    result = sspq.convert("dome.obj", "out/dome")   # panels, reports, STEP, cut sheets
 """
 
 from .conjugate_field import MODES as FIELD_MODES
 from .conjugate_field import ConjugateField, conjugate_field
+from .convert import ConvertResult, convert
 from .curvature import METHODS as CURVATURE_METHODS
 from .curvature import PrincipalCurvature, curvature
-from .errors import (HelperNotBuiltError, InvalidMeshError, MeshIOError, SSPQError,
-                     TriangulationWarning)
+from .errors import (Cancelled, HelperNotBuiltError, InvalidMeshError, MeshIOError,
+                     ParameterisationError, SSPQError, TriangulationWarning)
+from .fabrication import FabricationResult, fabricate
 from .mesh_io import read_mesh, write_mesh
 from .polygon_mesh import PolygonMesh, read_polygon_mesh, write_polygon_mesh
+from .remesh import RemeshResult, remesh
 from .samples import sample, sample_names
 from .self_support import SelfSupportResult, check_self_supporting, vertices_below
 
 __version__ = "0.1.0"
 
 __all__ = [
-    "check_self_supporting", "conjugate_field", "ConjugateField", "curvature",
-    "CURVATURE_METHODS", "FIELD_MODES", "HelperNotBuiltError", "InvalidMeshError",
-    "MeshIOError", "PolygonMesh", "PrincipalCurvature", "read_mesh", "read_polygon_mesh",
-    "sample", "sample_names", "SelfSupportResult", "SSPQError", "TriangulationWarning",
-    "vertices_below", "write_mesh", "write_polygon_mesh",
+    "Cancelled", "check_self_supporting", "conjugate_field", "ConjugateField", "convert",
+    "ConvertResult", "curvature", "CURVATURE_METHODS", "fabricate", "FabricationResult",
+    "FIELD_MODES", "HelperNotBuiltError", "InvalidMeshError", "MeshIOError",
+    "ParameterisationError", "PolygonMesh", "PrincipalCurvature", "read_mesh",
+    "read_polygon_mesh", "remesh", "RemeshResult", "sample", "sample_names",
+    "SelfSupportResult", "SSPQError", "TriangulationWarning", "vertices_below",
+    "write_mesh", "write_polygon_mesh",
 ]

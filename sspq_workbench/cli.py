@@ -52,64 +52,84 @@ def configure_curvature(parser):
 
 
 def run_curvature(args):
+    from . import _native  # noqa: F401  (load the helper before the clock starts)
+    from .curvature import curvature
     from .mesh_io import read_mesh
 
     V, F = read_mesh(args.mesh)
-    summary, seconds = _curvature_to_file(V, F, args.method, args.output)
-    _print_curvature_summary(args.mesh, summary, seconds)
+    start = time.perf_counter()
+    k1, k2, d1, d2 = curvature(V, F, method=args.method)
+    seconds = time.perf_counter() - start
+    np.savez(args.output, k1=k1, k2=k2, d1=d1, d2=d2, method=args.method)
+    print(f"{args.mesh}: {len(F)} faces, method {args.method}, {seconds * 1e3:.1f} ms")
+    print("curvature in 1/(length unit of the mesh):   min       median    max")
+    for name, k in (("k1", k1), ("k2", k2)):
+        print(f"  {name}  {k.min():12.4e} {np.median(k):12.4e} {k.max():12.4e}")
     return 0
 
 
-def _curvature_to_file(V, F, method, path):
-    """Computes the curvature, writes it as .npz and returns (summary dict, seconds)."""
-    from . import _native  # noqa: F401  (load the helper before the clock starts)
-    from .curvature import curvature
+def _stage_printer():
+    """A Progress that prints each stage's name once, as it begins."""
+    from .progress import CallbackProgress
 
-    start = time.perf_counter()
-    k1, k2, d1, d2 = curvature(V, F, method=method)
-    seconds = time.perf_counter() - start
-    np.savez(path, k1=k1, k2=k2, d1=d1, d2=d2, method=method)
-    summary = {"faces": int(len(F)), "method": method}
-    for name, k in (("k1", k1), ("k2", k2)):
-        summary[name] = {"min": float(k.min()), "median": float(np.median(k)),
-                         "max": float(k.max())}
-    return summary, seconds
+    shown = []
+
+    def report(stage, _fraction):
+        if stage is not None and stage not in shown:
+            shown.append(stage)
+            print(f"  {stage} ...", flush=True)
+
+    return CallbackProgress(report)
 
 
-def _print_curvature_summary(source, summary, seconds):
-    print(f"{source}: {summary['faces']} faces, method {summary['method']}, "
-          f"{seconds * 1e3:.1f} ms")
-    print("curvature in 1/(length unit of the mesh):   min       median    max")
-    for name in ("k1", "k2"):
-        s = summary[name]
-        print(f"  {name}  {s['min']:12.4e} {s['median']:12.4e} {s['max']:12.4e}")
+def configure_convert(parser):
+    from .convert import DEFAULT_PANEL_COUNT
+    from .fabrication import MM_PER_UNIT
+    from .panels import DEFAULT_GAP, DEFAULT_THICKNESS
+    from .planarize import DEFAULT_TOLERANCE
+
+    parser.add_argument("mesh", nargs="?",
+                        help="the shell's triangle mesh (.obj, .ply, .off, .stl); default: the "
+                             "bundled sample shell resources/samples/dome.obj")
+    parser.add_argument("-o", "--output", required=True, help="folder for the results")
+    parser.add_argument("--panel-size", type=float,
+                        help=f"target panel edge length in mm (default: about "
+                             f"{DEFAULT_PANEL_COUNT} panels)")
+    parser.add_argument("--thickness", type=float, default=DEFAULT_THICKNESS,
+                        help=f"glass thickness in mm (default: {DEFAULT_THICKNESS:g})")
+    parser.add_argument("--gap", type=float, default=DEFAULT_GAP,
+                        help=f"joint gap between panels in mm (default: {DEFAULT_GAP:g})")
+    parser.add_argument("--tolerance", type=float, default=DEFAULT_TOLERANCE,
+                        help="largest distance of a panel corner from its plane, mm "
+                             f"(default: {DEFAULT_TOLERANCE:g})")
+    parser.add_argument("--units", choices=sorted(MM_PER_UNIT), default="mm",
+                        help="length unit of the input mesh (default: mm); outputs are in mm")
+    parser.add_argument("--field", choices=("conjugate", "principal"), default="conjugate",
+                        help="direction field of the panels (default: conjugate)")
 
 
-def configure_demo(parser):
-    parser.add_argument("-o", "--output", default="out/demo", help="folder for the results")
-    parser.add_argument("--sample", default="dome",
-                        help="bundled sample shell to run on (resources/samples)")
-
-
-def run_demo(args):
-    """The main job on a bundled sample shell: what the pipeline can do so far."""
-    from .curvature import DEFAULT_METHOD
-    from .mesh_io import read_mesh, write_mesh
+def run_convert(args):
+    from .convert import convert
     from .samples import bundled_sample_path
 
-    source = bundled_sample_path(args.sample)
-    os.makedirs(args.output, exist_ok=True)
-    V, F = read_mesh(source)
-    mesh_path = os.path.join(args.output, "shell.obj")
-    write_mesh(mesh_path, V, F)
-    summary, seconds = _curvature_to_file(V, F, DEFAULT_METHOD, os.path.join(args.output, "curvature.npz"))
-    _print_curvature_summary(source, summary, seconds)
-    summary["source"] = source
-    summary["units"] = {"length": "mm", "curvature": "1/mm"}
-    summary["timings_s"] = {"curvature": seconds}
-    with open(os.path.join(args.output, "summary.json"), "w") as out:
-        json.dump(summary, out, indent=2)
-    print(f"results in {os.path.abspath(args.output)}: shell.obj, curvature.npz, summary.json")
+    source = args.mesh or bundled_sample_path("dome")
+    result = convert(source, args.output, panel_size=args.panel_size, thickness=args.thickness,
+                     gap=args.gap, tolerance=args.tolerance, units=args.units, field=args.field,
+                     progress=_stage_printer())
+    s = result.summary
+    checks = s["self_support"]
+    print(f"{source}: {s['panels']} panels of about {s['panel_size_mm']:.0f} mm; "
+          f"{s['within_tolerance']} within {s['tolerance_mm']:g} mm (largest deviation "
+          f"{s['max_deviation_mm']:.3g} mm); gamma {s['gamma']:.3g}, phi {s['phi']:.3g}; "
+          f"distance to the shell max {s['max_distance_mm']:.3g} mm; glass "
+          f"{s['glass_area_m2']:.2f} m^2, {s['glass_mass_kg']:.0f} kg")
+    print(f"self-supporting: input {checks['input']['self_supporting']} (max relative residual "
+          f"{checks['input']['max_rel_residual']:.2g}), panels "
+          f"{checks['panels']['self_supporting']} ({checks['panels']['max_rel_residual']:.2g})")
+    print("time: " + ", ".join(f"{stage} {s['timings_s'][stage]:.2f} s"
+                               for stage in ("read", "remesh", "fabricate", "self_support")))
+    print(f"results in {os.path.abspath(args.output)}: "
+          + ", ".join(os.path.basename(p) for p in result.files.values()))
     return 0
 
 
@@ -227,12 +247,100 @@ def run_field(args):
     return 0
 
 
+def configure_remesh(parser):
+    from .conjugate_field import DEFAULT_EPS, DEFAULT_MODE, MODES
+
+    parser.add_argument("mesh", help="triangle mesh (.obj, .ply, .off, .stl)")
+    parser.add_argument("--panel-size", type=float, required=True,
+                        help="target panel edge length (the mesh's unit, FreeCAD: mm)")
+    parser.add_argument("-o", "--output", required=True,
+                        help="polygon mesh to write (.obj, .off, .ply)")
+    parser.add_argument("--field", choices=MODES, default=DEFAULT_MODE,
+                        help=f"direction field (default: {DEFAULT_MODE}; principal = plain MIQ)")
+    parser.add_argument("--eps", type=float, default=DEFAULT_EPS,
+                        help="largest max|k|/min|k| of a free face (default: sqrt(3))")
+    parser.add_argument("--report", help="JSON file for the measures and timings")
+
+
+def run_remesh(args):
+    from .mesh_io import read_mesh
+    from .polygon_mesh import write_polygon_mesh
+    from .remesh import remesh
+
+    V, F = read_mesh(args.mesh)
+    result = remesh(V, F, panel_size=args.panel_size, field=args.field, eps=args.eps)
+    write_polygon_mesh(args.output, result.quads)
+    m, t = result.measures, result.timings
+    print(f"{args.mesh}: {m['quads']} quads, {m['other_faces']} other faces, "
+          f"{m['singularities']} singularities, gamma {m['gamma']:.3e}, phi {m['phi']:.4f}, "
+          f"max distance {m['max_distance']:.3g}, flipped {m['flipped_faces']}"
+          + (f", input refined {m['refinements']}x (1-to-4)" if m["refinements"] else "")
+          + f"; {t['total']:.2f} s -> {args.output}")
+    if args.report:
+        report = dict(m)
+        report["singularities"] = result.singularity_count
+        report["timings_s"] = t
+        report["source"] = args.mesh
+        with open(args.report, "w") as out:
+            json.dump(report, out, indent=2)
+    return 0
+
+
+def configure_panels(parser):
+    from .fabrication import MM_PER_UNIT
+    from .panels import DEFAULT_GAP, DEFAULT_THICKNESS
+    from .planarize import DEFAULT_TOLERANCE
+
+    parser.add_argument("quads", help="PQ mesh: quads and trimmed boundary polygons (.obj, .off, .ply)")
+    parser.add_argument("--reference", required=True,
+                        help="the shell's triangle mesh the quads approximate (.obj, .ply, .off, .stl)")
+    parser.add_argument("-o", "--output", required=True, help="folder for the results")
+    parser.add_argument("--thickness", type=float, default=DEFAULT_THICKNESS,
+                        help=f"glass thickness in mm (default: {DEFAULT_THICKNESS:g})")
+    parser.add_argument("--gap", type=float, default=DEFAULT_GAP,
+                        help=f"joint gap between panels in mm (default: {DEFAULT_GAP:g})")
+    parser.add_argument("--tolerance", type=float, default=DEFAULT_TOLERANCE,
+                        help="largest distance of a panel corner from its plane, mm "
+                             f"(default: {DEFAULT_TOLERANCE:g})")
+    parser.add_argument("--units", choices=sorted(MM_PER_UNIT), default="mm",
+                        help="length unit of both input meshes (default: mm); outputs are in mm")
+    parser.add_argument("--no-step", action="store_true",
+                        help="do not write panels.step (which needs FreeCAD)")
+
+
+def run_panels(args):
+    from .fabrication import fabricate
+    from .mesh_io import read_mesh
+    from .polygon_mesh import read_polygon_mesh
+
+    quads = read_polygon_mesh(args.quads)
+    V, F = read_mesh(args.reference)
+    print(f"{args.quads}: {quads.face_count} panels; reference {args.reference}: {len(F)} triangles")
+    result = fabricate(quads, V, F, out_dir=args.output, thickness=args.thickness, gap=args.gap,
+                       tolerance=args.tolerance, units=args.units, step=not args.no_step,
+                       progress=_stage_printer())
+    s = result.summary
+    print(result.planarization.report_line())
+    print(f"{s['within_tolerance']} of {s['panels']} panels within {s['tolerance_mm']:g} mm; "
+          f"largest deviation {s['max_deviation_mm']:.3g} mm; gamma {s['gamma_before']:.3g} -> "
+          f"{s['gamma']:.3g}; distance to the shell max {s['max_distance_mm']:.3g} mm; glass "
+          f"{s['glass_area_m2']:.2f} m^2, {s['glass_mass_kg']:.0f} kg")
+    print("time: " + ", ".join(f"{k} {v:.2f} s" for k, v in s["timings_s"].items()))
+    print(f"results in {os.path.abspath(args.output)}: "
+          + ", ".join(os.path.basename(p) for p in result.files.values()))
+    return 0
+
+
 COMMANDS = {
     "sample": (configure_sample, run_sample, "write a sample shell or test surface"),
     "curvature": (configure_curvature, run_curvature, "per-face principal curvatures"),
-    "demo": (configure_demo, run_demo, "the main job on a bundled sample shell"),
     "check": (configure_check, run_check, "is a triangle or polygon mesh self-supporting?"),
     "field": (configure_field, run_field, "conjugate direction field (smoothed cross, stretch)"),
+    "remesh": (configure_remesh, run_remesh, "quad panel mesh (integer-grid map, quad extraction)"),
+    "panels": (configure_panels, run_panels,
+               "glass panels of a PQ mesh: planarise, solids, reports, STEP, cut sheets"),
+    "convert": (configure_convert, run_convert,
+                "the main job: shell mesh -> glass panels (remesh, panels, checks)"),
 }
 
 

@@ -21,6 +21,11 @@
 #include "mesh_error.h"
 #include "mesh_io.h"
 #include "principal_cross_field.h"
+#include "planarize_quad_mesh.h"
+#include "polygon_planes.h"
+#include "polygon_vertex_rings.h"
+#include "quad_mesh_measures.h"
+#include "reference_surface.h"
 #include "validate_mesh.h"
 
 namespace py = pybind11;
@@ -262,6 +267,128 @@ py::tuple conjugate_field_directions(const py::array& k1_in, const py::array& k2
 }
 
 
+// --- Planarisation and panel measures (issue 5) ---
+
+using IndexArray = py::array_t<int, py::array::c_style | py::array::forcecast>;
+
+// A polygon mesh from V (n, 3), face offsets (m + 1) and corner indices, checked.
+PolygonMesh polygon_mesh_from(const py::array& V_in, const IndexArray& start,
+                              const IndexArray& index) {
+  if (start.ndim() != 1 || index.ndim() != 1 || start.shape(0) < 1)
+    throw InvalidMeshError("a polygon mesh needs 1-D face offsets and corner indices");
+  PolygonMesh mesh;
+  mesh.V = vertices_from(V_in);
+  mesh.start.assign(start.data(), start.data() + start.shape(0));
+  mesh.index.assign(index.data(), index.data() + index.shape(0));
+  check_polygon_mesh(mesh);
+  return mesh;
+}
+
+template <class T>
+py::array_t<T> array_of(const std::vector<T>& values) {
+  return py::array_t<T>(static_cast<py::ssize_t>(values.size()), values.data());
+}
+
+py::dict planarize(const py::array& V_in, const IndexArray& start, const IndexArray& index,
+                   const py::array& reference_V, const py::array& reference_F,
+                   double tolerance, int max_iterations, double planarity_weight,
+                   double closeness_weight, double boundary_weight, double fairness_weight,
+                   double position_weight, int history) {
+  const PolygonMesh mesh = polygon_mesh_from(V_in, start, index);
+  const Vertices ref_V = vertices_from(reference_V);
+  const Faces ref_F = faces_from(reference_F);
+  const PlanarizeParameters parameters{tolerance,       max_iterations,  planarity_weight,
+                                       closeness_weight, boundary_weight, fairness_weight,
+                                       position_weight, history};
+  PlanarizeResult result;
+  {
+    py::gil_scoped_release release;
+    const ReferenceSurface reference(ref_V, ref_F);
+    result = planarize_quad_mesh(mesh, reference, parameters);
+  }
+  std::vector<double> deviation, mean_distance, max_distance, weight;
+  for (const PlanarizeIteration& it : result.history) {
+    deviation.push_back(it.max_deviation);
+    mean_distance.push_back(it.mean_distance);
+    max_distance.push_back(it.max_distance);
+    weight.push_back(it.planarity_weight);
+  }
+  py::dict d;
+  d["V"] = result.V;
+  d["max_deviation"] = array_of(deviation);
+  d["mean_distance"] = array_of(mean_distance);
+  d["max_distance"] = array_of(max_distance);
+  d["planarity_weight"] = array_of(weight);
+  d["stop_reason"] = result.stop == PlanarizeStop::tolerance ? "tolerance"
+                     : result.stop == PlanarizeStop::stalled ? "stalled"
+                                                             : "iteration limit";
+  py::array_t<bool> held(static_cast<py::ssize_t>(result.held.size()));
+  std::copy(result.held.begin(), result.held.end(), held.mutable_data());
+  d["held_boundary"] = held;
+  return d;
+}
+
+py::tuple planes_of_polygons(const py::array& V_in, const IndexArray& start,
+                             const IndexArray& index) {
+  const PolygonMesh mesh = polygon_mesh_from(V_in, start, index);
+  PolygonPlanes planes;
+  {
+    py::gil_scoped_release release;
+    planes = polygon_planes(mesh);
+  }
+  return py::make_tuple(planes.centroid, planes.normal, planes.deviation);
+}
+
+py::dict measures_of_quad_mesh(const py::array& V_in, const IndexArray& start,
+                               const IndexArray& index) {
+  const PolygonMesh mesh = polygon_mesh_from(V_in, start, index);
+  QuadMeshMeasures measures;
+  {
+    py::gil_scoped_release release;
+    polygon_planes(mesh);  // rejects degenerate faces, whose quad area would be zero
+    measures = quad_mesh_measures(mesh, polygon_vertex_rings(mesh));
+  }
+  py::dict d;
+  d["gamma"] = measures.gamma;
+  d["phi"] = measures.phi;
+  d["quad_count"] = measures.quad_count;
+  d["regular_vertex_count"] = measures.regular_vertex_count;
+  return d;
+}
+
+py::tuple vertex_rings(const py::array& V_in, const IndexArray& start, const IndexArray& index) {
+  const PolygonMesh mesh = polygon_mesh_from(V_in, start, index);
+  VertexRings rings;
+  {
+    py::gil_scoped_release release;
+    rings = polygon_vertex_rings(mesh);
+  }
+  py::array_t<bool> boundary(static_cast<py::ssize_t>(rings.on_boundary.size()));
+  std::copy(rings.on_boundary.begin(), rings.on_boundary.end(), boundary.mutable_data());
+  return py::make_tuple(array_of(rings.start), array_of(rings.neighbour), boundary);
+}
+
+py::tuple reference_distances(const py::array& points_in, const py::array& reference_V,
+                              const py::array& reference_F) {
+  const Vertices P = vertices_from(points_in);
+  for (Eigen::Index i = 0; i < P.rows(); ++i)
+    if (!P.row(i).allFinite())
+      throw InvalidMeshError("point " + std::to_string(i) + " has a NaN or infinite coordinate");
+  const Vertices ref_V = vertices_from(reference_V);
+  const Faces ref_F = faces_from(reference_F);
+  Scalars to_surface(P.rows()), to_boundary(P.rows());
+  {
+    py::gil_scoped_release release;
+    const ReferenceSurface reference(ref_V, ref_F);
+    to_surface = distances_to_surface(reference, P);
+    for (Eigen::Index i = 0; i < P.rows(); ++i) {
+      const Eigen::Vector3d p = P.row(i).transpose();
+      to_boundary(i) = (reference.closest_boundary_point(p) - p).norm();
+    }
+  }
+  return py::make_tuple(to_surface, to_boundary);
+}
+
 }  // namespace
 
 PYBIND11_MODULE(_sspq, m) {
@@ -308,4 +435,29 @@ PYBIND11_MODULE(_sspq, m) {
         py::arg("stretch"),
         "Free faces and field directions: (u, v, free); with stretch, u, v = S c1, S c2 "
         "(normalised) on free faces, else c1, c2.");
+  m.def("planarize_polygon_mesh", &planarize, py::arg("V"), py::arg("start"), py::arg("index"),
+        py::arg("reference_V"), py::arg("reference_F"), py::arg("tolerance"),
+        py::arg("max_iterations"), py::arg("planarity_weight"), py::arg("closeness_weight"),
+        py::arg("boundary_weight"), py::arg("fairness_weight"),
+        py::arg("position_weight"), py::arg("history"),
+        "Planarises a polygon mesh (V, face offsets, corner indices) near the triangle surface "
+        "(reference_V, reference_F): dict with V and, per iteration (0: the input), "
+        "max_deviation, mean_distance, max_distance (length unit of V) and planarity_weight; "
+        "stop_reason ('tolerance', 'stalled': no progress at the largest planarity weight, "
+        "'iteration limit'); held_boundary (n,) bool: the "
+        "vertices kept on the reference's boundary.");
+  m.def("polygon_planes", &planes_of_polygons, py::arg("V"), py::arg("start"), py::arg("index"),
+        "Best-fit plane of every face: (centroid (m, 3), unit normal (m, 3), deviation (m,): "
+        "largest corner distance from the plane).");
+  m.def("quad_mesh_measures", &measures_of_quad_mesh, py::arg("V"), py::arg("start"),
+        py::arg("index"),
+        "gamma (Eq. 9, over the quads), phi (Eq. 8, radians, over interior valence-4 "
+        "vertices) and the counts quad_count, regular_vertex_count.");
+  m.def("polygon_vertex_rings", &vertex_rings, py::arg("V"), py::arg("start"), py::arg("index"),
+        "Neighbours of each vertex in order around it, CSR (start (n + 1), neighbour), and "
+        "on_boundary (n,) bool.");
+  m.def("reference_distances", &reference_distances, py::arg("points"), py::arg("reference_V"),
+        py::arg("reference_F"),
+        "Distances of points (k, 3) to the triangle surface and to its boundary edges "
+        "(the surface itself when it has none): two (k,) arrays.");
 }

@@ -1,5 +1,6 @@
 """The README's console and command-line examples run as written."""
 
+import json
 import os
 import re
 import subprocess
@@ -37,7 +38,10 @@ def test_command_line_examples(tmp_path):
         assert result.returncode == 0, f"{command}\n{result.stderr}"
         assert "Traceback" not in result.stderr
     assert (tmp_path / "dome_curvature.npz").is_file()
-    assert (tmp_path / "out" / "demo" / "summary.json").is_file()
+    for run in ("dome", "demo"):
+        report = json.loads((tmp_path / "out" / run / "report.json").read_text())
+        assert report["panels"] > 0 and report["self_support"]["input"]["self_supporting"]
+    assert (tmp_path / "dome_panels" / "cutsheets.svg").is_file()
 
 
 def test_command_line_error_is_one_line(tmp_path):

@@ -1,0 +1,321 @@
+"""Planarisation and glass panels on the sample shells (issue 5), against libigl.
+
+    bash bench/setup_venv.sh                          # once, for the libigl peer
+    /usr/bin/python3 bench/fabrication.py             # all six shells: docs/benchmarks/fabrication.md
+    /usr/bin/python3 bench/fabrication.py --quick     # dome and square only: out/bench/
+
+Shells: sspq_workbench.sample(name, faces=20000), every default shell (10 m span; rect 20 m x
+10 m). Three inputs per shell, each about 2000 panels, in mm:
+  near-PQ    what the remesh stage should deliver (nearly planar, gamma ~1e-4): the remesh
+             output below planarised by SSPQ (to 0.05 mm, or as far as it gets), each face
+             split into triangles as the reference surface, then every vertex moved by
+             N(0, sigma^2) noise with sigma chosen so that the noise adds 1e-4 to gamma.
+             Distances are to that reference.
+  remesh     sspq_workbench.remesh(V, F, panel_size) of the shell as the remesh stage stands
+             (work in progress: gamma 3e-4 to 2e-3, a few panels off by several mm near
+             singularities and straight edges). Distances are to the shell.
+  lifted     a plan grid laid over the shell and lifted onto it (tests/lifted_quad_grids.py),
+             plus 0.1 mm noise. Not a conjugate net except on the dome, so on the vaults it is
+             far from any planar-quad mesh. Distances are to the shell.
+SSPQ: sspq_workbench.planarize (tolerance 0.5 mm, then 0.1 mm) and the FreeCAD panel solids
+(sspq_workbench.panels.panel_solids, 10 mm glass) timed separately (median of --repeats
+runs; the solids once, without FreeCAD's import). libigl: igl.planarize_quad_mesh (2.6.3,
+Shape-Up without closeness) in bench/.venv through bench/peers/libigl_planarize.py, on the
+quads only (it takes no other polygons), threshold 2 * tolerance / mean diagonal (the
+diagonals of a twisted quad are twice its deviation apart), at most 1000 iterations; its
+deviation is measured like ours (largest corner distance from the least-squares plane,
+over the quads). Raw results: out/bench/fabrication.json.
+"""
+
+import argparse
+import datetime
+import json
+import os
+import platform
+import subprocess
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+import numpy as np
+
+ROOT = Path(__file__).resolve().parent.parent
+sys.path.insert(0, str(ROOT))
+sys.path.insert(0, str(ROOT / "tests"))
+
+import sspq_workbench as sspq  # noqa: E402
+from lifted_quad_grids import lifted_quad_grid, perturb  # noqa: E402
+from sspq_workbench._native import helper  # noqa: E402
+from sspq_workbench.panel_geometry import is_simple_polygon, panel_outlines, panel_planes  # noqa: E402
+from sspq_workbench.planarize import planarize  # noqa: E402
+from sspq_workbench.remesh import remesh  # noqa: E402
+
+VENV_PYTHON = ROOT / "bench" / ".venv" / "bin" / "python"
+PEER = ROOT / "bench" / "peers" / "libigl_planarize.py"
+SHELLS = ("dome", "square", "rect", "lshape", "holes", "anisotropic")
+QUICK_SHELLS = ("dome", "square")
+# Panel sizes (mm) for about 2000 panels: remesh panel size, lifted-grid spacing.
+REMESH_SIZE = {"dome": 200, "square": 238, "rect": 337, "lshape": 222, "holes": 245,
+               "anisotropic": 239}
+GRID_SPACING = {"dome": 10000 / 50, "square": 10000 / 45, "rect": 10000 / 32,
+                "lshape": 5000 / 26, "holes": 10000 / 47, "anisotropic": 10000 / 45}
+SPAN = {"rect": 20000.0}  # mm; the others 10 m
+TOLERANCES = (0.5, 0.1)
+NEAR_PQ_GAMMA = 1e-4
+NEAR_PQ_BASE = 0.05  # mm: tolerance of the planarised remesh output the near-PQ input starts from
+LIFTED_NOISE = 0.1  # mm
+TARGET = {"share": 1.0, "distance_of_span": 0.002, "seconds": 5.0}
+
+
+def fan_triangles(mesh):
+    """Each face of the PolygonMesh split into a fan from its first corner."""
+    F = [(f[0], f[c], f[c + 1]) for f in mesh.faces() for c in range(1, len(f) - 1)]
+    return np.array(F, dtype=np.int32)
+
+
+def gamma(mesh):
+    return helper.quad_mesh_measures(mesh.V, mesh.start, mesh.index)["gamma"]
+
+
+def inputs(name):
+    """{family: (quads, reference_V, reference_F, note)} for the shell `name`."""
+    V, F = sspq.sample(name, faces=20000)
+    remeshed = remesh(V, F, panel_size=REMESH_SIZE[name]).quads
+    planar = planarize(remeshed, V, F, tolerance=NEAR_PQ_BASE, max_iterations=3000).mesh
+    ref_V, ref_F = planar.V, fan_triangles(planar)
+    unit = gamma(perturb(planar, 1.0, seed=11)) - gamma(planar)  # gamma added per mm of noise
+    sigma = NEAR_PQ_GAMMA / unit
+    near = perturb(planar, sigma, seed=11)
+    lifted = perturb(lifted_quad_grid(V, F, GRID_SPACING[name]), LIFTED_NOISE, seed=12)
+    return {"near-PQ": (near, ref_V, ref_F, f"sigma {sigma:.3g} mm"),
+            "remesh": (remeshed, V, F, f"panel size {REMESH_SIZE[name]} mm"),
+            "lifted": (lifted, V, F, f"spacing {GRID_SPACING[name]:.0f} mm")}
+
+
+def flat_outlines(mesh, planes):
+    """Each face's corners in its plane's frame (panel_outlines without its checks)."""
+    out = []
+    for f, (a, b) in enumerate(zip(mesh.start[:-1], mesh.start[1:])):
+        P = mesh.V[mesh.index[a:b]] - planes.origin[f]
+        out.append(np.c_[P @ planes.e1[f], P @ planes.e2[f]])
+    return out
+
+
+def quads_only(mesh):
+    """(V, Q) of the mesh's quads, unreferenced vertices dropped, and the kept vertex ids."""
+    Q = np.array([f for f in mesh.faces() if len(f) == 4])
+    used, inverse = np.unique(Q, return_inverse=True)
+    return mesh.V[used], inverse.reshape(Q.shape), used
+
+
+def deviations(V, Q):
+    out = []
+    for q in Q:
+        C = V[q] - V[q].mean(axis=0)
+        n = np.linalg.svd(C)[2][-1]
+        out.append(np.abs(C @ n).max())
+    return np.array(out)
+
+
+def run_libigl(V, Q, tolerance, repeats):
+    diagonals = np.r_[np.linalg.norm(V[Q[:, 2]] - V[Q[:, 0]], axis=1),
+                      np.linalg.norm(V[Q[:, 3]] - V[Q[:, 1]], axis=1)].mean()
+    with tempfile.TemporaryDirectory() as tmp:
+        inp, outp = os.path.join(tmp, "in.npz"), os.path.join(tmp, "out.npz")
+        np.savez(inp, V=V, Q=Q, max_iter=1000, threshold=2 * tolerance / diagonals,
+                 repeats=repeats)
+        subprocess.run([str(VENV_PYTHON), str(PEER), inp, outp], check=True)
+        out = np.load(outp)
+        return out["V"], float(out["time_s"]), str(out["libigl_version"])
+
+
+def measure(case, tolerance, repeats, with_solids, with_libigl):
+    quads, ref_V, ref_F, note = case
+    times = []
+    for _ in range(repeats):
+        t0 = time.perf_counter()
+        result = planarize(quads, ref_V, ref_F, tolerance=tolerance)
+        times.append(time.perf_counter() - t0)
+    after = result.mesh
+    _, _, dev_before = helper.polygon_planes(quads.V, quads.start, quads.index)
+    planes = panel_planes(after)
+    distance, to_boundary = helper.reference_distances(after.V, ref_V, ref_F)
+    held = result.held_boundary
+    span = SPAN.get(case_name[0], 10000.0)
+    row = {
+        "panels": int(after.face_count), "quads": int(np.count_nonzero(after.corner_counts() == 4)),
+        "note": note, "tolerance_mm": tolerance,
+        "gamma_before": gamma(quads), "gamma_after": gamma(after),
+        "max_deviation_before_mm": float(dev_before.max()),
+        "max_deviation_after_mm": float(planes.deviation.max()),
+        "share_within_0.5": float(np.mean(planes.deviation <= 0.5)),
+        "share_within_0.1": float(np.mean(planes.deviation <= 0.1)),
+        "max_distance_mm": float(distance.max()), "mean_distance_mm": float(distance.mean()),
+        "max_distance_of_span": float(distance.max() / span),
+        "max_boundary_distance_mm": float(to_boundary[held].max()) if held.any() else 0.0,
+        "max_displacement_mm": float(np.linalg.norm(after.V - quads.V, axis=1).max()),
+        "iterations": result.iterations, "stop": result.stop_reason,
+        "time_helper_s": float(np.median(times)), "times_helper_s": times,
+    }
+    row["crossed_panels"] = int(sum(not is_simple_polygon(o) for o in flat_outlines(after, planes)))
+    if with_solids and row["crossed_panels"] == 0:
+        from sspq_workbench.freecad_import import freecad_modules
+        from sspq_workbench.panels import panel_solids
+        freecad_modules()
+        outlines = panel_outlines(after, planes, 0.0)
+        t0 = time.perf_counter()
+        solids = panel_solids(planes, outlines, 10.0)
+        row["time_solids_s"] = time.perf_counter() - t0
+        assert len(solids) == after.face_count
+    if with_libigl:
+        V, Q, used = quads_only(quads)
+        W, seconds, version = run_libigl(V, Q, tolerance, 1)  # a single run: it can take 30 s
+        dev = deviations(W, Q)
+        d, _ = helper.reference_distances(W, ref_V, ref_F)
+        row["libigl"] = {"version": version, "time_s": seconds, "quads": int(len(Q)),
+                         "max_deviation_after_mm": float(dev.max()),
+                         "share_within_0.5": float(np.mean(dev <= 0.5)),
+                         "share_within_0.1": float(np.mean(dev <= 0.1)),
+                         "max_distance_mm": float(d.max()), "mean_distance_mm": float(d.mean())}
+    return row
+
+
+case_name = [None]
+
+
+def machine():
+    model = "unknown"
+    try:
+        for line in subprocess.run(["lscpu"], capture_output=True, text=True).stdout.splitlines():
+            if line.startswith("Model name"):
+                model = line.split(":", 1)[1].strip()
+    except OSError:
+        pass
+    return {"cpu": model, "cores": os.cpu_count(), "load_before": os.getloadavg(),
+            "python": platform.python_version(), "date": datetime.date.today().isoformat()}
+
+
+def share(x):
+    """A share as a percentage that shows 100% only when it is all."""
+    return "100%" if x >= 1.0 else f"{np.floor(1000 * x) / 10:.1f}%"
+
+
+def fmt(x, digits=3):
+    return f"{x:.{digits}g}"
+
+
+def write_markdown(path, results, info):
+    lines = ["# Planarisation and glass panels (issue 5)", "",
+             "Generated by `bench/fabrication.py` (the sections above *Discussion* are rewritten "
+             "on every run).", "",
+             f"Machine: {info['cpu']}, {info['cores']} cores, load average "
+             f"{' / '.join(f'{x:.2f}' for x in info['load_before'])} before and "
+             f"{' / '.join(f'{x:.2f}' for x in info['load_after'])} after (1/5/15 min; the "
+             f"machine is shared); Python {info['python']}; {info['date']}.", "",
+             "Inputs and method: see the docstring of `bench/fabrication.py`. Deviation: largest "
+             "distance of a panel corner from its least-squares plane. Distance: of the "
+             "vertices to the reference surface. Boundary: largest distance of a boundary vertex "
+             "that started on the reference's boundary from it. Times: helper = "
+             "`sspq_workbench.planarize` (median), solids = the FreeCAD panel solids.", ""]
+    targets = (f"Targets (0.5 mm tolerance): {100 * TARGET['share']:.0f}% of panels within "
+               f"0.5 mm, max distance below {100 * TARGET['distance_of_span']:.1f}% of the span, "
+               f"helper + solids under {TARGET['seconds']:g} s.")
+    lines += ["## Tolerance 0.5 mm", "", targets, "",
+              "| shell | input | panels (quads) | gamma before / after | max deviation before / "
+              "after (mm) | within 0.5 / 0.1 mm | distance max / mean (mm) | max / span | "
+              "boundary (mm) | crossed panels | iterations | helper + solids (s) | targets |",
+              "|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
+    for (shell, family), rows in results.items():
+        r = rows["0.5"]
+        total = r["time_helper_s"] + r.get("time_solids_s", 0.0)
+        ok = (r["share_within_0.5"] >= TARGET["share"] and r["crossed_panels"] == 0 and
+              r["max_distance_of_span"] < TARGET["distance_of_span"] and total < TARGET["seconds"])
+        solids = f"{r['time_solids_s']:.2f}" if "time_solids_s" in r else "n/a"
+        lines.append(
+            f"| {shell} | {family} | {r['panels']} ({r['quads']}) | {r['gamma_before']:.2e} / "
+            f"{r['gamma_after']:.2e} | {fmt(r['max_deviation_before_mm'])} / "
+            f"{fmt(r['max_deviation_after_mm'])} | {share(r['share_within_0.5'])} / "
+            f"{share(r['share_within_0.1'])} | {fmt(r['max_distance_mm'])} / "
+            f"{fmt(r['mean_distance_mm'])} | {100 * r['max_distance_of_span']:.3f}% | "
+            f"{fmt(r['max_boundary_distance_mm'])} | {r['crossed_panels']} | "
+            f"{r['iterations']} ({r['stop']}) | {r['time_helper_s']:.2f} + {solids} | "
+            f"{'met' if ok else 'not met'} |")
+    lines += ["", "## Tolerance 0.1 mm (helper only)", "",
+              "| shell | input | max deviation after (mm) | within 0.1 mm | distance max / mean (mm) "
+              "| boundary (mm) | iterations | helper (s) |", "|---|---|---|---|---|---|---|---|"]
+    for (shell, family), rows in results.items():
+        r = rows["0.1"]
+        lines.append(f"| {shell} | {family} | {fmt(r['max_deviation_after_mm'])} | "
+                     f"{share(r['share_within_0.1'])} | {fmt(r['max_distance_mm'])} / "
+                     f"{fmt(r['mean_distance_mm'])} | {fmt(r['max_boundary_distance_mm'])} | "
+                     f"{r['iterations']} ({r['stop']}) | {r['time_helper_s']:.2f} |")
+    if any("libigl" in rows["0.5"] for rows in results.values()):
+        version = next(rows["0.5"]["libigl"]["version"] for rows in results.values()
+                       if "libigl" in rows["0.5"])
+        lines += ["", f"## libigl {version} `planarize_quad_mesh`, tolerance 0.5 mm (quads only)",
+                  "", "| shell | input | quads | max deviation after (mm) | within 0.5 / 0.1 mm | "
+                  "distance max / mean (mm) | time (s) | SSPQ helper (s) |",
+                  "|---|---|---|---|---|---|---|---|"]
+        for (shell, family), rows in results.items():
+            r = rows["0.5"]
+            g = r.get("libigl")
+            if g:
+                lines.append(f"| {shell} | {family} | {g['quads']} | "
+                             f"{fmt(g['max_deviation_after_mm'])} | "
+                             f"{share(g['share_within_0.5'])} / {share(g['share_within_0.1'])} "
+                             f"| {fmt(g['max_distance_mm'])} / {fmt(g['mean_distance_mm'])} | "
+                             f"{g['time_s']:.2f} | {r['time_helper_s']:.2f} |")
+    discussion = "## Discussion\n\n(to be written)\n"
+    if path.exists():
+        old = path.read_text()
+        if "## Discussion" in old:
+            discussion = old[old.index("## Discussion"):]
+    path.write_text("\n".join(lines) + "\n\n" + discussion)
+
+
+def main(argv=None):
+    parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    parser.add_argument("--quick", action="store_true", help="dome and square only, to out/bench/")
+    parser.add_argument("--shells", nargs="+", choices=SHELLS)
+    parser.add_argument("--no-libigl", action="store_true")
+    parser.add_argument("--no-solids", action="store_true", help="skip the FreeCAD solids")
+    parser.add_argument("--repeats", type=int, default=3)
+    parser.add_argument("--outdir", default=None)
+    args = parser.parse_args(argv)
+    shells = args.shells or (QUICK_SHELLS if args.quick else SHELLS)
+    with_libigl = not args.no_libigl and VENV_PYTHON.exists()
+    if not args.no_libigl and not with_libigl:
+        print("bench/.venv is missing: libigl skipped (bash bench/setup_venv.sh)")
+    info = machine()
+    results = {}
+    for shell in shells:
+        print(f"{shell}: making the inputs ...", flush=True)
+        for family, case in inputs(shell).items():
+            case_name[0] = shell
+            rows = {}
+            for tolerance in TOLERANCES:
+                first = tolerance == TOLERANCES[0]
+                rows[f"{tolerance:g}"] = measure(case, tolerance, args.repeats,
+                                                 first and not args.no_solids,
+                                                 first and with_libigl)
+            results[(shell, family)] = rows
+            r = rows["0.5"]
+            print(f"  {family:8s} {r['panels']} panels: deviation {r['max_deviation_before_mm']:.3g} -> "
+                  f"{r['max_deviation_after_mm']:.3g} mm, {r['iterations']} iterations, distance max "
+                  f"{r['max_distance_mm']:.3g} mm, {r['time_helper_s']:.2f} s", flush=True)
+    info["load_after"] = os.getloadavg()
+    outdir = Path(args.outdir) if args.outdir else ROOT / "out" / "bench"
+    outdir.mkdir(parents=True, exist_ok=True)
+    with open(outdir / "fabrication.json", "w") as out:
+        json.dump({"machine": info, "results": {f"{s}/{f}": r for (s, f), r in results.items()}},
+                  out, indent=1)
+    doc = (outdir / "fabrication.md") if (args.quick or args.shells) else \
+        ROOT / "docs" / "benchmarks" / "fabrication.md"
+    write_markdown(doc, results, info)
+    print(f"written {doc} and {outdir / 'fabrication.json'}")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

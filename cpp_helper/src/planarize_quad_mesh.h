@@ -1,0 +1,94 @@
+// planarize_quad_mesh: moves the vertices of a polygon mesh (quads and trimmed boundary
+// polygons) until every face is planar within a tolerance, staying close to a reference
+// triangle surface, with the boundary on the reference's boundary and the mesh fair.
+//
+// Local-global projection (Shape-Up / ShapeOp, Bouaziz et al. 2012) with Anderson
+// acceleration (Peng et al. 2018). Unknowns X (n x 3); energy, every term a squared length
+// (so the weights are dimensionless):
+//   w_p sum_f |C_f X_f - T_f|^2        planarity: C_f centres the corners of face f; T_f are
+//                                        the centred corners moved along the face's best-fit
+//                                        normal until each is within slab = tolerance / 2 of
+//                                        the plane (the projection onto "flat enough": a face
+//                                        already that flat is not pulled flatter, so the mesh
+//                                        moves only where it must);
+//   w_c sum_(free v) |x_v - s_v|^2      closeness: s_v the closest point of the reference;
+//   w_b sum_(held v) |x_v - b_v|^2      boundary: b_v the point of the reference's boundary
+//                                        polyline closest to the input x_v, fixed. Held are the
+//                                        boundary vertices that start on it (closer than a
+//                                        quarter of their shortest edge; where the mesh covers
+//                                        only part of the reference its boundary is free).
+//                                        Sliding along the boundary gains little and collapses
+//                                        short trimmed edges and plan corners;
+//   w_x |X - X_in|^2                    position: closeness alone lets the mesh slide along
+//                                        the surface, and shrinking a grid flattens its panels
+//                                        (the twist of a quad goes with its area);
+//   w_f |D (X - X_in)|^2                fairness of the change: D the second differences
+//                                        along the polylines (polyline_fairness). Penalising
+//                                        D X itself would pull a curved shell inwards by about
+//                                        kappa h^2 per vertex (8 mm on the sample domes with
+//                                        200 mm panels), far more than the tolerance; this
+//                                        keeps the input's fairness and leaves a planar input
+//                                        where it is.
+// Local step: T_f and s_v at the current X. Global step: the normal equations, one matrix
+// for x, y and z, factored by CHOLMOD (pattern analysed once, refactored only when a weight
+// grows). Anderson acceleration combines the last `history` steps into the one whose fixed-
+// point residual is smallest, and falls back to the plain step whenever that would raise the
+// energy.
+// Weights (defaults): planarity starts 100 times stronger than closeness, so that the first
+// steps already aim at the constrained solution (starting weak and growing slowly takes many
+// more iterations and moves the mesh farther). Planarity is the fabrication requirement:
+// when the largest deviation has fallen by less than 10% in 10 iterations, w_p is multiplied
+// by 4 and w_b by 2 (up to w_p = 1e4 times its start). At that largest weight the iteration
+// stops as "stalled" once the deviation falls by less than 1% in 30 iterations: the input is
+// too far from any planar-quad mesh with this boundary. Such inputs exist: a grid that is not
+// a conjugate net cannot be planar with its vertices on the surface; the planar panels along
+// a straight boundary line all contain that line and share edges, so they are one plane (a
+// flat band along each straight edge of a vault); a panel with three corners on a planar
+// boundary curve lies in that curve's plane. The reported distances say what planarity cost.
+// Stops when every face deviates at most `tolerance` from its best-fit plane (deviation as in
+// polygon_planes), when stalled, or after max_iterations global steps.
+//
+// Input:  mesh (checked: check_polygon_mesh, polygon_vertex_rings, polygon_planes), the
+//         reference surface, parameters (tolerance in the mesh's length unit).
+// Output: the moved vertices; per iteration k (k = 0: the input) the largest face deviation,
+//         the mean and largest vertex distance to the reference surface (mesh units) and w_p;
+//         why it stopped; which vertices were held on the boundary.
+// Throws InvalidMeshError for a bad mesh, std::invalid_argument for bad parameters.
+#pragma once
+#include <vector>
+
+#include "polygon_mesh.h"
+#include "reference_surface.h"
+
+namespace sspq {
+
+struct PlanarizeParameters {
+  double tolerance = 0.5;           // mesh units, > 0
+  int max_iterations = 1000;        // >= 0
+  double planarity_weight = 100.0;  // w_p at the start, > 0
+  double closeness_weight = 1.0;    // w_c, > 0
+  double boundary_weight = 1000.0;  // w_b at the start, > 0
+  double fairness_weight = 0.01;    // w_f, >= 0
+  double position_weight = 0.1;     // w_x, >= 0
+  int history = 5;                  // Anderson acceleration depth; 0: plain local-global
+};
+
+struct PlanarizeIteration {
+  double max_deviation, mean_distance, max_distance, planarity_weight;
+};
+
+// Why the iteration stopped: every face within the tolerance; no progress at the largest
+// planarity weight; max_iterations reached.
+enum class PlanarizeStop { tolerance, stalled, iteration_limit };
+
+struct PlanarizeResult {
+  Vertices V;
+  std::vector<PlanarizeIteration> history;  // history.size() - 1 iterations were made
+  PlanarizeStop stop = PlanarizeStop::iteration_limit;
+  std::vector<char> held;                   // per vertex: kept on the reference's boundary
+};
+
+PlanarizeResult planarize_quad_mesh(const PolygonMesh& mesh, const ReferenceSurface& reference,
+                                    const PlanarizeParameters& parameters);
+
+}  // namespace sspq

@@ -1,0 +1,33 @@
+// ReferenceSurface: the input triangle surface of a shell, and its boundary polyline, for
+// closest-point queries (CGAL AABB trees; queries are thread-safe once built).
+//
+// Input:  V (n x 3), F (m x 3), checked here by validate_mesh (length unit L, FreeCAD: mm).
+// Queries: the closest point (L) of the surface, or of its boundary edges, to a point.
+// A closed surface has no boundary: closest_boundary_point then returns closest_point.
+#pragma once
+#include <memory>
+
+#include "triangle_mesh.h"
+
+namespace sspq {
+
+class ReferenceSurface {
+ public:
+  ReferenceSurface(const Vertices& V, const Faces& F);
+  ~ReferenceSurface();
+  ReferenceSurface(const ReferenceSurface&) = delete;
+  ReferenceSurface& operator=(const ReferenceSurface&) = delete;
+
+  Eigen::Vector3d closest_point(const Eigen::Vector3d& p) const;
+  Eigen::Vector3d closest_boundary_point(const Eigen::Vector3d& p) const;
+  bool has_boundary() const;
+
+ private:
+  struct Trees;
+  std::unique_ptr<Trees> trees_;
+};
+
+// Distances (L) from each row of P to the surface.
+Scalars distances_to_surface(const ReferenceSurface& surface, const Vertices& P);
+
+}  // namespace sspq

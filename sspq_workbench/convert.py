@@ -1,0 +1,118 @@
+"""The main job: a self-supporting shell (triangle mesh) in, cut-ready glass panels out.
+
+    import sspq_workbench as sspq
+    result = sspq.convert("shell.obj", "out/shell", panel_size=800, thickness=10, gap=6)
+    result = sspq.convert(mesh_feature, "out/shell")        # a FreeCAD Mesh object works too
+    result.summary["within_tolerance"], result.summary["self_support"]
+
+Stages: remesh (sspq_workbench.remesh: field, cut graph, integer-grid map, quad extraction),
+fabricate (planarisation, panel solids, reports, STEP, cut sheets) and the self-support
+check of the input shell and of the panels, side by side in report.json (paper Table 3).
+Every output is in millimetres; `units` names the input's length unit.
+"""
+
+import math
+import os
+import time
+from dataclasses import dataclass
+
+import numpy as np
+
+from .fabrication import MM_PER_UNIT, fabricate
+from .mesh_arrays import as_triangle_mesh
+from .panel_report import GLASS_DENSITY, write_report_json
+from .panels import DEFAULT_GAP, DEFAULT_THICKNESS
+from .planarize import DEFAULT_TOLERANCE
+from .progress import as_progress
+from .remesh import remesh
+from .self_support import check_self_supporting
+
+# Without a panel size, aim at this many panels: h = sqrt(surface area / count).
+DEFAULT_PANEL_COUNT = 500
+STAGES = ("read", "remesh", "fabricate", "self_support")
+
+
+@dataclass(frozen=True)
+class ConvertResult:
+    """remeshed: the RemeshResult (mm); fabricated: the FabricationResult; summary: the
+    contents of report.json (JSON-safe); files: what was written (key -> path)."""
+
+    remeshed: object
+    fabricated: object
+    summary: dict
+    files: dict
+
+
+def default_panel_size(V, F, panel_count=DEFAULT_PANEL_COUNT):
+    """Panel edge length (V's unit) for about `panel_count` square panels on (V, F)."""
+    area = 0.5 * np.linalg.norm(np.cross(V[F[:, 1]] - V[F[:, 0]], V[F[:, 2]] - V[F[:, 0]]),
+                                axis=1).sum()
+    return math.sqrt(area / panel_count)
+
+
+def _read_shell(source):
+    """(V, F) of a mesh file path, a FreeCAD mesh (Mesh.Mesh or Mesh::Feature) or a (V, F)
+    pair."""
+    if isinstance(source, (str, os.PathLike)):
+        from .mesh_io import read_mesh
+        return read_mesh(source)
+    if isinstance(source, tuple) and len(source) == 2:
+        return as_triangle_mesh(*source)
+    from .freecad_mesh import mesh_to_arrays
+    return mesh_to_arrays(source)
+
+
+def convert(source, out_dir, panel_size=None, thickness=DEFAULT_THICKNESS, gap=DEFAULT_GAP,
+            tolerance=DEFAULT_TOLERANCE, units="mm", field="conjugate", step=True,
+            progress=None):
+    """Turn the shell `source` (see _read_shell) into glass panels written to `out_dir`:
+    quads.obj, panels.step, report.json, report.csv, report.html, cutsheets.dxf and
+    cutsheets.svg, all in mm. panel_size: target panel edge length in mm (default: about
+    DEFAULT_PANEL_COUNT panels); thickness, gap, tolerance in mm; units: the input's length
+    unit ("mm" or "m"); field: "conjugate" or "principal". Returns a ConvertResult.
+    Raises InvalidMeshError, ParameterisationError, ValueError or FreeCADMissingError with
+    a message that says what to change; nothing is written before the panels exist."""
+    if units not in MM_PER_UNIT:
+        raise ValueError(f"units must be one of {', '.join(MM_PER_UNIT)}, got {units!r}")
+    progress = as_progress(progress)
+    timings = {}
+    with progress.run(STAGES):
+        progress.stage("read")
+        clock = time.perf_counter()
+        V, F = _read_shell(source)
+        V = V * MM_PER_UNIT[units]
+        if panel_size is None:
+            panel_size = default_panel_size(V, F)
+        timings["read"] = time.perf_counter() - clock
+
+        progress.stage("remesh")
+        clock = time.perf_counter()
+        remeshed = remesh(V, F, panel_size=panel_size, field=field)
+        timings["remesh"] = time.perf_counter() - clock
+
+        progress.stage("fabricate")
+        clock = time.perf_counter()
+        fabricated = fabricate(remeshed.quads, V, F, out_dir=out_dir, thickness=thickness,
+                               gap=gap, tolerance=tolerance, step=step)
+        timings["fabricate"] = time.perf_counter() - clock
+
+        progress.stage("self_support")
+        clock = time.perf_counter()
+        shell_check = check_self_supporting(V, F, material="shell")
+        panel_check = check_self_supporting(fabricated.mesh.V, fabricated.mesh.faces(),
+                                            material="glass", thickness=thickness,
+                                            density=GLASS_DENSITY)
+        timings["self_support"] = time.perf_counter() - clock
+
+    summary = dict(fabricated.summary)
+    summary["panel_size_mm"] = float(panel_size)
+    summary["field"] = field
+    summary["remesh"] = {key: value for key, value in remeshed.measures.items()
+                         if isinstance(value, (int, float, str, bool))}
+    summary["self_support"] = {"input": shell_check.to_dict(), "panels": panel_check.to_dict()}
+    summary["timings_s"] = dict(fabricated.summary["timings_s"],
+                                **{f"remesh_{k}": v for k, v in remeshed.timings.items()},
+                                **timings)
+    # fabricate wrote the panels' report; add the remesh and the checks to it.
+    write_report_json(fabricated.files["json"], summary, fabricated.panels)
+    return ConvertResult(remeshed, fabricated, summary, dict(fabricated.files))

@@ -1,0 +1,137 @@
+"""Planarisation of a PQ mesh near its reference surface (issue 5), done by the helper.
+
+    from sspq_workbench.planarize import planarize
+    result = planarize(quads, V_ref, F_ref, tolerance=0.5)   # quads: a PolygonMesh, in mm
+    result.mesh                  # the planarised PolygonMesh (same faces, moved vertices)
+    result.stop_reason           # "tolerance", "stalled" or "iteration limit"
+    result.max_deviation_mm      # per iteration, [0] the input
+
+The solver (cpp_helper/src/planarize_quad_mesh.h) is a local-global projection in the style
+of Shape-Up/ShapeOp with Anderson acceleration. Every face (quads and trimmed polygons of
+any corner count) is projected onto "flat enough": its corners within tolerance / 2 of its
+best-fit plane, so faces that are flat enough are not pulled flatter; vertices are kept
+near their closest points on the reference surface, boundary vertices that start on the
+reference's boundary at their points on it, all vertices near their input positions
+(closeness alone would let the mesh slide along the surface), and the change smooth along
+the polylines. Planarity is the requirement: when progress stalls the planarity weight grows
+(x4, the boundary weight x2), so the tolerance is reached at the cost of distance where the
+input is far from any planar-quad mesh; the result reports that distance. Where even the
+largest weight makes no progress it stops "stalled" (a boundary that forbids planar panels,
+a grid far from any conjugate net).
+
+Planarity deviation of a panel: the largest distance of a corner from the panel's
+least-squares plane, in the mesh's length unit (mm).
+"""
+
+from dataclasses import dataclass
+from typing import NamedTuple
+
+import numpy as np
+
+from .mesh_arrays import as_triangle_mesh
+from .polygon_mesh import PolygonMesh
+
+DEFAULT_TOLERANCE = 0.5        # mm: float glass panels of a shell of metres
+DEFAULT_MAX_ITERATIONS = 1000
+
+
+@dataclass(frozen=True)
+class PlanarizeWeights:
+    """Weights of the solver's energy terms (dimensionless: every term is a squared length).
+
+    planarity: start value of the planarity weight (x4 whenever progress stalls, up to 1e4
+        times this). 100 x closeness: the first steps already aim at the planar solution;
+        starting weak and growing takes more iterations and moves the mesh farther.
+    closeness: pull of each vertex to its closest point on the reference surface.
+    boundary: pull of the boundary vertices that start on the reference's boundary back to
+        their (fixed) boundary points; start value, x2 whenever planarity grows, so that
+        planarity wins a conflict in the end while the boundary still beats closeness.
+    position: pull to the input position, a tenth of closeness: enough that the mesh does
+        not slide (or shrink) along the surface to flatten its panels.
+    fairness: second differences of the change along the polylines.
+    history: Anderson acceleration depth (0: plain local-global).
+    How they were chosen: docs/benchmarks/fabrication.md.
+    """
+
+    planarity: float = 100.0
+    closeness: float = 1.0
+    boundary: float = 1000.0
+    position: float = 0.1
+    fairness: float = 0.01
+    history: int = 5
+
+
+# stop_reason -> how the reports say it
+STOP_REASONS = {"tolerance": "reached the tolerance",
+                "stalled": "stalled (no progress at the largest planarity weight)",
+                "iteration limit": "stopped at the iteration limit"}
+
+
+class Planarization(NamedTuple):
+    """What planarize returns. stop_reason: one of STOP_REASONS ("stalled": no progress at the
+    largest planarity weight, the input is too far from a planar-quad mesh to reach the
+    tolerance while keeping its boundary). Per-iteration arrays have one entry per iteration plus one,
+    [0] being the input: max_deviation_mm (largest panel deviation), mean_distance_mm and
+    max_distance_mm (vertex distance to the reference surface), planarity_weight.
+    held_boundary: the boundary vertices that started on the reference's boundary (closer
+    than a quarter of their shortest edge) and were kept near it."""
+
+    mesh: PolygonMesh
+    stop_reason: str
+    tolerance_mm: float
+    max_deviation_mm: np.ndarray
+    mean_distance_mm: np.ndarray
+    max_distance_mm: np.ndarray
+    planarity_weight: np.ndarray
+    held_boundary: np.ndarray  # (n,) bool: vertices kept on the reference's boundary
+
+    @property
+    def iterations(self):
+        return len(self.max_deviation_mm) - 1
+
+    @property
+    def reached_tolerance(self):
+        return self.stop_reason == "tolerance"
+
+    def report_line(self):
+        return (f"planarisation: {self.iterations} iterations, {STOP_REASONS[self.stop_reason]}; "
+                f"largest deviation {self.max_deviation_mm[0]:.3g} -> "
+                f"{self.max_deviation_mm[-1]:.3g} mm (tolerance {self.tolerance_mm:g} mm), "
+                f"distance to the surface mean {self.mean_distance_mm[-1]:.3g}, "
+                f"max {self.max_distance_mm[-1]:.3g} mm")
+
+
+def planarize(mesh, reference_V, reference_F, tolerance=DEFAULT_TOLERANCE,
+              max_iterations=DEFAULT_MAX_ITERATIONS, weights=PlanarizeWeights()):
+    """Planarise the PolygonMesh `mesh` near the triangle surface (reference_V, reference_F),
+    all in the same length unit (mm), until every panel deviates at most `tolerance` from
+    its best-fit plane or max_iterations iterations have run. Returns a Planarization.
+    Raises InvalidMeshError for an unusable mesh or reference (empty, NaN, bad indices,
+    non-manifold, degenerate faces), ValueError for a bad tolerance, iteration count or
+    weight."""
+    if not isinstance(mesh, PolygonMesh):
+        raise TypeError(f"mesh must be a PolygonMesh, got {type(mesh).__name__}")
+    reference_V, reference_F = as_triangle_mesh(reference_V, reference_F)
+    tolerance = check_positive_length(tolerance, "tolerance")
+    if not isinstance(max_iterations, (int, np.integer)) or max_iterations < 0:
+        raise ValueError(f"max_iterations must be an integer >= 0, got {max_iterations!r}")
+    from ._native import helper
+    out = helper.planarize_polygon_mesh(
+        mesh.V, mesh.start, mesh.index, reference_V, reference_F, tolerance,
+        int(max_iterations), weights.planarity, weights.closeness, weights.boundary,
+        weights.fairness, weights.position, weights.history)
+    return Planarization(PolygonMesh(out["V"], mesh.start, mesh.index),
+                         out["stop_reason"], tolerance, out["max_deviation"],
+                         out["mean_distance"], out["max_distance"], out["planarity_weight"],
+                         out["held_boundary"])
+
+
+def check_positive_length(value, name):
+    """value as a float, or ValueError unless it is a finite number > 0."""
+    try:
+        value = float(value)
+    except (TypeError, ValueError):
+        raise ValueError(f"{name} must be a length in mm > 0, got {value!r}") from None
+    if not np.isfinite(value) or value <= 0:
+        raise ValueError(f"{name} must be a length in mm > 0, got {value!r}")
+    return value

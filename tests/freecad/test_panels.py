@@ -1,0 +1,161 @@
+"""Panel solids, the panel document object, the report spreadsheet and the STEP file, in
+FreeCAD's App (issue 5)."""
+
+import json
+
+import numpy as np
+import pytest
+
+import sspq_workbench as sspq
+from lifted_quad_grids import grid_triangles, lifted_quad_grid, perturb, quad_grid
+from sspq_workbench.fabrication import fabricate
+from sspq_workbench.freecad_mesh import add_mesh_object
+from sspq_workbench.panel_export import ASSEMBLY_NAME, export_step, step_product_names
+from sspq_workbench.panel_geometry import panel_names, panel_outlines, panel_planes
+from sspq_workbench.panel_object import PROXY_TYPE, input_quads, output_quads
+from sspq_workbench.panels import face_colors, make_panels, make_report_spreadsheet, panel_solids
+
+
+@pytest.fixture(scope="module")
+def dome_case():
+    V, F = sspq.sample("dome", faces=3000)
+    return perturb(lifted_quad_grid(V, F, 900.0), 1.0, seed=6), V, F
+
+
+def solid_thickness(solid):
+    """Distance between the solid's two largest (parallel) faces."""
+    faces = sorted(solid.Faces, key=lambda f: f.Area)[-2:]
+    a, b = faces
+    n = a.Surface.Axis
+    return abs((b.CenterOfMass - a.CenterOfMass).dot(n))
+
+
+def test_step_has_one_valid_named_solid_per_panel(freecad, dome_case, tmp_path):
+    import Part
+
+    quads, V, F = dome_case
+    result = fabricate(quads, V, F, out_dir=tmp_path, thickness=12.0, gap=4.0)
+    step = tmp_path / "panels.step"
+    assert result.files["step"] == str(step)
+    names = panel_names(result.mesh.face_count)
+    assert step_product_names(step) == [ASSEMBLY_NAME] + names
+    shape = Part.read(str(step))
+    assert len(shape.Solids) == result.mesh.face_count
+    corners = result.mesh.corner_counts()
+    for solid, k, outline in zip(shape.Solids, corners, result.outlines):
+        assert solid.isValid()
+        assert len(solid.Faces) == k + 2
+        assert all(face.Surface.TypeId == "Part::GeomPlane" for face in solid.Faces)
+        assert solid_thickness(solid) == pytest.approx(12.0, rel=1e-6)
+        area = 0.5 * abs(np.cross(outline, np.roll(outline, -1, axis=0)).sum())
+        assert solid.Volume == pytest.approx(area * 12.0, rel=1e-6)
+    summary = json.loads((tmp_path / "report.json").read_text())
+    assert "solids" in summary["timings_s"] and "step" in summary["timings_s"]
+
+
+def test_panel_solids_lie_on_the_panel_planes(freecad, dome_case):
+    quads, V, F = dome_case
+    planes = panel_planes(quads)
+    outlines = panel_outlines(quads, planes, gap=0.0)
+    solids = panel_solids(planes, outlines, thickness=8.0)
+    for f, solid in enumerate(solids):
+        bottom = min(solid.Faces, key=lambda face: face.CenterOfMass.dot(
+            freecad.Vector(*planes.normal[f])))
+        for vertex in bottom.Vertexes:
+            p = np.array([vertex.X, vertex.Y, vertex.Z])
+            assert abs((p - planes.origin[f]) @ planes.normal[f]) < 1e-9
+        # The glass lies on the side the normal points to.
+        assert (np.array(solid.CenterOfMass) - planes.origin[f]) @ planes.normal[f] == \
+            pytest.approx(4.0, rel=1e-6)
+
+
+def test_panel_object_recomputes_and_survives_save(freecad, doc, dome_case, tmp_path):
+    quads, V, F = dome_case
+    shell = add_mesh_object(doc, V, F, "shell")
+    obj = make_panels(doc, quads, source=shell, thickness=10.0, gap=0.0, tolerance=0.5)
+    assert obj.TypeId == "Part::FeaturePython"
+    assert len(obj.Shape.Solids) == quads.face_count
+    assert max(obj.Deviation) <= 0.5
+    assert "reached the tolerance" in obj.Status
+    assert obj.PanelNames == panel_names(quads.face_count)
+    np.testing.assert_array_equal(input_quads(obj).V, quads.V)
+    volume = obj.Shape.Volume
+    obj.Thickness = 20.0
+    doc.recompute()
+    assert obj.Shape.Volume == pytest.approx(2 * volume, rel=1e-9)
+    obj.Tolerance = 0.2
+    doc.recompute()
+    assert max(obj.Deviation) <= 0.2
+    planarised = output_quads(obj)
+    assert np.abs(planarised.V - quads.V).max() > 0  # it did move the vertices
+
+    state = obj.Proxy.__getstate__()
+    assert json.loads(json.dumps(state)) == state == obj.Proxy.dumps()
+    assert state["type"] == PROXY_TYPE
+    path = tmp_path / "panels.FCStd"
+    doc.saveAs(str(path))
+    copy = tmp_path / "copy.FCStd"  # the saved file opened as a second document
+    copy.write_bytes(path.read_bytes())
+    reopened = freecad.openDocument(str(copy))
+    try:
+        again = reopened.getObject(obj.Name)
+        assert again.Proxy.__getstate__()["type"] == PROXY_TYPE
+        assert len(again.Shape.Solids) == quads.face_count
+        again.JointGap = 6.0
+        reopened.recompute()
+        assert again.Shape.Volume < 20.0 * sum(
+            0.5 * abs(np.cross(o, np.roll(o, -1, axis=0)).sum())
+            for o in panel_outlines(planarised, panel_planes(planarised), 0.0))
+    finally:
+        freecad.closeDocument(reopened.Name)
+
+
+def test_panel_object_without_source_keeps_the_quads(freecad, doc):
+    quads = perturb(quad_grid(4, 3, 800, 600), 0.1, seed=1)
+    obj = make_panels(doc, quads, thickness=6.0)
+    assert "no Source" in obj.Status
+    np.testing.assert_array_equal(output_quads(obj).V, quads.V)
+    assert len(obj.Shape.Solids) == 12
+
+
+def test_bad_parameters_of_the_panel_object(freecad, doc):
+    quads = quad_grid(2, 2, 400, 400)
+    with pytest.raises(ValueError, match="thickness must be a length in mm > 0"):
+        make_panels(doc, quads, thickness=0.0)
+    from sspq_workbench.errors import InvalidMeshError
+    with pytest.raises(InvalidMeshError, match="joint gap of 300 mm is too large"):
+        make_panels(doc, quads, gap=300.0)
+
+
+def test_face_colors_match_the_compound(freecad, doc):
+    quads = quad_grid(3, 2, 600, 400)
+    obj = make_panels(doc, quads)
+    colors = face_colors(np.array([0.0, 0.1, 0.2, 0.3, 0.6, 0.45]), 0.5, quads.corner_counts())
+    assert len(colors) == len(obj.Shape.Faces)
+    assert colors[4 * 6] == (1.0, 0.0, 1.0)  # panel 4 is above the tolerance: magenta
+
+
+def test_report_spreadsheet_holds_the_table(freecad, doc):
+    noisy = perturb(quad_grid(4, 4, 800, 800), 1.0, seed=8)
+    V, F = grid_triangles(8, 800, 800)
+    result = fabricate(noisy, V, F)
+    sheet = make_report_spreadsheet(doc, result.panels, result.summary)
+    assert sheet.get("A1") == "id" and sheet.get("B1") == "name"
+    for f in (0, 7, 15):
+        row = f + 2
+        assert sheet.get(f"B{row}") == result.panels.names[f]
+        assert float(sheet.get(f"G{row}")) == pytest.approx(result.panels.deviation_after_mm[f],
+                                                            rel=1e-8)
+    values = {sheet.get(f"M{r}"): sheet.get(f"N{r}") for r in range(1, 40)
+              if sheet.getContents(f"M{r}")}
+    assert float(values["within_tolerance"]) == result.summary["within_tolerance"]
+    assert float(values["glass_mass_kg"]) == pytest.approx(result.summary["glass_mass_kg"])
+
+
+def test_export_step_names_every_solid(freecad, tmp_path):
+    import Part
+
+    boxes = [Part.makeBox(100, 50, 10, freecad.Vector(200 * i, 0, 0)) for i in range(3)]
+    export_step(tmp_path / "boxes.step", boxes, ["first", "second", "it's"])
+    assert step_product_names(tmp_path / "boxes.step") == [ASSEMBLY_NAME, "first", "second", "it's"]
+    assert freecad.listDocuments() == {} or ASSEMBLY_NAME not in freecad.listDocuments()

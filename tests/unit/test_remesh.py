@@ -1,0 +1,212 @@
+"""Remeshing into quad panels: cut graph, integer-grid map, quad extraction, measures, CLI."""
+
+import json
+import math
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+
+import sspq_workbench as sspq
+from sspq_workbench._native import helper
+from sspq_workbench.cut_graph import cut_graph, frame_matching
+from sspq_workbench.errors import InvalidMeshError, ParameterisationError
+from sspq_workbench.remesh import refine_1_to_4, remesh
+
+SHELLS = ("dome", "square", "rect", "lshape", "holes", "anisotropic")
+
+
+def flat_square(cells=20, side=10.0):
+    x, y = np.meshgrid(np.linspace(0, side, cells + 1), np.linspace(0, side, cells + 1))
+    V = np.stack([x.ravel(), y.ravel(), np.zeros(x.size)], axis=1)
+    F = []
+    for j in range(cells):
+        for i in range(cells):
+            a = j * (cells + 1) + i
+            F += [[a, a + 1, a + cells + 2], [a, a + cells + 2, a + cells + 1]]
+    return V, np.array(F, dtype=np.int32)
+
+
+def constant_directions(F, u):
+    u = np.tile(np.asarray(u, dtype=float), (len(F), 1))
+    return u, np.cross([0.0, 0.0, 1.0], u)
+
+
+def panel_size_for(V, F, panels):
+    area = 0.5 * np.linalg.norm(np.cross(V[F[:, 1]] - V[F[:, 0]], V[F[:, 2]] - V[F[:, 0]]),
+                                axis=1).sum()
+    return math.sqrt(area / panels)
+
+
+@pytest.mark.parametrize("h, n", [(1.0, 10), (2.5, 4), (0.5, 20)])
+def test_flat_square_with_constant_field_is_the_exact_grid(h, n):
+    V, F = flat_square()
+    result = remesh(V, F, panel_size=h, directions=constant_directions(F, [1.0, 0.0, 0.0]))
+    quads = result.quads
+    assert quads.face_count == n * n
+    assert np.all(quads.corner_counts() == 4)
+    assert len(quads.V) == (n + 1) ** 2
+    assert np.allclose(quads.V[:, :2] / h, np.round(quads.V[:, :2] / h), atol=1e-9)
+    for face in quads.faces():
+        P = quads.V[face]
+        edges = np.linalg.norm(P - np.roll(P, -1, axis=0), axis=1)
+        assert np.allclose(edges, h, atol=1e-9)
+        # counter-clockwise about +z, like the input
+        assert np.cross(P[1] - P[0], P[2] - P[0])[2] > 0
+    assert result.measures["gamma"] == pytest.approx(0.0, abs=1e-12)
+    assert result.measures["phi"] == pytest.approx(0.0, abs=1e-9)
+
+
+def test_flat_square_trims_the_last_column_and_row():
+    V, F = flat_square()
+    result = remesh(V, F, panel_size=1.3, directions=constant_directions(F, [1.0, 0.0, 0.0]))
+    assert result.quads.face_count == 64            # ceil(10 / 1.3) ** 2
+    assert result.measures["area_ratio"] == pytest.approx(1.0, abs=1e-12)
+    assert result.measures["max_distance"] < 1e-12
+
+
+def test_cylinder_quads_follow_the_rulings_and_are_planar():
+    V, F = sspq.sample("cylinder", faces=8000, pattern="consistent")
+    n = np.cross(V[F[:, 1]] - V[F[:, 0]], V[F[:, 2]] - V[F[:, 0]])
+    n /= np.linalg.norm(n, axis=1, keepdims=True)
+    u = np.tile([0.0, 0.0, 1.0], (len(F), 1))
+    result = remesh(V, F, panel_size=0.2, directions=(u, np.cross(n, u)))
+    m = result.measures
+    assert m["other_faces"] == 0 and m["quads"] > 500
+    assert m["gamma"] < 1e-12
+    assert m["max_planarity_deviation_ratio"] < 1e-12
+    # every quad has two edges along rulings (constant angle about the axis)
+    quads = result.quads
+    theta = np.arctan2(quads.V[:, 1], quads.V[:, 0])
+    for face in quads.faces()[:100]:
+        t = theta[face]
+        same = np.isclose(np.cos(t - np.roll(t, -1)), 1.0, atol=1e-12)
+        assert same.sum() == 2
+
+
+def test_frame_matching_agrees_with_the_field():
+    V, F = sspq.sample("lshape", faces=4000)
+    field = sspq.conjugate_field(V, F)
+    across = helper.validate_mesh(V, F)["face_across"]
+    assert np.array_equal(frame_matching(V, F, across, field.u), field.matching)
+
+
+def _manifold_and_trimmed(result, V, F):
+    quads = result.quads
+    ring_start, _, on_boundary = helper.polygon_vertex_rings(quads.V, quads.start, quads.index)
+    for face in quads.faces():
+        if len(face) != 4:  # a trimmed panel touches the boundary
+            assert on_boundary[face].any()
+    assert len(np.unique(quads.V.round(9), axis=0)) == len(quads.V)  # no duplicate vertices
+    # every interior edge is shared by two faces, every boundary edge is on the boundary
+    count = {}
+    for face in quads.faces():
+        for a, b in zip(face, face[1:] + face[:1]):
+            count[(min(a, b), max(a, b))] = count.get((min(a, b), max(a, b)), 0) + 1
+    assert max(count.values()) <= 2
+    for (a, b), c in count.items():
+        if c == 1:
+            assert on_boundary[a] and on_boundary[b]
+
+
+@pytest.mark.parametrize("name", SHELLS)
+def test_sample_shells(name):
+    V, F = sspq.sample(name, faces=8000)
+    h = panel_size_for(V, F, 600)
+    results = {mode: remesh(V, F, panel_size=h, field=mode) for mode in ("conjugate", "principal")}
+    for result in results.values():
+        m = result.measures
+        _manifold_and_trimmed(result, V, F)
+        assert abs(m["area_ratio"] - 1.0) < 0.02
+        assert m["flipped_faces"] == 0
+        assert m["max_distance"] < 1e-6 * h
+        assert 400 < m["quads"] < 800
+        assert m["quads"] > 2 * m["other_faces"]
+    # Honest bound (docs/benchmarks/remesh.md): on these shells the conjugate field is
+    # within a degree of the principal one, so gamma differs by about 1%.
+    assert results["conjugate"].measures["gamma"] < 1.05 * results["principal"].measures["gamma"]
+
+
+def test_closed_and_several_component_surfaces():
+    V, F = sspq.sample("torus", faces=8000)           # genus 1, no boundary
+    torus = remesh(V, F, panel_size=0.4)
+    assert torus.measures["other_faces"] == 0 and torus.measures["flipped_faces"] == 0
+    V1, F1 = flat_square()
+    V2 = V1 + [20.0, 0.0, 0.0]
+    V, F = np.vstack([V1, V2]), np.vstack([F1, F1 + len(V1)])
+    two = remesh(V, F, panel_size=1.0, directions=constant_directions(F, [1.0, 0.0, 0.0]))
+    assert two.quads.face_count == 200
+
+
+def test_several_boundary_loops_cut_to_a_disk():
+    V, F = sspq.sample("holes", faces=4000)
+    field = sspq.conjugate_field(V, F)
+    across = helper.validate_mesh(V, F)["face_across"]
+    area = np.ones(len(F))
+    cut = cut_graph(V, F, across, field.matching.astype(np.int64), area)
+    # combed matching is 0 off the cuts, and the cut mesh is one disk: V - E + F = 1
+    interior = across >= 0
+    assert np.all(cut.matching[interior & ~cut.cut] == 0)
+    k = len(cut.sector_vertex)
+    edges = (interior & ~cut.cut).sum() // 2 + (~interior).sum() + cut.cut.sum()
+    assert k - edges + len(F) == 1
+
+
+def test_coarse_input_is_refined_and_measured_against_the_original():
+    V, F = sspq.sample("dome", faces=300)
+    h = panel_size_for(V, F, 400)
+    result = remesh(V, F, panel_size=h)
+    assert result.measures["refinements"] >= 1
+    assert len(result.refined_F) == len(F) * 4 ** result.measures["refinements"]
+    assert result.measures["max_distance"] < 1e-6 * h
+    V2, F2 = refine_1_to_4(V, F)
+    edges = np.unique(np.sort(np.concatenate([F[:, [0, 1]], F[:, [1, 2]], F[:, [2, 0]]]), axis=1),
+                      axis=0)
+    assert len(F2) == 4 * len(F) and len(V2) == len(V) + len(edges)
+    helper.validate_mesh(V2, F2)  # consistently oriented and manifold
+
+
+def test_deterministic():
+    V, F = sspq.sample("lshape", faces=4000)
+    a = remesh(V, F, panel_size=500.0)
+    b = remesh(V, F, panel_size=500.0)
+    assert np.array_equal(a.quads.V, b.quads.V) and np.array_equal(a.quads.index, b.quads.index)
+
+
+def test_errors():
+    V, F = sspq.sample("dome", faces=2000)
+    with pytest.raises(ParameterisationError, match="larger than half"):
+        remesh(V, F, panel_size=1e6)
+    with pytest.raises(ValueError, match="panel_size"):
+        remesh(V, F, panel_size=-1.0)
+    with pytest.raises(ValueError, match="unknown field"):
+        remesh(V, F, panel_size=500.0, field="smooth")
+    u = np.tile([1.0, 0.0, 0.0], (len(F), 1))
+    with pytest.raises(ParameterisationError, match="degenerate"):
+        remesh(V, F, panel_size=500.0, directions=(u, u))
+    with pytest.raises(InvalidMeshError):
+        remesh(V, np.array([[0, 1, 1]]), panel_size=1.0)
+
+
+def test_command_line_report(tmp_path):
+    V, F = sspq.sample("square", faces=3000)
+    mesh = tmp_path / "square.obj"
+    sspq.write_mesh(mesh, V, F)
+    out, report = tmp_path / "quads.obj", tmp_path / "report.json"
+    run = subprocess.run([sys.executable, "-m", "sspq_workbench", "remesh", str(mesh),
+                          "--panel-size", "600", "-o", str(out), "--report", str(report)],
+                         capture_output=True, text=True)
+    assert run.returncode == 0, run.stderr
+    data = json.loads(report.read_text())
+    for key in ("quads", "other_faces", "gamma", "phi", "max_distance", "mean_distance",
+                "singularities", "timings_s"):
+        assert key in data
+    assert set(data["timings_s"]) >= {"field", "cut_graph", "parameterisation", "extraction"}
+    quads = sspq.read_polygon_mesh(out)
+    assert quads.face_count == data["quads"] + data["other_faces"]
+    bad = subprocess.run([sys.executable, "-m", "sspq_workbench", "remesh", str(mesh),
+                          "--panel-size", "1e7", "-o", str(tmp_path / "x.obj")],
+                         capture_output=True, text=True)
+    assert bad.returncode == 2 and "panel size" in bad.stderr
+    assert not (tmp_path / "x.obj").exists()
