@@ -82,19 +82,12 @@ def _stage_printer():
     return CallbackProgress(report)
 
 
-def configure_convert(parser):
-    from .convert import DEFAULT_PANEL_COUNT
+def _add_panel_options(parser, inputs):
+    """The glass options of `panels` and `convert`: thickness, gap, tolerance, units."""
     from .fabrication import MM_PER_UNIT
     from .panels import DEFAULT_GAP, DEFAULT_THICKNESS
     from .planarize import DEFAULT_TOLERANCE
 
-    parser.add_argument("mesh", nargs="?",
-                        help="the shell's triangle mesh (.obj, .ply, .off, .stl); default: the "
-                             "bundled sample shell resources/samples/dome.obj")
-    parser.add_argument("-o", "--output", required=True, help="folder for the results")
-    parser.add_argument("--panel-size", type=float,
-                        help=f"target panel edge length in mm (default: about "
-                             f"{DEFAULT_PANEL_COUNT} panels)")
     parser.add_argument("--thickness", type=float, default=DEFAULT_THICKNESS,
                         help=f"glass thickness in mm (default: {DEFAULT_THICKNESS:g})")
     parser.add_argument("--gap", type=float, default=DEFAULT_GAP,
@@ -103,7 +96,20 @@ def configure_convert(parser):
                         help="largest distance of a panel corner from its plane, mm "
                              f"(default: {DEFAULT_TOLERANCE:g})")
     parser.add_argument("--units", choices=sorted(MM_PER_UNIT), default="mm",
-                        help="length unit of the input mesh (default: mm); outputs are in mm")
+                        help=f"length unit of {inputs} (default: mm); outputs are in mm")
+
+
+def configure_convert(parser):
+    from .convert import DEFAULT_PANEL_COUNT
+
+    parser.add_argument("mesh", nargs="?",
+                        help="the shell's triangle mesh (.obj, .ply, .off, .stl); default: the "
+                             "bundled sample shell resources/samples/dome.obj")
+    parser.add_argument("-o", "--output", required=True, help="folder for the results")
+    parser.add_argument("--panel-size", type=float,
+                        help=f"target panel edge length in mm (default: about "
+                             f"{DEFAULT_PANEL_COUNT} panels)")
+    _add_panel_options(parser, "the input mesh")
     parser.add_argument("--field", choices=("conjugate", "principal"), default="conjugate",
                         help="direction field of the panels (default: conjugate)")
 
@@ -287,23 +293,11 @@ def run_remesh(args):
 
 
 def configure_panels(parser):
-    from .fabrication import MM_PER_UNIT
-    from .panels import DEFAULT_GAP, DEFAULT_THICKNESS
-    from .planarize import DEFAULT_TOLERANCE
-
     parser.add_argument("quads", help="PQ mesh: quads and trimmed boundary polygons (.obj, .off, .ply)")
     parser.add_argument("--reference", required=True,
                         help="the shell's triangle mesh the quads approximate (.obj, .ply, .off, .stl)")
     parser.add_argument("-o", "--output", required=True, help="folder for the results")
-    parser.add_argument("--thickness", type=float, default=DEFAULT_THICKNESS,
-                        help=f"glass thickness in mm (default: {DEFAULT_THICKNESS:g})")
-    parser.add_argument("--gap", type=float, default=DEFAULT_GAP,
-                        help=f"joint gap between panels in mm (default: {DEFAULT_GAP:g})")
-    parser.add_argument("--tolerance", type=float, default=DEFAULT_TOLERANCE,
-                        help="largest distance of a panel corner from its plane, mm "
-                             f"(default: {DEFAULT_TOLERANCE:g})")
-    parser.add_argument("--units", choices=sorted(MM_PER_UNIT), default="mm",
-                        help="length unit of both input meshes (default: mm); outputs are in mm")
+    _add_panel_options(parser, "both input meshes")
     parser.add_argument("--no-step", action="store_true",
                         help="do not write panels.step (which needs FreeCAD)")
 

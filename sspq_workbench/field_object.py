@@ -45,6 +45,7 @@ from .field_display import (DEFAULT_MAX_SEGMENT_FACES, FIXED_COLOR, FREE_COLOR,
 from .freecad_mesh import mesh_to_arrays, set_face_colors
 from .mesh_arrays import as_triangle_mesh
 from .progress import as_progress
+from .proxy_state import StatelessProxy
 
 FIELD_TYPE = "SSPQ::Field"
 FIELD_FACES_TYPE = "SSPQ::FieldFaces"
@@ -111,7 +112,7 @@ def _add(obj, kind, name, group, doc, flags=0, value=None, default=None):
         setattr(obj, name, default)
 
 
-class FieldFeature:
+class FieldFeature(StatelessProxy):
     """Proxy of the Field object (a Part::FeaturePython); see the module docstring."""
 
     Type = FIELD_TYPE
@@ -168,20 +169,6 @@ class FieldFeature:
     def onDocumentRestored(self, obj):
         self.add_properties(obj)  # documents of an older SSPQ get the newer properties
 
-    # Stateless proxy: FreeCAD 0.20 (Python 3.11) calls these two ...
-    def __getstate__(self):
-        return None
-
-    def __setstate__(self, state):
-        return None
-
-    # ... FreeCAD 0.21 and later these two.
-    def dumps(self):
-        return None
-
-    def loads(self, state):
-        return None
-
 
 def update_field(obj, progress=None):
     """Recompute the field of the Field object `obj` from its inputs and store its shape and
@@ -220,7 +207,7 @@ def summary_line(label, field):
             f"{field.timings['total']:.2f} s")
 
 
-class FieldFacesFeature:
+class FieldFacesFeature(StatelessProxy):
     """Proxy of FieldFaces (a Mesh::FeaturePython): the Field's source mesh, coloured by its
     free/fixed faces."""
 
@@ -247,18 +234,6 @@ class FieldFacesFeature:
                 f"{mesh.CountFacets}: recompute {field.Label}\n")
             return
         set_face_colors(obj, np.where(free[:, None], FREE_COLOR, FIXED_COLOR))
-
-    def __getstate__(self):
-        return None
-
-    def __setstate__(self, state):
-        return None
-
-    def dumps(self):
-        return None
-
-    def loads(self, state):
-        return None
 
 
 def is_field(obj):

@@ -22,6 +22,7 @@ from sspq_workbench.field_display import OTHER_INDEX_COLOR, INDEX_COLORS, U_COLO
 from sspq_workbench.field_object import FIELD_FACES_TYPE, FIELD_TYPE, faces_of
 from sspq_workbench.freecad_mesh import FACE_COLORS_PROPERTY
 from sspq_workbench.gui.resources import icon_path
+from sspq_workbench.proxy_state import StatelessProxy
 
 MARKER_EDGE_COLOR = (0.2, 0.2, 0.2)
 LINE_WIDTH = 2.5
@@ -55,26 +56,14 @@ def redraw_face_colors(vobj):
     vobj.Coloring = True
 
 
-class _StatelessViewProvider:
+class _StatelessViewProvider(StatelessProxy):
     def __init__(self, vobj):
         vobj.Proxy = self
 
     def attach(self, vobj):
         # Kept for claimChildren and setEdit, which FreeCAD calls without the view object;
-        # never saved (the state below is None).
+        # never saved (StatelessProxy).
         self.ViewObject = vobj
-
-    def __getstate__(self):
-        return None
-
-    def __setstate__(self, state):
-        return None
-
-    def dumps(self):
-        return None
-
-    def loads(self, state):
-        return None
 
 
 class ViewProviderField(_StatelessViewProvider):
