@@ -7,8 +7,9 @@
 Shells: sspq_workbench.sample(name, faces=20000), every default shell (10 m span; rect 20 m x
 10 m). Three inputs per shell, each about 2000 panels, in mm:
   near-PQ    what the remesh stage should deliver (nearly planar, gamma ~1e-4): the remesh
-             output below planarised by SSPQ (to 0.05 mm, or as far as it gets), each face
-             split into triangles as the reference surface, then every vertex moved by
+             output below planarised by SSPQ (to 0.05 mm, or as far as it gets; the few
+             narrow panels that this folds are dropped), each face split into triangles as
+             the reference surface, then every vertex moved by
              N(0, sigma^2) noise with sigma chosen so that the noise adds 1e-4 to gamma.
              Distances are to that reference.
   remesh     sspq_workbench.remesh(V, F, panel_size) of the shell as the remesh stage stands
@@ -83,12 +84,18 @@ def inputs(name):
     V, F = sspq.sample(name, faces=20000)
     remeshed = remesh(V, F, panel_size=REMESH_SIZE[name]).quads
     planar = planarize(remeshed, V, F, tolerance=NEAR_PQ_BASE, max_iterations=3000).mesh
+    planes = panel_planes(planar)
+    kept = [f for f, o in zip(planar.faces(), flat_outlines(planar, planes)) if is_simple_polygon(o)]
+    dropped = planar.face_count - len(kept)
+    used, inverse = np.unique(np.concatenate(kept), return_inverse=True)
+    sizes = np.cumsum([0] + [len(f) for f in kept])
+    planar = sspq.PolygonMesh(planar.V[used], sizes, inverse)
     ref_V, ref_F = planar.V, fan_triangles(planar)
     unit = gamma(perturb(planar, 1.0, seed=11)) - gamma(planar)  # gamma added per mm of noise
     sigma = NEAR_PQ_GAMMA / unit
     near = perturb(planar, sigma, seed=11)
     lifted = perturb(lifted_quad_grid(V, F, GRID_SPACING[name]), LIFTED_NOISE, seed=12)
-    return {"near-PQ": (near, ref_V, ref_F, f"sigma {sigma:.3g} mm"),
+    return {"near-PQ": (near, ref_V, ref_F, f"sigma {sigma:.3g} mm, {dropped} folded panels dropped"),
             "remesh": (remeshed, V, F, f"panel size {REMESH_SIZE[name]} mm"),
             "lifted": (lifted, V, F, f"spacing {GRID_SPACING[name]:.0f} mm")}
 

@@ -20,7 +20,7 @@ import numpy as np
 from .errors import InvalidMeshError
 from .freecad_import import freecad_modules
 from .panel_geometry import panel_names, panel_outlines, panel_planes
-from .panel_report import GLASS_DENSITY, deviation_colors
+from .panel_report import deviation_colors
 from .planarize import check_positive_length
 
 DEFAULT_THICKNESS = 10.0  # mm
@@ -130,7 +130,3 @@ def make_report_spreadsheet(doc, table, summary, name="PanelReport"):
     doc.recompute()
     return sheet
 
-
-__all__ = ["DEFAULT_GAP", "DEFAULT_THICKNESS", "GLASS_DENSITY", "build_panel_shape",
-           "check_thickness", "color_panels_by_deviation", "face_colors", "make_panels",
-           "make_report_spreadsheet", "panel_solids"]

@@ -3,7 +3,7 @@
     from sspq_workbench.planarize import planarize
     result = planarize(quads, V_ref, F_ref, tolerance=0.5)   # quads: a PolygonMesh, in mm
     result.mesh                  # the planarised PolygonMesh (same faces, moved vertices)
-    result.stop_reason           # "tolerance", "stalled" or "iteration limit"
+    result.stop_reason           # "tolerance", "stalled", "folding" or "iteration limit"
     result.max_deviation_mm      # per iteration, [0] the input
 
 The solver (cpp_helper/src/planarize_quad_mesh.h) is a local-global projection in the style
@@ -64,13 +64,15 @@ class PlanarizeWeights:
 # stop_reason -> how the reports say it
 STOP_REASONS = {"tolerance": "reached the tolerance",
                 "stalled": "stalled (no progress at the largest planarity weight)",
+                "folding": "stopped before a step that would fold a panel",
                 "iteration limit": "stopped at the iteration limit"}
 
 
 class Planarization(NamedTuple):
     """What planarize returns. stop_reason: one of STOP_REASONS ("stalled": no progress at the
     largest planarity weight, the input is too far from a planar-quad mesh to reach the
-    tolerance while keeping its boundary). Per-iteration arrays have one entry per iteration plus one,
+    tolerance while keeping its boundary; "folding": the next step would have turned a panel
+    over or made it cross itself, and the result is the last iterate without). Per-iteration arrays have one entry per iteration plus one,
     [0] being the input: max_deviation_mm (largest panel deviation), mean_distance_mm and
     max_distance_mm (vertex distance to the reference surface), planarity_weight.
     held_boundary: the boundary vertices that started on the reference's boundary (closer

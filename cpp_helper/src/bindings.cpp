@@ -321,6 +321,7 @@ py::dict planarize(const py::array& V_in, const IndexArray& start, const IndexAr
   d["planarity_weight"] = array_of(weight);
   d["stop_reason"] = result.stop == PlanarizeStop::tolerance ? "tolerance"
                      : result.stop == PlanarizeStop::stalled ? "stalled"
+                     : result.stop == PlanarizeStop::folding ? "folding"
                                                              : "iteration limit";
   py::array_t<bool> held(static_cast<py::ssize_t>(result.held.size()));
   std::copy(result.held.begin(), result.held.end(), held.mutable_data());
@@ -444,7 +445,7 @@ PYBIND11_MODULE(_sspq, m) {
         "(reference_V, reference_F): dict with V and, per iteration (0: the input), "
         "max_deviation, mean_distance, max_distance (length unit of V) and planarity_weight; "
         "stop_reason ('tolerance', 'stalled': no progress at the largest planarity weight, "
-        "'iteration limit'); held_boundary (n,) bool: the "
+        "'folding': the next step would have folded a face, 'iteration limit'); held_boundary (n,) bool: the "
         "vertices kept on the reference's boundary.");
   m.def("polygon_planes", &planes_of_polygons, py::arg("V"), py::arg("start"), py::arg("index"),
         "Best-fit plane of every face: (centroid (m, 3), unit normal (m, 3), deviation (m,): "

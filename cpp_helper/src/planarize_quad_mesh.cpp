@@ -34,6 +34,8 @@ constexpr double stall_ratio = 0.9;
 // than 1% in 30 iterations.
 constexpr int final_window = 30;
 constexpr double final_ratio = 0.99;
+// A step that would fold a face is halved up to this many times before the iteration stops.
+constexpr int max_step_halvings = 6;
 // Below this many faces or vertices a loop of one iteration takes about a millisecond, and on
 // a busy machine waiting for a second thread costs more than it saves.
 constexpr int parallel_size = 20000;
@@ -95,6 +97,7 @@ struct LocalStep {
   double max_deviation = 0;       // largest corner distance from a best-fit plane
   double planarity_energy = 0;    // sum_f |C_f X_f - T_f|^2
   double anchor_energy = 0;       // sum_v w_v |x_v - anchor_v|^2
+  int folded_faces = 0;           // input faces now turned over or crossing themselves
 };
 
 struct Problem {
@@ -102,6 +105,8 @@ struct Problem {
   const ReferenceSurface& reference;
   const std::vector<char>& held;
   Vertices boundary_point;        // held vertices: the input's closest boundary point
+  Vectors3 input_normal;          // per face: its best-fit normal in the input
+  std::vector<char> input_simple; // per face: its input outline does not cross itself
   Eigen::VectorXd anchor_weight;  // w_b (grown) on held vertices, w_c elsewhere
   double position_weight;         // w_x
   Sparse fairness;                // w_f D^T D
@@ -114,8 +119,9 @@ void local_step(const Problem& problem, const Vertices& X, Vectors3& corner_targ
   const PolygonMesh& mesh = problem.mesh;
   const int m = mesh.face_count(), n = static_cast<int>(X.rows());
   double max_deviation = 0, planarity_energy = 0;
+  int folded_faces = 0;
 #pragma omp parallel for schedule(static) if (m > parallel_size) \
-    reduction(max : max_deviation) reduction(+ : planarity_energy)
+    reduction(max : max_deviation) reduction(+ : planarity_energy, folded_faces)
   for (int f = 0; f < m; ++f) {
     const int k = mesh.corner_count(f), first = mesh.start[f];
     Vectors3 P(k, 3);
@@ -126,6 +132,9 @@ void local_step(const Problem& problem, const Vertices& X, Vectors3& corner_targ
     const Eigen::Vector3d normal = best_fit_normal(P, area);
     const Eigen::VectorXd height = P * normal;
     max_deviation = std::max(max_deviation, height.cwiseAbs().maxCoeff());
+    if (problem.input_simple[f] && (normal.dot(problem.input_normal.row(f)) <= 0 ||
+                                    polygon_crosses_itself(P, normal)))
+      ++folded_faces;
     Eigen::VectorXd excess(k);
     for (int c = 0; c < k; ++c)
       excess(c) = height(c) - std::clamp(height(c), -problem.slab, problem.slab);
@@ -135,6 +144,7 @@ void local_step(const Problem& problem, const Vertices& X, Vectors3& corner_targ
   }
   out.max_deviation = max_deviation;
   out.planarity_energy = planarity_energy;
+  out.folded_faces = folded_faces;
   out.planarity_rhs.setZero(n, 3);
   for (int f = 0; f < m; ++f)
     for (int a = mesh.start[f]; a < mesh.start[f + 1]; ++a)
@@ -171,12 +181,19 @@ PlanarizeResult planarize_quad_mesh(const PolygonMesh& mesh, const ReferenceSurf
   check_parameters(parameters);
   check_polygon_mesh(mesh);
   const VertexRings rings = polygon_vertex_rings(mesh);
-  polygon_planes(mesh);  // rejects degenerate faces
+  const PolygonPlanes input_planes = polygon_planes(mesh);  // also rejects degenerate faces
   const int n = static_cast<int>(mesh.V.rows());
   const std::vector<char> held = boundary_on_reference(mesh, rings, reference);
 
-  Problem problem{mesh, reference, held, Vertices::Zero(n, 3), Eigen::VectorXd(n),
+  Problem problem{mesh,       reference, held, Vertices::Zero(n, 3), input_planes.normal,
+                  std::vector<char>(mesh.face_count()), Eigen::VectorXd(n),
                   parameters.position_weight, {}, {}, 0.5 * parameters.tolerance};
+  for (int f = 0; f < mesh.face_count(); ++f) {
+    Vectors3 P(mesh.corner_count(f), 3);
+    for (int c = 0; c < P.rows(); ++c) P.row(c) = mesh.V.row(mesh.index[mesh.start[f] + c]);
+    P.rowwise() -= P.colwise().mean();
+    problem.input_simple[f] = !polygon_crosses_itself(P, input_planes.normal.row(f).transpose());
+  }
   for (int v = 0; v < n; ++v)
     if (held[v])
       problem.boundary_point.row(v) =
@@ -276,15 +293,30 @@ PlanarizeResult planarize_quad_mesh(const PolygonMesh& mesh, const ReferenceSurf
       const Vertices candidate = Eigen::Map<const Vertices>(accelerated.data(), n, 3);
       local_step(problem, candidate, corner_target, trial);
       const double E_candidate = energy(problem, candidate, trial, w_p);
-      if (E_candidate < E) {
+      if (E_candidate < E && trial.folded_faces == 0) {
         X = candidate;
         std::swap(local, trial);
         E = E_candidate;
         continue;
       }
     }
-    X = G;
-    local_step(problem, X, corner_target, local);
+    // The plain step, shortened while it would fold a face (a collapsed face is planar).
+    Vertices step = G - X;
+    local_step(problem, G, corner_target, trial);
+    for (int halving = 0; trial.folded_faces > 0 && halving < max_step_halvings; ++halving) {
+      step *= 0.5;
+      local_step(problem, X + step, corner_target, trial);
+    }
+    if (trial.folded_faces > 0) {  // X is the last iterate with every face intact
+      result.stop = PlanarizeStop::folding;
+      break;
+    }
+    if (step.cwiseAbs().maxCoeff() < (G - X).cwiseAbs().maxCoeff()) {
+      columns = next_column = 0;  // a shortened step is no fixed-point step
+      G_previous.resize(0);
+    }
+    X += step;
+    std::swap(local, trial);
     E = energy(problem, X, local, w_p);
   }
   return result;

@@ -45,8 +45,12 @@
 // a straight boundary line all contain that line and share edges, so they are one plane (a
 // flat band along each straight edge of a vault); a panel with three corners on a planar
 // boundary curve lies in that curve's plane. The reported distances say what planarity cost.
+// Where an input is far from planar, narrow faces can fold (a collapsed face is planar):
+// a step that would turn a face over or make it cross itself is halved (up to 6 times), and
+// if it still would, the iteration stops there ("folding"); no face that was a simple
+// polygon comes out turned over or crossing itself.
 // Stops when every face deviates at most `tolerance` from its best-fit plane (deviation as in
-// polygon_planes), when stalled, or after max_iterations global steps.
+// polygon_planes), when stalled or folding, or after max_iterations global steps.
 //
 // Input:  mesh (checked: check_polygon_mesh, polygon_vertex_rings, polygon_planes), the
 //         reference surface, parameters (tolerance in the mesh's length unit).
@@ -78,8 +82,9 @@ struct PlanarizeIteration {
 };
 
 // Why the iteration stopped: every face within the tolerance; no progress at the largest
-// planarity weight; max_iterations reached.
-enum class PlanarizeStop { tolerance, stalled, iteration_limit };
+// planarity weight; the next step would have folded a face (turned it over or made it cross
+// itself: the result is the last iterate without); max_iterations reached.
+enum class PlanarizeStop { tolerance, stalled, folding, iteration_limit };
 
 struct PlanarizeResult {
   Vertices V;

@@ -20,6 +20,26 @@ Eigen::Vector3d best_fit_normal(const Eigen::Ref<const Vectors3>& centred,
   return normal;
 }
 
+bool polygon_crosses_itself(const Eigen::Ref<const Vectors3>& P, const Eigen::Vector3d& normal) {
+  const Eigen::Vector3d e1 = normal.unitOrthogonal(), e2 = normal.cross(e1);
+  const int k = static_cast<int>(P.rows());
+  Eigen::Matrix<double, Eigen::Dynamic, 2> Q(k, 2);
+  Q.col(0) = P * e1;
+  Q.col(1) = P * e2;
+  auto side = [&](int a, int b, int c) {
+    const Eigen::RowVector2d u = Q.row(b) - Q.row(a), w = Q.row(c) - Q.row(a);
+    return u(0) * w(1) - u(1) * w(0);
+  };
+  for (int i = 0; i < k; ++i)
+    for (int j = i + 2; j < k; ++j) {
+      if (i == 0 && j == k - 1) continue;  // neighbours through corner 0
+      const int i1 = (i + 1) % k, j1 = (j + 1) % k;
+      if (side(i, i1, j) * side(i, i1, j1) <= 0 && side(j, j1, i) * side(j, j1, i1) <= 0)
+        return true;
+    }
+  return false;
+}
+
 PolygonPlanes polygon_planes(const PolygonMesh& mesh) {
   const int m = mesh.face_count();
   PolygonPlanes planes{Vectors3(m, 3), Vectors3(m, 3), Scalars(m)};

@@ -26,4 +26,8 @@ PolygonPlanes polygon_planes(const PolygonMesh& mesh);
 Eigen::Vector3d best_fit_normal(const Eigen::Ref<const Vectors3>& centred,
                                 const Eigen::Vector3d& orientation);
 
+// Whether the polygon P (k x 3), projected along `normal` onto a plane, crosses itself: two
+// edges that are not neighbours meet.
+bool polygon_crosses_itself(const Eigen::Ref<const Vectors3>& P, const Eigen::Vector3d& normal);
+
 }  // namespace sspq

@@ -145,6 +145,19 @@ TEST(PolygonPlanes, TwistedQuadDeviationIsHalfTheDiagonalGap) {
   expect_invalid_mesh([&] { polygon_planes(line); }, "face 0 is degenerate");
 }
 
+TEST(PolygonPlanes, CrossingOutlinesAreFound) {
+  Vectors3 square(4, 3), bow_tie(4, 3), pentagon(5, 3);
+  square << 0, 0, 0, 1, 0, 0, 1, 1, 0, 0, 1, 0;
+  bow_tie << 0, 0, 0, 1, 1, 0, 1, 0, 0, 0, 1, 0;
+  pentagon << 0, 0, 0, 2, 0, 0, 2, 2, 0, 1, -1, 0.1, 0, 2, 0;  // corner 3 pokes through edge 0
+  const Eigen::Vector3d up(0, 0, 1);
+  EXPECT_FALSE(polygon_crosses_itself(square, up));
+  EXPECT_TRUE(polygon_crosses_itself(bow_tie, up));
+  EXPECT_TRUE(polygon_crosses_itself(pentagon, up));
+  // Seen from the other side the square is as simple.
+  EXPECT_FALSE(polygon_crosses_itself(square, Eigen::Vector3d(0, 0, -1)));
+}
+
 TEST(QuadMeshMeasures, GammaAndPhiOfKnownMeshes) {
   // Twisted unit-size quad: V = |det(b - a, c - a, d - a)| / 6 = (2 * 2 * 4 e) / 6,
   // A = |d1 x d2| / 2 = 4 (diagonals of length 2 sqrt 2, nearly orthogonal).
