@@ -6,12 +6,13 @@
 
 Shells: sspq_workbench.sample(name, faces=20000), every default shell (10 m span; rect 20 m x
 10 m). Three inputs per shell, each about 2000 panels, in mm:
-  near-PQ    what the remesh stage should deliver (nearly planar, gamma ~1e-4): the remesh
-             output below planarised by SSPQ (to 0.05 mm, or as far as it gets; the few
-             narrow panels that this folds are dropped), each face split into triangles as
-             the reference surface, then every vertex moved by
-             N(0, sigma^2) noise with sigma chosen so that the noise adds 1e-4 to gamma.
-             Distances are to that reference.
+  near-PQ    what the remesh stage should deliver (planar quads, trimmed boundary polygons,
+             gamma ~1e-4 from noise): the lifted grid below planarised to 0.02 mm by SSPQ
+             with closeness and boundary nearly off (gamma 3e-5), so that it settles on a
+             nearby surface that carries it (within 31 mm of the dome, up to 0.9 m from the
+             vaults), each face split into triangles as the reference surface, then every
+             vertex moved by N(0, sigma^2) noise with sigma chosen so that the noise adds
+             1e-4 to gamma. Distances are to that reference.
   remesh     sspq_workbench.remesh(V, F, panel_size) of the shell as the remesh stage stands
              (work in progress: gamma 3e-4 to 2e-3, a few panels off by several mm near
              singularities and straight edges). Distances are to the shell.
@@ -49,7 +50,7 @@ import sspq_workbench as sspq  # noqa: E402
 from lifted_quad_grids import lifted_quad_grid, perturb  # noqa: E402
 from sspq_workbench._native import helper  # noqa: E402
 from sspq_workbench.panel_geometry import is_simple_polygon, panel_outlines, panel_planes  # noqa: E402
-from sspq_workbench.planarize import planarize  # noqa: E402
+from sspq_workbench.planarize import PlanarizeWeights, planarize  # noqa: E402
 from sspq_workbench.remesh import remesh  # noqa: E402
 
 VENV_PYTHON = ROOT / "bench" / ".venv" / "bin" / "python"
@@ -64,7 +65,8 @@ GRID_SPACING = {"dome": 10000 / 50, "square": 10000 / 45, "rect": 10000 / 32,
 SPAN = {"rect": 20000.0}  # mm; the others 10 m
 TOLERANCES = (0.5, 0.1)
 NEAR_PQ_GAMMA = 1e-4
-NEAR_PQ_BASE = 0.05  # mm: tolerance of the planarised remesh output the near-PQ input starts from
+NEAR_PQ_BASE = 0.02  # mm: the planar-quad mesh the near-PQ input starts from
+NEAR_PQ_WEIGHTS = PlanarizeWeights(closeness=1e-3, boundary=1e-3, position=0.0)
 LIFTED_NOISE = 0.1  # mm
 TARGET = {"share": 1.0, "distance_of_span": 0.002, "seconds": 5.0}
 
@@ -83,19 +85,15 @@ def inputs(name):
     """{family: (quads, reference_V, reference_F, note)} for the shell `name`."""
     V, F = sspq.sample(name, faces=20000)
     remeshed = remesh(V, F, panel_size=REMESH_SIZE[name]).quads
-    planar = planarize(remeshed, V, F, tolerance=NEAR_PQ_BASE, max_iterations=3000).mesh
-    planes = panel_planes(planar)
-    kept = [f for f, o in zip(planar.faces(), flat_outlines(planar, planes)) if is_simple_polygon(o)]
-    dropped = planar.face_count - len(kept)
-    used, inverse = np.unique(np.concatenate(kept), return_inverse=True)
-    sizes = np.cumsum([0] + [len(f) for f in kept])
-    planar = sspq.PolygonMesh(planar.V[used], sizes, inverse)
+    lifted = lifted_quad_grid(V, F, GRID_SPACING[name])
+    planar = planarize(lifted, V, F, tolerance=NEAR_PQ_BASE, max_iterations=3000,
+                       weights=NEAR_PQ_WEIGHTS).mesh
     ref_V, ref_F = planar.V, fan_triangles(planar)
     unit = gamma(perturb(planar, 1.0, seed=11)) - gamma(planar)  # gamma added per mm of noise
     sigma = NEAR_PQ_GAMMA / unit
     near = perturb(planar, sigma, seed=11)
-    lifted = perturb(lifted_quad_grid(V, F, GRID_SPACING[name]), LIFTED_NOISE, seed=12)
-    return {"near-PQ": (near, ref_V, ref_F, f"sigma {sigma:.3g} mm, {dropped} folded panels dropped"),
+    lifted = perturb(lifted, LIFTED_NOISE, seed=12)
+    return {"near-PQ": (near, ref_V, ref_F, f"sigma {sigma:.3g} mm"),
             "remesh": (remeshed, V, F, f"panel size {REMESH_SIZE[name]} mm"),
             "lifted": (lifted, V, F, f"spacing {GRID_SPACING[name]:.0f} mm")}
 

@@ -319,6 +319,9 @@ def run_panels(args):
           f"largest deviation {s['max_deviation_mm']:.3g} mm; gamma {s['gamma_before']:.3g} -> "
           f"{s['gamma']:.3g}; distance to the shell max {s['max_distance_mm']:.3g} mm; glass "
           f"{s['glass_area_m2']:.2f} m^2, {s['glass_mass_kg']:.0f} kg")
+    if s["within_tolerance"] < s["panels"]:
+        print(f"warning: {s['panels'] - s['within_tolerance']} panels are not within the "
+              "tolerance (report.html marks them)")
     print("time: " + ", ".join(f"{k} {v:.2f} s" for k, v in s["timings_s"].items()))
     print(f"results in {os.path.abspath(args.output)}: "
           + ", ".join(os.path.basename(p) for p in result.files.values()))

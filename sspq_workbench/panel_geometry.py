@@ -18,7 +18,9 @@ its mesh corners projected onto its plane: a polygon that is not exactly planar 
 glass face (nor a FreeCAD face). Lengths in the mesh's unit (mm).
 
 Joint gap: every edge of a panel moves inwards, in the panel's plane, by gap / 2, so two
-coplanar neighbours end up `gap` apart; each corner is where its two moved edges meet.
+coplanar neighbours end up `gap` apart; each corner is where its two moved edges meet, and an
+edge that this turns round (a short edge of a trimmed polygon) is dropped, so an outline can
+have fewer corners than its face.
 """
 
 from dataclasses import dataclass
@@ -134,30 +136,38 @@ def check_gap(gap):
 
 def _shrink(corners, inset, name):
     """The outline `corners` (k, 2, counter-clockwise) with every edge moved `inset` to its
-    left; ValueError if an edge would vanish or reverse."""
+    left. An edge that the move turns round (a short edge between two that converge) is
+    dropped and its neighbours meet instead, as a CAD offset does; ValueError if fewer than
+    three edges are left or the outline would cross itself."""
     edges = np.roll(corners, -1, axis=0) - corners
     lengths = np.linalg.norm(edges, axis=1)
     u = edges / lengths[:, None]
     inward = np.c_[-u[:, 1], u[:, 0]]
-    k = len(corners)
-    shrunk = np.empty_like(corners)
-    for c in range(k):
-        # Corner c joins edge c - 1 (direction a) and edge c (direction b), both moved inwards.
-        a, b = u[c - 1], u[c]
-        pa = corners[c] + inset * inward[c - 1]
-        pb = corners[c] + inset * inward[c]
-        cross = a[0] * b[1] - a[1] * b[0]
-        if abs(cross) < 1e-9:  # straight through the corner: the moved lines coincide
-            shrunk[c] = pb
-        else:
-            d = pb - pa
-            t = (d[0] * b[1] - d[1] * b[0]) / cross
-            shrunk[c] = pa + t * a
-    new_edges = np.roll(shrunk, -1, axis=0) - shrunk
-    kept = np.einsum("ij,ij->i", new_edges, u)
-    if np.any(kept <= 1e-9 * lengths.max()) or not is_simple_polygon(shrunk):
-        e = int(np.argmin(kept))
-        raise ValueError(f"a joint gap of {2 * inset:g} mm is too large for panel {name}: its edge "
-                         f"{e} ({lengths[e]:.1f} mm long) would vanish; the panel's shortest "
-                         f"edge is {lengths.min():.1f} mm")
+    base = corners + inset * inward  # a point on each moved edge's line
+    active = list(range(len(corners)))
+    while True:
+        shrunk = np.array([_meet(base[a], u[a], base[b], u[b])
+                           for a, b in zip(active[-1:] + active[:-1], active)])
+        kept = np.einsum("ij,ij->i", np.roll(shrunk, -1, axis=0) - shrunk, u[active])
+        worst = int(np.argmin(kept))
+        if kept[worst] > 1e-9 * lengths.max():
+            break
+        if len(active) == 3:
+            shrunk = None
+            break
+        del active[worst]
+    if shrunk is None or not is_simple_polygon(shrunk):
+        raise ValueError(f"a joint gap of {2 * inset:g} mm is too large for panel {name}: its "
+                         f"outline would vanish (its shortest edge is {lengths.min():.1f} mm, "
+                         f"its size about {np.ptp(corners, axis=0).min():.0f} mm)")
     return shrunk
+
+
+def _meet(pa, a, pb, b):
+    """Where the line through pa along a meets the line through pb along b (pb if they are
+    parallel: the two edges continue each other)."""
+    cross = a[0] * b[1] - a[1] * b[0]
+    if abs(cross) < 1e-9:
+        return pb
+    d = pb - pa
+    return pa + (d[0] * b[1] - d[1] * b[0]) / cross * a

@@ -225,7 +225,7 @@ def report_figures(summary, table, mesh):
     from matplotlib.figure import Figure
 
     tolerance = summary["tolerance_mm"]
-    heat = Figure(figsize=(7, 6), dpi=110)
+    heat = Figure(figsize=(7, 6), dpi=110, layout="constrained")
     ax = heat.add_subplot()
     polygons = [mesh.V[mesh.index[a:b], :2] / 1000.0
                 for a, b in zip(mesh.start[:-1], mesh.start[1:])]
@@ -235,11 +235,11 @@ def report_figures(summary, table, mesh):
     ax.set_aspect("equal")
     ax.set_xlabel("x (m)")
     ax.set_ylabel("y (m)")
-    ax.set_title("planarity deviation per panel (plan view); magenta: above the tolerance")
+    ax.set_title("deviation per panel, plan view (magenta: above the tolerance)", fontsize=10)
     heat.colorbar(ScalarMappable(Normalize(0, tolerance), DEVIATION_COLORMAP), ax=ax,
                   label="deviation (mm)")
 
-    hist = Figure(figsize=(7, 3.5), dpi=110)
+    hist = Figure(figsize=(7, 3.5), dpi=110, layout="constrained")
     ax = hist.add_subplot()
     edges = np.array(summary["histogram"]["edges_mm"])
     counts = summary["histogram"]["counts"]

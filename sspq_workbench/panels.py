@@ -11,8 +11,8 @@ panel's best-fit plane, shrunk by half the joint gap) made a planar face, extrud
 glass thickness along the panel normal: the fitted plane is the glass's inner face, the
 glass lies on the side the normal points to (counter-clockwise corners: for the sample
 shells, above). Solid f is panel f (panel_geometry.panel_names); the compound holds them in
-that order, and each solid's faces are its bottom, its top and its sides, k + 2 faces for a
-panel of k corners. Lengths in mm.
+that order, and each solid's faces are its bottom, its top and its sides, k + 2 faces for an
+outline of k corners. Lengths in mm.
 """
 
 import numpy as np
@@ -85,11 +85,11 @@ def build_panel_shape(quads, thickness, gap):
     return Part.makeCompound(panel_solids(planes, outlines, thickness)), planes
 
 
-def face_colors(deviation, tolerance, corners):
+def face_colors(deviation, tolerance, faces_per_panel):
     """One (r, g, b) per face of the panel compound: each panel's deviation colour
-    (panel_report.deviation_colors) repeated over its corners + 2 faces."""
+    (panel_report.deviation_colors) repeated over its faces (its outline's corners + 2)."""
     rgb = deviation_colors(deviation, tolerance)
-    return [tuple(c) for c, k in zip(rgb.tolist(), corners) for _ in range(int(k) + 2)]
+    return [tuple(c) for c, k in zip(rgb.tolist(), faces_per_panel) for _ in range(int(k))]
 
 
 def color_panels_by_deviation(obj):
@@ -97,7 +97,8 @@ def color_panels_by_deviation(obj):
     corners are projected onto it), when FreeCAD's GUI is up; returns the colour list (one
     per face of the compound) either way."""
     FreeCAD, = freecad_modules("FreeCAD")
-    colors = face_colors(np.array(obj.Deviation), obj.Tolerance.Value, np.diff(obj.FaceStart))
+    colors = face_colors(np.array(obj.Deviation), obj.Tolerance.Value,
+                         [len(solid.Faces) for solid in obj.Shape.Solids])
     if FreeCAD.GuiUp and getattr(obj, "ViewObject", None) is not None:
         obj.ViewObject.DiffuseColor = colors
     return colors

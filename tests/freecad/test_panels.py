@@ -41,10 +41,9 @@ def test_step_has_one_valid_named_solid_per_panel(freecad, dome_case, tmp_path):
     assert step_product_names(step) == [ASSEMBLY_NAME] + names
     shape = Part.read(str(step))
     assert len(shape.Solids) == result.mesh.face_count
-    corners = result.mesh.corner_counts()
-    for solid, k, outline in zip(shape.Solids, corners, result.outlines):
+    for solid, outline in zip(shape.Solids, result.outlines):
         assert solid.isValid()
-        assert len(solid.Faces) == k + 2
+        assert len(solid.Faces) == len(outline) + 2
         assert all(face.Surface.TypeId == "Part::GeomPlane" for face in solid.Faces)
         assert solid_thickness(solid) == pytest.approx(12.0, rel=1e-6)
         area = 0.5 * abs(np.cross(outline, np.roll(outline, -1, axis=0)).sum())
@@ -130,7 +129,8 @@ def test_bad_parameters_of_the_panel_object(freecad, doc):
 def test_face_colors_match_the_compound(freecad, doc):
     quads = quad_grid(3, 2, 600, 400)
     obj = make_panels(doc, quads)
-    colors = face_colors(np.array([0.0, 0.1, 0.2, 0.3, 0.6, 0.45]), 0.5, quads.corner_counts())
+    colors = face_colors(np.array([0.0, 0.1, 0.2, 0.3, 0.6, 0.45]), 0.5,
+                         [len(solid.Faces) for solid in obj.Shape.Solids])
     assert len(colors) == len(obj.Shape.Faces)
     assert colors[4 * 6] == (1.0, 0.0, 1.0)  # panel 4 is above the tolerance: magenta
 

@@ -211,6 +211,16 @@ def test_joint_gap_shrinks_a_rectangle_by_the_gap():
         panel_outlines(mesh, planes, gap=-1.0)
 
 
+def test_joint_gap_drops_an_edge_it_turns_round():
+    # A 400 x 300 rectangle with its top right corner cut by a 2.8 mm chamfer: moved 5 mm in,
+    # the chamfer turns round and the outline is the 390 x 290 rectangle.
+    V = np.array([[0, 0, 0], [400, 0, 0], [400, 298, 0], [398, 300, 0], [0, 300, 0.0]])
+    mesh = sspq.PolygonMesh.from_faces(V, [[0, 1, 2, 3, 4]])
+    outline = panel_outlines(mesh, panel_planes(mesh), gap=10.0)[0]
+    assert len(outline) == 4
+    assert polygon_area(outline) == pytest.approx(390 * 290, rel=1e-12)
+
+
 def test_a_panel_that_crosses_itself_is_named():
     # Corners taken in the order 0, 2, 1, 3: the outline is a bow tie.
     V = np.array([[0, 0, 0], [400, 0, 0], [400, 300, 0], [0, 250, 0]], dtype=float)
