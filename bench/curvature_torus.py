@@ -37,10 +37,8 @@ faces; libigl: the median of its own igl.principal_curvature calls timed inside 
 """
 
 import argparse
-import datetime
 import json
 import os
-import platform
 import subprocess
 import sys
 import tempfile
@@ -54,6 +52,7 @@ sys.path.insert(0, str(ROOT))
 
 import sspq_workbench as sspq  # noqa: E402
 from sspq_workbench import samples  # noqa: E402
+from machine import machine_info  # noqa: E402
 
 VENV_PYTHON = ROOT / "bench" / ".venv" / "bin" / "python"
 PEER = ROOT / "bench" / "peers" / "libigl_principal_curvature.py"
@@ -273,25 +272,6 @@ def sanity_checks(rows, families, methods):
 
 
 # ---------------------------------------------------------------- output
-
-def machine_info():
-    model = "unknown"
-    try:
-        for line in subprocess.run(["lscpu"], capture_output=True, text=True).stdout.splitlines():
-            if line.startswith("Model name:"):
-                model = line.split(":", 1)[1].strip()
-    except OSError:
-        pass
-    try:
-        commit = subprocess.run(["git", "-C", str(ROOT), "rev-parse", "--short", "HEAD"],
-                                capture_output=True, text=True).stdout.strip()
-    except OSError:
-        commit = ""
-    return {"cpu": model, "cores": os.cpu_count(), "date": datetime.date.today().isoformat(),
-            "load_average": [round(x, 2) for x in os.getloadavg()],
-            "python": platform.python_version(), "numpy": np.__version__,
-            "omp_num_threads": os.environ.get("OMP_NUM_THREADS", "unset"), "commit": commit}
-
 
 def fmt_table(header, body):
     lines = ["| " + " | ".join(header) + " |", "|" + "|".join("---" for _ in header) + "|"]

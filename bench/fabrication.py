@@ -13,27 +13,26 @@ Shells: sspq_workbench.sample(name, faces=20000), every default shell (10 m span
              vaults), each face split into triangles as the reference surface, then every
              vertex moved by N(0, sigma^2) noise with sigma chosen so that the noise adds
              1e-4 to gamma. Distances are to that reference.
-  remesh     sspq_workbench.remesh(V, F, panel_size) of the shell as the remesh stage stands
-             (work in progress: gamma 3e-4 to 2e-3, a few panels off by several mm near
-             singularities and straight edges). Distances are to the shell.
+  remesh     sspq_workbench.remesh(V, F, panel_size) of the shell as the remesh stage stands,
+             its boundary slivers collapsed (sspq_workbench.boundary_cleanup; the few left
+             are counted in out/bench/fabrication.json). Distances are to the shell.
   lifted     a plan grid laid over the shell and lifted onto it (tests/lifted_quad_grids.py),
              plus 0.1 mm noise. Not a conjugate net except on the dome, so on the vaults it is
              far from any planar-quad mesh. Distances are to the shell.
 SSPQ: sspq_workbench.planarize (tolerance 0.5 mm, then 0.1 mm) and the FreeCAD panel solids
 (sspq_workbench.panels.panel_solids, 10 mm glass) timed separately (median of --repeats
-runs; the solids once, without FreeCAD's import). libigl: igl.planarize_quad_mesh (2.6.3,
-Shape-Up without closeness) in bench/.venv through bench/peers/libigl_planarize.py, on the
-quads only (it takes no other polygons), threshold 2 * tolerance / mean diagonal (the
-diagonals of a twisted quad are twice its deviation apart), at most 1000 iterations; its
-deviation is measured like ours (largest corner distance from the least-squares plane,
-over the quads). Raw results: out/bench/fabrication.json.
+runs; the solids once, without FreeCAD's import), and the STEP file of those solids
+(sspq_workbench.panel_export.export_step, one named product per panel) once. libigl:
+igl.planarize_quad_mesh (2.6.3, Shape-Up without closeness) in bench/.venv through
+bench/peers/libigl_planarize.py, on the quads only (it takes no other polygons), threshold
+2 * tolerance / mean diagonal (the diagonals of a twisted quad are twice its deviation
+apart), at most 1000 iterations; its deviation is measured like ours (largest corner
+distance from the least-squares plane, over the quads). Raw results: out/bench/fabrication.json.
 """
 
 import argparse
-import datetime
 import json
 import os
-import platform
 import subprocess
 import sys
 import tempfile
@@ -48,6 +47,7 @@ sys.path.insert(0, str(ROOT / "tests"))
 
 import sspq_workbench as sspq  # noqa: E402
 from lifted_quad_grids import lifted_quad_grid, perturb  # noqa: E402
+from machine import machine_info  # noqa: E402
 from sspq_workbench._native import helper  # noqa: E402
 from sspq_workbench.panel_geometry import is_simple_polygon, panel_outlines, panel_planes  # noqa: E402
 from sspq_workbench.planarize import PlanarizeWeights, planarize  # noqa: E402
@@ -58,15 +58,18 @@ PEER = ROOT / "bench" / "peers" / "libigl_planarize.py"
 SHELLS = ("dome", "square", "rect", "lshape", "holes", "anisotropic")
 QUICK_SHELLS = ("dome", "square")
 # Panel sizes (mm) for about 2000 panels: remesh panel size, lifted-grid spacing.
-REMESH_SIZE = {"dome": 200, "square": 238, "rect": 337, "lshape": 222, "holes": 245,
-               "anisotropic": 239}
+REMESH_SIZE = {"dome": 214, "square": 254, "rect": 345, "lshape": 240, "holes": 265,
+               "anisotropic": 256}
 GRID_SPACING = {"dome": 10000 / 50, "square": 10000 / 45, "rect": 10000 / 32,
                 "lshape": 5000 / 26, "holes": 10000 / 47, "anisotropic": 10000 / 45}
 SPAN = {"rect": 20000.0}  # mm; the others 10 m
 TOLERANCES = (0.5, 0.1)
 NEAR_PQ_GAMMA = 1e-4
 NEAR_PQ_BASE = 0.02  # mm: the planar-quad mesh the near-PQ input starts from
-NEAR_PQ_WEIGHTS = PlanarizeWeights(closeness=1e-3, boundary=1e-3, position=0.0)
+# planarity pinned at the start value the near-PQ bases were made with (the default grew to
+# 1000, which leaves the holes base 1.1 mm off planar after 3000 iterations)
+NEAR_PQ_WEIGHTS = PlanarizeWeights(planarity=100.0, closeness=1e-3, boundary=1e-3,
+                                   position=0.0)
 LIFTED_NOISE = 0.1  # mm
 TARGET = {"share": 1.0, "distance_of_span": 0.002, "seconds": 5.0}
 
@@ -84,7 +87,7 @@ def gamma(mesh):
 def inputs(name):
     """{family: (quads, reference_V, reference_F, note)} for the shell `name`."""
     V, F = sspq.sample(name, faces=20000)
-    remeshed = remesh(V, F, panel_size=REMESH_SIZE[name]).quads
+    remeshed = remesh(V, F, panel_size=REMESH_SIZE[name])
     lifted = lifted_quad_grid(V, F, GRID_SPACING[name])
     planar = planarize(lifted, V, F, tolerance=NEAR_PQ_BASE, max_iterations=3000,
                        weights=NEAR_PQ_WEIGHTS).mesh
@@ -94,7 +97,10 @@ def inputs(name):
     near = perturb(planar, sigma, seed=11)
     lifted = perturb(lifted, LIFTED_NOISE, seed=12)
     return {"near-PQ": (near, ref_V, ref_F, f"sigma {sigma:.3g} mm"),
-            "remesh": (remeshed, V, F, f"panel size {REMESH_SIZE[name]} mm"),
+            "remesh": (remeshed.quads, V, F,
+                       f"panel size {REMESH_SIZE[name]} mm, slivers collapsed "
+                       f"{remeshed.measures['slivers_removed']}, left "
+                       f"{remeshed.measures['slivers_left']}"),
             "lifted": (lifted, V, F, f"spacing {GRID_SPACING[name]:.0f} mm")}
 
 
@@ -173,6 +179,12 @@ def measure(case, tolerance, repeats, with_solids, with_libigl):
         solids = panel_solids(planes, outlines, 10.0)
         row["time_solids_s"] = time.perf_counter() - t0
         assert len(solids) == after.face_count
+        from sspq_workbench.panel_export import export_step
+        from sspq_workbench.panel_geometry import panel_names
+        with tempfile.TemporaryDirectory() as tmp:
+            t0 = time.perf_counter()
+            export_step(os.path.join(tmp, "panels.step"), solids, panel_names(len(solids)))
+            row["time_step_s"] = time.perf_counter() - t0
     if with_libigl:
         V, Q, used = quads_only(quads)
         W, seconds, version = run_libigl(V, Q, tolerance, 1)  # a single run: it can take 30 s
@@ -189,18 +201,6 @@ def measure(case, tolerance, repeats, with_solids, with_libigl):
 case_name = [None]
 
 
-def machine():
-    model = "unknown"
-    try:
-        for line in subprocess.run(["lscpu"], capture_output=True, text=True).stdout.splitlines():
-            if line.startswith("Model name"):
-                model = line.split(":", 1)[1].strip()
-    except OSError:
-        pass
-    return {"cpu": model, "cores": os.cpu_count(), "load_before": os.getloadavg(),
-            "python": platform.python_version(), "date": datetime.date.today().isoformat()}
-
-
 def share(x):
     """A share as a percentage that shows 100% only when it is all."""
     return "100%" if x >= 1.0 else f"{np.floor(1000 * x) / 10:.1f}%"
@@ -215,28 +215,31 @@ def write_markdown(path, results, info):
              "Generated by `bench/fabrication.py` (the sections above *Discussion* are rewritten "
              "on every run).", "",
              f"Machine: {info['cpu']}, {info['cores']} cores, load average "
-             f"{' / '.join(f'{x:.2f}' for x in info['load_before'])} before and "
+             f"{' / '.join(f'{x:.2f}' for x in info['load_average'])} before and "
              f"{' / '.join(f'{x:.2f}' for x in info['load_after'])} after (1/5/15 min; the "
              f"machine is shared); Python {info['python']}; {info['date']}.", "",
              "Inputs and method: see the docstring of `bench/fabrication.py`. Deviation: largest "
              "distance of a panel corner from its least-squares plane. Distance: of the "
              "vertices to the reference surface. Boundary: largest distance of a boundary vertex "
              "that started on the reference's boundary from it. Times: helper = "
-             "`sspq_workbench.planarize` (median), solids = the FreeCAD panel solids.", ""]
+             "`sspq_workbench.planarize` (median), solids = the FreeCAD panel solids, STEP = "
+             "writing them to a STEP file (not part of the targets).", ""]
     targets = (f"Targets (0.5 mm tolerance): {100 * TARGET['share']:.0f}% of panels within "
                f"0.5 mm, max distance below {100 * TARGET['distance_of_span']:.1f}% of the span, "
                f"helper + solids under {TARGET['seconds']:g} s.")
     lines += ["## Tolerance 0.5 mm", "", targets, "",
               "| shell | input | panels (quads) | gamma before / after | max deviation before / "
               "after (mm) | within 0.5 / 0.1 mm | distance max / mean (mm) | max / span | "
-              "boundary (mm) | crossed panels | iterations | helper + solids (s) | targets |",
-              "|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
+              "boundary (mm) | crossed panels | iterations | helper + solids (s) | STEP (s) | "
+              "targets |",
+              "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
     for (shell, family), rows in results.items():
         r = rows["0.5"]
         total = r["time_helper_s"] + r.get("time_solids_s", 0.0)
         ok = (r["share_within_0.5"] >= TARGET["share"] and r["crossed_panels"] == 0 and
               r["max_distance_of_span"] < TARGET["distance_of_span"] and total < TARGET["seconds"])
         solids = f"{r['time_solids_s']:.2f}" if "time_solids_s" in r else "n/a"
+        step = f"{r['time_step_s']:.2f}" if "time_step_s" in r else "n/a"
         lines.append(
             f"| {shell} | {family} | {r['panels']} ({r['quads']}) | {r['gamma_before']:.2e} / "
             f"{r['gamma_after']:.2e} | {fmt(r['max_deviation_before_mm'])} / "
@@ -244,7 +247,7 @@ def write_markdown(path, results, info):
             f"{share(r['share_within_0.1'])} | {fmt(r['max_distance_mm'])} / "
             f"{fmt(r['mean_distance_mm'])} | {100 * r['max_distance_of_span']:.3f}% | "
             f"{fmt(r['max_boundary_distance_mm'])} | {r['crossed_panels']} | "
-            f"{r['iterations']} ({r['stop']}) | {r['time_helper_s']:.2f} + {solids} | "
+            f"{r['iterations']} ({r['stop']}) | {r['time_helper_s']:.2f} + {solids} | {step} | "
             f"{'met' if ok else 'not met'} |")
     lines += ["", "## Tolerance 0.1 mm (helper only)", "",
               "| shell | input | max deviation after (mm) | within 0.1 mm | distance max / mean (mm) "
@@ -292,7 +295,7 @@ def main(argv=None):
     with_libigl = not args.no_libigl and VENV_PYTHON.exists()
     if not args.no_libigl and not with_libigl:
         print("bench/.venv is missing: libigl skipped (bash bench/setup_venv.sh)")
-    info = machine()
+    info = machine_info()
     results = {}
     for shell in shells:
         print(f"{shell}: making the inputs ...", flush=True)

@@ -21,41 +21,21 @@ within 5% of the bounding-box diagonal):
 """
 
 import argparse
-import datetime
 import json
 import os
-import platform
 import statistics
-import subprocess
 import sys
 from pathlib import Path
-
-import numpy as np
 
 ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT))
 
 from sspq_workbench import samples  # noqa: E402
+from machine import machine_info  # noqa: E402
 from sspq_workbench.conjugate_field import conjugate_field  # noqa: E402
 
 STAGES = ("curvature", "smoothing", "conjugate", "field", "total")
 TARGETS = {20000: 0.1, 200000: 1.5}  # seconds for the field (smoothing + conjugate)
-
-
-def machine():
-    """CPU model, core count, load and software versions, for the report."""
-    model = "unknown"
-    try:
-        for line in subprocess.run(["lscpu"], capture_output=True, text=True).stdout.splitlines():
-            if line.startswith("Model name:"):
-                model = line.split(":", 1)[1].strip()
-    except OSError:
-        pass
-    commit = subprocess.run(["git", "-C", str(ROOT), "rev-parse", "--short", "HEAD"],
-                            capture_output=True, text=True).stdout.strip()
-    return {"cpu": model, "cores": os.cpu_count(), "load_average": os.getloadavg(),
-            "python": platform.python_version(), "numpy": np.__version__,
-            "date": datetime.datetime.now().isoformat(timespec="seconds"), "commit": commit}
 
 
 def run(name, faces, repeats):
@@ -115,7 +95,7 @@ def main(argv=None):
     parser.add_argument("--samples", nargs="+", default=samples.sample_names())
     args = parser.parse_args(argv)
     sizes = args.sizes or ([20000] if args.quick else [20000, 200000])
-    info = machine()
+    info = machine_info()
     results = []
     for faces in sizes:
         for name in args.samples:

@@ -16,6 +16,7 @@ find_package(OpenMP REQUIRED COMPONENTS CXX)  # per-face loops over 2 cores
 
 # The pipeline stages, one file each, as a static library shared by the module and the tests.
 add_library(sspq_core STATIC
+  src/progress_callback.cpp
   src/edge_topology.cpp
   src/validate_mesh.cpp
   src/polygon_mesh.cpp
@@ -45,11 +46,13 @@ add_library(sspq_core STATIC
   src/polyline_fairness.cpp
   src/reference_surface.cpp
   src/planarize_quad_mesh.cpp
+  src/sparse_cholesky.cpp
+  src/isotropic_remesh.cpp
 )
 target_include_directories(sspq_core PUBLIC src)
 target_link_libraries(sspq_core PUBLIC Eigen3::Eigen OpenMeshCore OpenMP::OpenMP_CXX)
 set_target_properties(sspq_core PROPERTIES POSITION_INDEPENDENT_CODE ON)
-# CHOLMOD (SuiteSparse) for the sparse Hermitian system of the cross field.
+# CHOLMOD (SuiteSparse): the cross field's coarsest level, the planariser, the parameterisation.
 find_path(CHOLMOD_INCLUDE_DIR cholmod.h PATH_SUFFIXES suitesparse REQUIRED)
 find_library(CHOLMOD_LIBRARY cholmod REQUIRED)
 target_include_directories(sspq_core PUBLIC ${CHOLMOD_INCLUDE_DIR})
@@ -75,7 +78,9 @@ add_executable(sspq_cpp_tests
   tests/test_curvature.cpp
   tests/test_cross_field.cpp
   tests/test_planarize.cpp
+  tests/test_sparse_cholesky.cpp
   tests/test_conjugate_directions.cpp
+  tests/test_progress_callback.cpp
 )
 target_link_libraries(sspq_cpp_tests PRIVATE sspq_core GTest::gtest_main)
 include(GoogleTest)

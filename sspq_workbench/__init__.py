@@ -9,6 +9,8 @@ console and in /usr/bin/python3. Lengths are in the mesh's unit (FreeCAD: millim
     field = sspq.conjugate_field(V, F)              # smoothed conjugate cross field
     print(sspq.check_self_supporting(V, F).report_line())  # does it still stand?
     sspq.write_mesh("dome.obj", V, F)
+    quads = sspq.remesh(V, F, panel_size=400.0).quads   # PQ mesh, panels about 400 mm
+    flat = sspq.planarize(quads, V, F, tolerance=0.5)   # planar to 0.5 mm, close to the shell
     result = sspq.convert("dome.obj", "out/dome")   # panels, reports, STEP, cut sheets
 """
 
@@ -17,10 +19,11 @@ from .conjugate_field import ConjugateField, conjugate_field
 from .convert import ConvertResult, convert
 from .curvature import METHODS as CURVATURE_METHODS
 from .curvature import PrincipalCurvature, curvature
-from .errors import (Cancelled, HelperNotBuiltError, InvalidMeshError, MeshIOError,
-                     ParameterisationError, SSPQError, TriangulationWarning)
+from .errors import (Cancelled, FreeCADMissingError, HelperNotBuiltError, InvalidMeshError,
+                     MeshIOError, ParameterisationError, SSPQError, TriangulationWarning)
 from .fabrication import FabricationResult, fabricate
 from .mesh_io import read_mesh, write_mesh
+from .planarize import Planarization, PlanarizeWeights, planarize
 from .polygon_mesh import PolygonMesh, read_polygon_mesh, write_polygon_mesh
 from .remesh import RemeshResult, remesh
 from .samples import sample, sample_names
@@ -31,8 +34,9 @@ __version__ = "0.1.0"
 __all__ = [
     "Cancelled", "check_self_supporting", "conjugate_field", "ConjugateField", "convert",
     "ConvertResult", "curvature", "CURVATURE_METHODS", "fabricate", "FabricationResult",
-    "FIELD_MODES", "HelperNotBuiltError", "InvalidMeshError", "MeshIOError",
-    "ParameterisationError", "PolygonMesh", "PrincipalCurvature", "read_mesh",
+    "FIELD_MODES", "FreeCADMissingError", "HelperNotBuiltError", "InvalidMeshError",
+    "MeshIOError", "ParameterisationError", "planarize", "Planarization", "PlanarizeWeights",
+    "PolygonMesh", "PrincipalCurvature", "read_mesh",
     "read_polygon_mesh", "remesh", "RemeshResult", "sample", "sample_names",
     "SelfSupportResult", "SSPQError", "TriangulationWarning", "vertices_below",
     "write_mesh", "write_polygon_mesh",

@@ -129,9 +129,10 @@ def run_convert(args):
           f"{s['max_deviation_mm']:.3g} mm); gamma {s['gamma']:.3g}, phi {s['phi']:.3g}; "
           f"distance to the shell max {s['max_distance_mm']:.3g} mm; glass "
           f"{s['glass_area_m2']:.2f} m^2, {s['glass_mass_kg']:.0f} kg")
-    print(f"self-supporting: input {checks['input']['self_supporting']} (max relative residual "
-          f"{checks['input']['max_rel_residual']:.2g}), panels "
-          f"{checks['panels']['self_supporting']} ({checks['panels']['max_rel_residual']:.2g})")
+    print("self-supporting (max relative residual): " + ", ".join(
+        f"{label} {checks[key]['self_supporting']} ({checks[key]['max_rel_residual']:.2g})"
+        for key, label in (("input", "input"), ("panels", "panels on their joints"),
+                           ("panels_as_plates", "panels as rigid plates"))))
     print("time: " + ", ".join(f"{stage} {s['timings_s'][stage]:.2f} s"
                                for stage in ("read", "remesh", "fabricate", "self_support")))
     print(f"results in {os.path.abspath(args.output)}: "
@@ -161,6 +162,9 @@ def configure_check(parser):
     parser.add_argument("--tolerance", type=float, default=DEFAULT_TOLERANCE,
                         help="largest relative residual at a vertex that still counts as "
                              f"self-supporting (default: {DEFAULT_TOLERANCE})")
+    parser.add_argument("--panel-diagonals", action="store_true",
+                        help="check the faces as rigid plates: their diagonals are bars too "
+                             "(default: the polygon sides, the joints, only)")
     parser.add_argument("--json", metavar="OUT.json", help="write the summary as JSON")
 
 
@@ -179,7 +183,8 @@ def run_check(args):
                                    density=args.density, material=args.material,
                                    length_unit=args.length_unit,
                                    max_force_density=args.max_force_density,
-                                   tolerance=args.tolerance)
+                                   tolerance=args.tolerance,
+                                   panel_diagonals=args.panel_diagonals)
     print(f"{args.mesh}: {len(V)} vertices, {len(faces)} faces: {result.report_line()}")
     if args.json:
         summary = dict(result.to_dict(), source=args.mesh)
@@ -280,7 +285,8 @@ def run_remesh(args):
     print(f"{args.mesh}: {m['quads']} quads, {m['other_faces']} other faces, "
           f"{m['singularities']} singularities, gamma {m['gamma']:.3e}, phi {m['phi']:.4f}, "
           f"max distance {m['max_distance']:.3g}, flipped {m['flipped_faces']}"
-          + (f", input refined {m['refinements']}x (1-to-4)" if m["refinements"] else "")
+          + (f"; input remeshed to edges of {m['input_remesh_edge']:.3g} "
+             f"({m['input_remesh_reason']})" if m["input_remeshed"] else "")
           + f"; {t['total']:.2f} s -> {args.output}")
     if args.report:
         report = dict(m)

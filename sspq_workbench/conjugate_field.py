@@ -49,6 +49,7 @@ from .curvature import DEFAULT_METHOD as DEFAULT_CURVATURE_METHOD
 from .curvature import PrincipalCurvature, curvature as estimate_curvature
 from .errors import InvalidMeshError
 from .mesh_arrays import as_triangle_mesh
+from .progress import reporting
 
 MODES = ("conjugate", "principal")
 DEFAULT_MODE = "conjugate"
@@ -178,7 +179,7 @@ def field_measures(curvature, u, v, free, c1):
 
 def conjugate_field(V, F=None, eps=DEFAULT_EPS, mode=DEFAULT_MODE, alignment=DEFAULT_ALIGNMENT,
                     cancel_distance=DEFAULT_CANCEL_DISTANCE,
-                    curvature_method=DEFAULT_CURVATURE_METHOD, curvature=None):
+                    curvature_method=DEFAULT_CURVATURE_METHOD, curvature=None, progress=None):
     """The conjugate direction field of a triangle mesh (see the module docstring).
 
     V, F: vertex positions (n, 3) and triangles (m, 3); or, with F omitted, a FreeCAD
@@ -191,8 +192,12 @@ def conjugate_field(V, F=None, eps=DEFAULT_EPS, mode=DEFAULT_MODE, alignment=DEF
     bounding-box diagonal are cancelled when the field allows it (0: no pair moves).
     curvature_method: estimator (sspq_workbench.CURVATURE_METHODS) when `curvature` is None.
     curvature: optional precomputed per-face (k1, k2, d1, d2), e.g. exact ones.
+    progress: an optional sspq_workbench.progress.Progress; the smoothing (most of the time)
+    reports the share of it done as the fraction of the current stage, and a cancel stops it
+    within a twentieth of a second or so.
     Returns a ConjugateField. Raises InvalidMeshError for a mesh or curvature that cannot be
-    used, ValueError for a bad parameter.
+    used, ValueError for a bad parameter, Cancelled when progress was cancelled (or what its
+    reporter raised); nothing is returned then.
     """
     _check_parameters(eps, mode, alignment, cancel_distance)
     if F is None:
@@ -211,8 +216,9 @@ def conjugate_field(V, F=None, eps=DEFAULT_EPS, mode=DEFAULT_MODE, alignment=DEF
 
     start = time.perf_counter()
     k1, k2, d1, d2 = curvature
-    cross = helper.cross_field(V, F, k1, k2, d1, float(alignment), float(eps),
-                               float(cancel_distance))
+    with reporting(progress) as report:
+        cross = helper.cross_field(V, F, k1, k2, d1, float(alignment), float(eps),
+                                   float(cancel_distance), progress=report)
     timings["smoothing"] = time.perf_counter() - start
 
     start = time.perf_counter()

@@ -7,7 +7,10 @@
 
 Stages: remesh (sspq_workbench.remesh: field, cut graph, integer-grid map, quad extraction),
 fabricate (planarisation, panel solids, reports, STEP, cut sheets) and the self-support
-check of the input shell and of the panels, side by side in report.json (paper Table 3).
+check of the input shell and of the panels, side by side in report.json (paper Table 3):
+"input", "panels" (bars on the joints only) and "panels_as_plates" (each panel's diagonals
+are bars too: rigid glass plates carry in-plane shear; docs/self_support.md says why a PQ
+mesh rarely stands on its joints alone).
 Every output is in millimetres; `units` names the input's length unit.
 """
 
@@ -99,9 +102,11 @@ def convert(source, out_dir, panel_size=None, thickness=DEFAULT_THICKNESS, gap=D
         progress.stage("self_support")
         clock = time.perf_counter()
         shell_check = check_self_supporting(V, F, material="shell")
-        panel_check = check_self_supporting(fabricated.mesh.V, fabricated.mesh.faces(),
-                                            material="glass", thickness=thickness,
-                                            density=GLASS_DENSITY)
+        panel_checks = {
+            key: check_self_supporting(fabricated.mesh.V, fabricated.mesh.faces(),
+                                       material="glass", thickness=thickness,
+                                       density=GLASS_DENSITY, panel_diagonals=plates)
+            for key, plates in (("panels", False), ("panels_as_plates", True))}
         timings["self_support"] = time.perf_counter() - clock
 
     summary = dict(fabricated.summary)
@@ -109,7 +114,8 @@ def convert(source, out_dir, panel_size=None, thickness=DEFAULT_THICKNESS, gap=D
     summary["field"] = field
     summary["remesh"] = {key: value for key, value in remeshed.measures.items()
                          if isinstance(value, (int, float, str, bool))}
-    summary["self_support"] = {"input": shell_check.to_dict(), "panels": panel_check.to_dict()}
+    summary["self_support"] = {"input": shell_check.to_dict(),
+                               **{key: check.to_dict() for key, check in panel_checks.items()}}
     summary["timings_s"] = dict(fabricated.summary["timings_s"],
                                 **{f"remesh_{k}": v for k, v in remeshed.timings.items()},
                                 **timings)

@@ -96,7 +96,7 @@ def fabricate(quads, reference_V, reference_F, out_dir=None, thickness=DEFAULT_T
         start_distance, _ = helper.reference_distances(before.V, reference_V, reference_F)
         _check_on_reference(start_distance, reference_V)
         planarization = planarize(before, reference_V, reference_F, tolerance, max_iterations,
-                                  weights)
+                                  weights, progress=progress)
         after = planarization.mesh
         timings["planarize"] = time.perf_counter() - clock
 

@@ -28,8 +28,8 @@ Proxies keep no state (their saved state is None), so documents load on FreeCAD 
 
 Progress: compute_field reports the stages "curvature", "field" and "shape" to a
 sspq_workbench.progress.Progress and can be cancelled between them (errors.Cancelled).
-Recomputes started by FreeCAD use the Progress made by the module attribute
-`progress_factory` (the GUI sets one that drives FreeCAD's progress bar).
+Recomputes started by FreeCAD use the Progress made by FieldFeature.progress_factory
+(feature_proxy; the GUI sets one that drives FreeCAD's progress bar).
 """
 
 import numpy as np
@@ -39,24 +39,19 @@ from .conjugate_field import (DEFAULT_ALIGNMENT, DEFAULT_EPS, DEFAULT_MODE, MODE
 from .curvature import DEFAULT_METHOD as DEFAULT_CURVATURE_METHOD
 from .curvature import METHODS as CURVATURE_METHODS
 from .curvature import curvature as estimate_curvature
-from .errors import Cancelled, SSPQError
+from .errors import SSPQError
 from .field_display import (DEFAULT_MAX_SEGMENT_FACES, FIXED_COLOR, FREE_COLOR,
                             _line_compound)
 from .freecad_mesh import mesh_to_arrays, set_face_colors
 from .mesh_arrays import as_triangle_mesh
 from .progress import as_progress
+from .feature_proxy import RESULT, RecomputedFeature, add_property
 from .proxy_state import StatelessProxy
 
 FIELD_TYPE = "SSPQ::Field"
 FIELD_FACES_TYPE = "SSPQ::FieldFaces"
 FIELD_STAGES = ("curvature", "field", "shape")
 
-# Property flags (App::PropertyType): ReadOnly 1, Output 8 (setting it does not touch the
-# object, so storing a result in execute does not ask for another recompute).
-_RESULT = 1 | 8
-
-# None, or a function returning a Progress for recomputes started by FreeCAD.
-progress_factory = None
 
 
 def compute_field(V, F, eps=DEFAULT_EPS, mode=DEFAULT_MODE, alignment=DEFAULT_ALIGNMENT,
@@ -100,74 +95,47 @@ def field_shape(V, F, field, max_segment_faces=DEFAULT_MAX_SEGMENT_FACES, seed=0
     return Part.makeCompound(parts), len(shown)
 
 
-def _add(obj, kind, name, group, doc, flags=0, value=None, default=None):
-    """Add the property `name` unless obj has it; a new one gets `value` (for an
-    enumeration: the list of choices) and then `default`."""
-    if name in obj.PropertiesList:
-        return
-    obj.addProperty(kind, name, group, doc, flags)
-    if value is not None:
-        setattr(obj, name, value)
-    if default is not None:
-        setattr(obj, name, default)
-
-
-class FieldFeature(StatelessProxy):
+class FieldFeature(RecomputedFeature):
     """Proxy of the Field object (a Part::FeaturePython); see the module docstring."""
 
     Type = FIELD_TYPE
-
-    def __init__(self, obj):
-        obj.Proxy = self
-        self.add_properties(obj)
+    status_property = "Summary"
+    kept = "the previous field"
 
     @staticmethod
     def add_properties(obj):
-        _add(obj, "App::PropertyLink", "Source", "Field", "The triangle mesh the field is on")
-        _add(obj, "App::PropertyFloat", "Eps", "Field",
-             "Largest max|k| / min|k| of a free face (>= 1; 1 makes every face fixed)",
-             value=DEFAULT_EPS)
-        _add(obj, "App::PropertyEnumeration", "Mode", "Field",
-             "conjugate: stretched crosses on free faces; principal: the smoothed principal "
-             "crosses everywhere", value=list(MODES), default=DEFAULT_MODE)
-        _add(obj, "App::PropertyFloat", "Alignment", "Field",
-             "Smoothing strength: pull of the field towards the principal directions "
-             "(>= 0; smaller is smoother)", value=DEFAULT_ALIGNMENT)
-        _add(obj, "App::PropertyEnumeration", "CurvatureMethod", "Field",
-             "Per-face curvature estimator", value=list(CURVATURE_METHODS),
-             default=DEFAULT_CURVATURE_METHOD)
-        _add(obj, "App::PropertyInteger", "MaxSegmentFaces", "Field",
-             "Above this many faces the segments show an even random sample",
-             value=DEFAULT_MAX_SEGMENT_FACES)
-        _add(obj, "App::PropertyIntegerList", "FreeFaces", "Result",
-             "1 per free face, 0 per fixed face", _RESULT)
-        _add(obj, "App::PropertyFloat", "FreeShare", "Result", "Share of free faces",
-             _RESULT)
-        _add(obj, "App::PropertyInteger", "SegmentCount", "Result",
-             "Number of u segments (and of v segments) in the shape", _RESULT)
-        _add(obj, "App::PropertyFloatList", "SingularIndices", "Result",
-             "Index of each singularity sphere of the shape, in order", _RESULT)
-        _add(obj, "App::PropertyInteger", "SingularityCount", "Result",
-             "Number of singularities", _RESULT)
-        _add(obj, "App::PropertyString", "Summary", "Result", "What the last recompute found",
-             _RESULT)
+        add_property(obj, "App::PropertyLink", "Source", "Field",
+                     "The triangle mesh the field is on")
+        add_property(obj, "App::PropertyFloat", "Eps", "Field",
+                     "Largest max|k| / min|k| of a free face (>= 1; 1 makes every face fixed)",
+                     value=DEFAULT_EPS)
+        add_property(obj, "App::PropertyEnumeration", "Mode", "Field",
+                     "conjugate: stretched crosses on free faces; principal: the smoothed "
+                     "principal crosses everywhere", value=list(MODES), default=DEFAULT_MODE)
+        add_property(obj, "App::PropertyFloat", "Alignment", "Field",
+                     "Smoothing strength: pull of the field towards the principal directions "
+                     "(>= 0; smaller is smoother)", value=DEFAULT_ALIGNMENT)
+        add_property(obj, "App::PropertyEnumeration", "CurvatureMethod", "Field",
+                     "Per-face curvature estimator", value=list(CURVATURE_METHODS),
+                     default=DEFAULT_CURVATURE_METHOD)
+        add_property(obj, "App::PropertyInteger", "MaxSegmentFaces", "Field",
+                     "Above this many faces the segments show an even random sample",
+                     value=DEFAULT_MAX_SEGMENT_FACES)
+        add_property(obj, "App::PropertyIntegerList", "FreeFaces", "Result",
+                     "1 per free face, 0 per fixed face", RESULT)
+        add_property(obj, "App::PropertyFloat", "FreeShare", "Result", "Share of free faces",
+                     RESULT)
+        add_property(obj, "App::PropertyInteger", "SegmentCount", "Result",
+                     "Number of u segments (and of v segments) in the shape", RESULT)
+        add_property(obj, "App::PropertyFloatList", "SingularIndices", "Result",
+                     "Index of each singularity sphere of the shape, in order", RESULT)
+        add_property(obj, "App::PropertyInteger", "SingularityCount", "Result",
+                     "Number of singularities", RESULT)
+        add_property(obj, "App::PropertyString", "Summary", "Result",
+                     "What the last recompute found", RESULT)
 
-    def execute(self, obj):
-        """FreeCAD's recompute: errors and cancellation become one line in the Report view
-        (an exception here would print a traceback) and keep the previous shape."""
-        import FreeCAD
-
-        progress = progress_factory() if progress_factory is not None else None
-        try:
-            update_field(obj, progress)
-        except Cancelled as exc:
-            FreeCAD.Console.PrintWarning(f"{obj.Label}: {exc}; the previous field is kept\n")
-        except (SSPQError, ValueError) as exc:
-            obj.Summary = f"error: {' '.join(str(exc).split())}"
-            FreeCAD.Console.PrintError(f"{obj.Label}: {obj.Summary}\n")
-
-    def onDocumentRestored(self, obj):
-        self.add_properties(obj)  # documents of an older SSPQ get the newer properties
+    def update(self, obj, progress):
+        update_field(obj, progress)
 
 
 def update_field(obj, progress=None):
@@ -215,7 +183,8 @@ class FieldFacesFeature(StatelessProxy):
 
     def __init__(self, obj):
         obj.Proxy = self
-        _add(obj, "App::PropertyLink", "Field", "Field", "The Field object whose faces these are")
+        add_property(obj, "App::PropertyLink", "Field", "Field",
+                     "The Field object whose faces these are")
 
     def execute(self, obj):
         import FreeCAD

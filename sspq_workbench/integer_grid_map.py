@@ -1,12 +1,22 @@
 """Seamless integer-grid map (s, t) of a triangle mesh following a direction field (u, v):
 the parameterisation stage of the remesher (paper Sec. 3.6, algorithm notes Sec. 5).
 
-Formulation (MIQ, Bommes et al. 2009, linear): with (a, b) the dual frame of (u, v) in each
-face plane (a.u = 1, a.v = 0, b.u = 0, b.v = 1) and the target panel size h (model units),
-minimise  sum_f w_f A_f (|grad s - a/h|^2 + |grad t - b/h|^2)  over piecewise-linear (s, t)
-on the cut mesh (cut_graph), w_f = 1 except on repaired faces. s-lines then follow u and
-t-lines follow v with spacing h. Linear, so one sparse factorisation per solve; the paper's
-Eq. 7 normalises the gradients, which is non-linear and has no panel size.
+Formulation (MIQ, Bommes et al. 2009, linear, with the direction weighted apart from the
+spacing): with (a, b) the dual frame of (u, v) in each face plane (a.u = 1, a.v = 0, b.u = 0,
+b.v = 1), unit u^, v^ and the target panel size h (model units), minimise
+
+    sum_f w_f A_f [ (grad s.u^ - a.u^/h)^2 + W (grad s.v^)^2
+                  + (grad t.v^ - b.v^/h)^2 + W (grad t.u^)^2 ]
+
+over piecewise-linear (s, t) on the cut mesh (cut_graph), w_f = 1 except on repaired faces.
+With W = 1 this is plain MIQ, |grad s - a/h|^2 + |grad t - b/h|^2 (up to the metric of the
+frame). W = DIRECTION_WEIGHT > 1 (falling to 1 within one panel of the interior singular
+vertices, where the field turns too fast to be followed) makes the iso-lines follow (u, v)
+and lets the spacing vary instead: a panel edge that leaves the field's direction by delta
+twists the panel by about h k delta (k the curvature), while a spacing error only changes
+the panel's size. The relaxed solution is scaled so that the mean spacing along the field is
+h (it is linear in the target), then rounded. Linear, so one sparse factorisation per solve;
+the paper's Eq. 7 normalises the gradients, which is non-linear and has no panel size.
 
 Seamlessness is built into the variables (as Directional does): across a cut edge from face
 f to face g with combed matching p, (s, t)_g = R^p (s, t)_f + T_e, R = [[0, 1], [-1, 0]],
@@ -17,16 +27,17 @@ T with a rotation coefficient, so integers stay integers. Variables: root values
 mesh vertex class) and the remaining T's. Integer variables: the remaining T's and the
 values of interior singular vertices; one vertex per component is pinned at (0, 0).
 
-Mixed-integer solve: the continuous variables are eliminated once with one sparse LU
-factorisation (scipy SuperLU, symmetric mode) and k back-substitutions for the k integer
+Mixed-integer solve: the continuous variables are eliminated once with one sparse Cholesky
+factorisation (CHOLMOD, supernodal, in the helper: 2.4 s against SuperLU's 7.3 s for the
+200k-face dome's 200k unknowns) and k back-substitutions for the k integer
 variables, giving the dense k x k Schur complement; greedy rounding (closest to an integer
 first, in batches: every variable within 0.1 of an integer plus at least the best one) is
 then done on that small dense system, exactly, and one last back-substitution gives the
 continuous part. Flips: faces with non-positive (s, t) area are stiffened (weight x 10 on
 them and their edge neighbours) and the whole mixed-integer solve repeated (the rounding is
 cheap once the factorisation is there), up to `flip_rounds` times; the map with the fewest
-flips is kept and that count reported. Known limit: on fine meshes (200k faces) folds in the
-one-ring of interior singular vertices (the cone) do not respond to this stiffening. Deterministic.
+flips is kept and that count reported (on the 200k-face `holes` shell 1 of 70 remains, in the
+one-ring of a cone, where stiffening does not reach it). Deterministic.
 Units: h and V in model units; (s, t) in panels (dimensionless).
 """
 
@@ -35,7 +46,6 @@ from dataclasses import dataclass
 import numpy as np
 import scipy.linalg
 import scipy.sparse as sp
-from scipy.sparse.linalg import splu
 
 from .cut_graph import CutGraph
 from .errors import ParameterisationError
@@ -43,6 +53,12 @@ from .errors import ParameterisationError
 ROTATIONS = [np.linalg.matrix_power(np.array([[0, 1], [-1, 0]], dtype=np.int64), p)
              for p in range(4)]
 SNAP = 1e-6  # (s, t) closer than this to an integer are made that integer
+# Weight of the direction rows against the spacing rows. On the 20k-face sample shells at
+# ~2000 panels, 1 (plain MIQ) gives gamma 28e-5 (dome) and 143e-5 (square vault), 100 gives
+# 10.8e-5 and 28e-5 (docs/benchmarks/remesh.md); 1e4 lets the spacing collapse (hundreds of
+# flipped triangles on the dome). More weight also means more folds next to the cones for
+# the repair (lshape: 2 at 1, 89 at 100, all repaired).
+DIRECTION_WEIGHT = 100.0
 
 
 @dataclass(frozen=True)
@@ -205,13 +221,33 @@ def _face_frames(V, F, u, v, turns):
                                     "(nearly) parallel or not in the face plane")
     a = np.stack([W[:, 1], -W[:, 0]], axis=1) / det[:, None]
     b = np.stack([-U[:, 1], U[:, 0]], axis=1) / det[:, None]
-    return area, grad, a, b
+    U /= np.linalg.norm(U, axis=1, keepdims=True)
+    W /= np.linalg.norm(W, axis=1, keepdims=True)
+    return area, grad, a, b, U, W
 
 
-def integer_grid_map(V, F, u, v, cut: CutGraph, panel_size, flip_rounds=10):
+def _direction_weights(V, F, singular, panel_size, direction_weight):
+    """Per face: direction_weight, falling linearly to 1 (plain MIQ) towards the interior
+    singular vertices within one panel size: there the field turns fast and following it
+    strictly squeezes the grid until panels merge."""
+    weight = np.full(len(F), float(direction_weight))
+    cones = np.flatnonzero(singular)
+    if len(cones) == 0 or direction_weight <= 1:
+        return weight
+    from scipy.spatial import cKDTree
+
+    distance, _ = cKDTree(V[cones]).query(V[F].mean(axis=1))
+    near = np.clip(distance / panel_size, 0.0, 1.0)
+    return 1.0 + (weight - 1.0) * near
+
+
+def integer_grid_map(V, F, u, v, cut: CutGraph, panel_size, flip_rounds=10,
+                     direction_weight=DIRECTION_WEIGHT):
     """The seamless integer-grid map (see the module docstring). Returns IntegerGridMap."""
+    from ._native import helper
+
     m = len(F)
-    area, grad, a, b = _face_frames(V, F, u, v, cut.turns)
+    area, grad, a, b, U, W = _face_frames(V, F, u, v, cut.turns)
     root, rot, offset, T_keys = _sector_expressions(F, cut)
     k = len(root)
     roots = np.unique(root)
@@ -264,14 +300,27 @@ def integer_grid_map(V, F, u, v, cut: CutGraph, panel_size, flip_rounds=10):
     comp = np.tile(np.repeat([0, 1], 6), m)          # s or t
     dim = np.tile(np.tile(np.repeat([0, 1], 3), 2), m)  # x or y
     corner = np.tile(np.tile([0, 1, 2], 4), m)
-    D_rows = 4 * fr + 2 * comp + dim
-    D_cols = 2 * cut.sector[fr, corner] + comp
-    D_grad = grad[fr, corner, dim]
-    target = np.stack([a[:, 0], a[:, 1], b[:, 0], b[:, 1]], axis=1).reshape(-1) / panel_size
+    # Residual rows per face: 4f + 0: s along u (spacing), 4f + 1: s along v (direction),
+    # 4f + 2: t along v (spacing), 4f + 3: t along u (direction). The direction rows have
+    # target 0 (a.v = b.u = 0) and the direction weight of their face.
+    direction = _direction_weights(V, F, cut.singular, panel_size, direction_weight)
+    along = np.stack([U, W, W, U], axis=1)  # (m, 4, 2)
+    D_rows = np.concatenate([4 * fr + 2 * comp, 4 * fr + 2 * comp + 1])
+    D_cols = np.tile(2 * cut.sector[fr, corner] + comp, 2)
+    D_grad = np.concatenate([along[fr, 2 * comp, dim] * grad[fr, corner, dim],
+                             along[fr, 2 * comp + 1, dim] * grad[fr, corner, dim]])
+    fr2 = np.concatenate([fr, fr])
+    row_weight = np.concatenate([np.ones(len(fr)), np.sqrt(direction)[fr]])
+    size_rows = np.concatenate([4 * np.arange(m), 4 * np.arange(m) + 2])
+    target = np.zeros((m, 4))
+    target[:, 0] = np.einsum("ij,ij->i", U, a) / panel_size
+    target[:, 2] = np.einsum("ij,ij->i", W, b) / panel_size
+    target = target.reshape(-1)
 
     def solve(weight):
         sw = np.sqrt(weight * area)
-        D = sp.csr_matrix((D_grad * sw[fr], (D_rows, D_cols)), shape=(4 * m, 2 * k))
+        D = sp.csr_matrix((D_grad * row_weight * sw[fr2], (D_rows, D_cols)),
+                          shape=(4 * m, 2 * k))
         M = (D @ P).tocsc()
         rhs = target * np.repeat(sw, 4)
         A = (M.T @ M).tocsc()
@@ -279,22 +328,34 @@ def integer_grid_map(V, F, u, v, cut: CutGraph, panel_size, flip_rounds=10):
         Ayy = A[continuous][:, continuous].tocsc()
         Ayq = A[continuous][:, integer]
         try:
-            lu = splu(Ayy, permc_spec="MMD_AT_PLUS_A", diag_pivot_thresh=0.0,
-                      options={"SymmetricMode": True})
+            factor = helper.SparseCholesky(Ayy.shape[0], Ayy.indptr, Ayy.indices, Ayy.data)
         except RuntimeError as exc:
             raise ParameterisationError(f"the parameterisation system is singular: {exc}") from None
         by = bvec[continuous]
-        q = np.zeros(0)
         if len(integer):
             Z = np.empty((len(continuous), len(integer)))
             for c0 in range(0, len(integer), 32):
-                Z[:, c0:c0 + 32] = lu.solve(Ayq[:, c0:c0 + 32].toarray())
+                Z[:, c0:c0 + 32] = factor.solve(Ayq[:, c0:c0 + 32].toarray())
             S = A[integer][:, integer].toarray() - Ayq.T @ Z
-            r = bvec[integer] - Ayq.T @ lu.solve(by)
-            q = _greedy_rounding(S, r)
-        y = lu.solve(by - Ayq @ q) if len(integer) else lu.solve(by)
+            r = bvec[integer] - Ayq.T @ factor.solve(by)
+            try:
+                q = scipy.linalg.solve(S, r, assume_a="sym")
+            except (scipy.linalg.LinAlgError, ValueError):
+                raise ParameterisationError("the integer subproblem is singular") from None
+        else:
+            S, r, q = None, None, np.zeros(0)
+        # The relaxed map is linear in the target: scale it so that the mean spacing along
+        # the field is the panel size (a strong direction weight lets the spacing drift).
         z = np.zeros(nz)
-        z[continuous], z[integer] = y, q
+        z[continuous], z[integer] = factor.solve(by - Ayq @ q), q
+        spacing = (M @ z)[size_rows].sum() / rhs[size_rows].sum()
+        if not (np.isfinite(spacing) and spacing > 0):
+            raise ParameterisationError("the parameterisation collapses: the field has no "
+                                        "consistent spacing on this mesh")
+        rhs, by = rhs / spacing, by / spacing
+        if len(integer):
+            q = _greedy_rounding(S, r / spacing)
+        z[continuous], z[integer] = factor.solve(by - Ayq @ q), q
         energy = float(np.sum((M @ z - rhs) ** 2) / area.sum())
         return z, energy
 

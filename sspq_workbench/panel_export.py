@@ -9,12 +9,22 @@ products after the objects' labels; a single compound would come out unnamed). R
 STEP file back with names through FreeCAD's Import.insert/open crashes FreeCAD 0.20.2
 headless (ImportOCAF2), so `step_product_names` reads the names from the file's PRODUCT
 entities, and Part.read gives the solids.
+
+Speed: nearly all the time is OCCT's STEP writer (Import.export; a single unnamed compound
+through Shape.exportStep takes as long), the document costs a few percent. By default OCCT
+also writes every edge as a curve in the parameter space of each of its faces (pcurves);
+the panels' faces are planes bounded by lines, which a reader rebuilds exactly, so they are
+left out: 2279 panels 5.5 -> 3.2 s and 47 -> 23 MB (docs/benchmarks/fabrication.md).
 """
 
 import re
 
 from .freecad_import import freecad_modules
 
+# OCCT's switch for the pcurves, and FreeCAD's preference that sets it at start-up.
+SURFACE_CURVE_MODE = "write.surfacecurve.mode"
+SURFACE_CURVE_PREFERENCE = ("User parameter:BaseApp/Preferences/Mod/Part/General",
+                            "WriteSurfaceCurveMode")
 # The root product that holds the panels: FreeCAD names it after the temporary document
 # (made unique, e.g. SSPQ_panels001, if a document of that name is open).
 ASSEMBLY_NAME = "SSPQ_panels"
@@ -34,7 +44,12 @@ def export_step(path, solids, names):
             obj.Shape = solid
             obj.Label = name
             objects.append(obj)
-        Import.export(objects, str(path))
+        Part.setStaticValue(SURFACE_CURVE_MODE, 0)
+        try:
+            Import.export(objects, str(path))
+        finally:  # OCCT's setting is global: give FreeCAD back the user's choice
+            group, key = SURFACE_CURVE_PREFERENCE
+            Part.setStaticValue(SURFACE_CURVE_MODE, FreeCAD.ParamGet(group).GetInt(key, 1))
     finally:
         FreeCAD.closeDocument(doc.Name)
 

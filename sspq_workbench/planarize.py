@@ -30,6 +30,7 @@ import numpy as np
 
 from .mesh_arrays import as_triangle_mesh
 from .polygon_mesh import PolygonMesh
+from .progress import reporting
 
 DEFAULT_TOLERANCE = 0.5        # mm: float glass panels of a shell of metres
 DEFAULT_MAX_ITERATIONS = 1000
@@ -40,23 +41,30 @@ class PlanarizeWeights:
     """Weights of the solver's energy terms (dimensionless: every term is a squared length).
 
     planarity: start value of the planarity weight (x4 whenever progress stalls, up to 1e4
-        times this). 100 x closeness: the first steps already aim at the planar solution;
+        times this). 200 x closeness: the first steps already aim at the planar solution;
         starting weak and growing takes more iterations and moves the mesh farther.
-    closeness: pull of each vertex to its closest point on the reference surface.
+    closeness: pull of each vertex to its closest point on the reference surface. At 1
+        (planarity / 1000) the remesh stage's anisotropic vault, 2016 panels, ended 20.6 mm
+        (0.21% of the span) from the shell, at 5 15.8 mm; at 30 the L-shape stalled.
     boundary: pull of the boundary vertices that start on the reference's boundary back to
         their (fixed) boundary points; start value, x2 whenever planarity grows, so that
         planarity wins a conflict in the end while the boundary still beats closeness.
-    position: pull to the input position, a tenth of closeness: enough that the mesh does
-        not slide (or shrink) along the surface to flatten its panels.
+        3 x planarity: at 10 x (planarity 100, boundary 1000) the boundary held 1 to 6
+        corner panels of the remesh stage's vaults 0.55 to 0.87 mm off planar ("stalled");
+        at 1 x the lifted dome grid's boundary drifted 0.43 mm at a 0.5 mm tolerance, at
+        3 x 0.04 mm.
+    position: pull to the input position, 6% of closeness: enough that the mesh does not
+        slide (or shrink) along the surface to flatten its panels (the asymptotic grid of
+        the hyperbolic-paraboloid test moves 0.1 x its needed normal offset in plan).
     fairness: second differences of the change along the polylines.
     history: Anderson acceleration depth (0: plain local-global).
     How they were chosen: docs/benchmarks/fabrication.md.
     """
 
-    planarity: float = 100.0
-    closeness: float = 1.0
-    boundary: float = 1000.0
-    position: float = 0.1
+    planarity: float = 1000.0
+    closeness: float = 5.0
+    boundary: float = 3000.0
+    position: float = 0.3
     fairness: float = 0.01
     history: int = 5
 
@@ -104,13 +112,16 @@ class Planarization(NamedTuple):
 
 
 def planarize(mesh, reference_V, reference_F, tolerance=DEFAULT_TOLERANCE,
-              max_iterations=DEFAULT_MAX_ITERATIONS, weights=PlanarizeWeights()):
+              max_iterations=DEFAULT_MAX_ITERATIONS, weights=PlanarizeWeights(), progress=None):
     """Planarise the PolygonMesh `mesh` near the triangle surface (reference_V, reference_F),
     all in the same length unit (mm), until every panel deviates at most `tolerance` from
     its best-fit plane or max_iterations iterations have run. Returns a Planarization.
+    progress: an optional sspq_workbench.progress.Progress, told per iteration the share done
+    (the largest deviation's way down to the tolerance, on a log scale) as the fraction of
+    its current stage.
     Raises InvalidMeshError for an unusable mesh or reference (empty, NaN, bad indices,
     non-manifold, degenerate faces), ValueError for a bad tolerance, iteration count or
-    weight."""
+    weight, Cancelled when progress was cancelled (or what its reporter raised)."""
     if not isinstance(mesh, PolygonMesh):
         raise TypeError(f"mesh must be a PolygonMesh, got {type(mesh).__name__}")
     reference_V, reference_F = as_triangle_mesh(reference_V, reference_F)
@@ -118,10 +129,11 @@ def planarize(mesh, reference_V, reference_F, tolerance=DEFAULT_TOLERANCE,
     if not isinstance(max_iterations, (int, np.integer)) or max_iterations < 0:
         raise ValueError(f"max_iterations must be an integer >= 0, got {max_iterations!r}")
     from ._native import helper
-    out = helper.planarize_polygon_mesh(
-        mesh.V, mesh.start, mesh.index, reference_V, reference_F, tolerance,
-        int(max_iterations), weights.planarity, weights.closeness, weights.boundary,
-        weights.fairness, weights.position, weights.history)
+    with reporting(progress) as report:
+        out = helper.planarize_polygon_mesh(
+            mesh.V, mesh.start, mesh.index, reference_V, reference_F, tolerance,
+            int(max_iterations), weights.planarity, weights.closeness, weights.boundary,
+            weights.fairness, weights.position, weights.history, progress=report)
     return Planarization(PolygonMesh(out["V"], mesh.start, mesh.index),
                          out["stop_reason"], tolerance, out["max_deviation"],
                          out["mean_distance"], out["max_distance"], out["planarity_weight"],

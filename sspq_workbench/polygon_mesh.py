@@ -94,6 +94,40 @@ class PolygonMesh:
         """The faces as a list of lists of vertex indices."""
         return [self.index[a:b].tolist() for a, b in zip(self.start[:-1], self.start[1:])]
 
+    def _next_corner(self):
+        """Per corner, the position in `index` of the next corner of the same face."""
+        following = np.arange(1, len(self.index) + 1)
+        following[self.start[1:] - 1] = self.start[:-1]
+        return following
+
+    def vector_areas(self):
+        """(m, 3) half the sum of P_i x P_i+1 over each face's corners: the area times the
+        unit normal for a planar face, the area-weighted mean normal otherwise."""
+        P = self.V[self.index]
+        cross = np.cross(P, P[self._next_corner()])
+        return 0.5 * np.add.reduceat(cross, self.start[:-1], axis=0)
+
+    def areas(self):
+        """(m,) face areas (the norms of vector_areas), in the mesh's unit squared."""
+        return np.linalg.norm(self.vector_areas(), axis=1)
+
+    def longest_diagonals(self):
+        """(m,) largest distance between two corners of a face that are not neighbours (a
+        triangle's longest edge), in the mesh's unit."""
+        corners = self.corner_counts()
+        out = np.zeros(self.face_count)
+        for k in np.unique(corners):
+            faces = np.flatnonzero(corners == k)
+            P = self.V[self.index[self.start[faces][:, None] + np.arange(k)]]  # (f, k, 3)
+            if k == 3:
+                i, j = np.array([0, 1, 2]), np.array([1, 2, 0])
+            else:
+                i, j = np.triu_indices(k, 2)
+                keep = (j - i) != k - 1  # corners 0 and k - 1 are neighbours
+                i, j = i[keep], j[keep]
+            out[faces] = np.linalg.norm(P[:, i] - P[:, j], axis=2).max(axis=1)
+        return out
+
 
 def read_polygon_mesh(path):
     """Read a mesh file as written (no triangulation): a PolygonMesh. Raises MeshIOError for

@@ -66,8 +66,7 @@ class Progress:
         if not self._cancelled and self._cancel_requested():
             self._cancelled = True
         if self._cancelled:
-            where = f" during {self.current}" if self.current else ""
-            raise Cancelled(f"cancelled by the user{where}")
+            raise self._cancelled_error()
 
     def finish(self):
         if not self._cancelled:
@@ -86,8 +85,10 @@ class Progress:
         """A function fraction -> bool for a compiled stage to call from its inner loop
         (e.g. once per solver iteration, with the share of the stage done): it shows the
         fraction at most once per `min_interval` seconds and returns False once
-        cancellation was asked for, so that the stage can stop and raise Cancelled. This is
-        the shape of a C++ std::function<bool(double)> reporter bound through pybind11."""
+        cancellation was asked for, so that the stage can stop and raise Cancelled. The
+        helper's long calls take it as their `progress` argument (cpp_helper/src/
+        progress_callback.h): they call it from the calling thread, with the GIL held, at
+        most 20 times a second, and raise Cancelled when it returns False."""
         last = [-float("inf")]
 
         def report(stage_fraction):
@@ -114,6 +115,10 @@ class Progress:
     @property
     def elapsed(self):
         return 0.0 if self.started_at is None else time.perf_counter() - self.started_at
+
+    def _cancelled_error(self):
+        where = f" during {self.current}" if self.current else ""
+        return Cancelled(f"cancelled by the user{where}")
 
     # --- what subclasses override ---
     def _show(self, stage, fraction):
@@ -143,6 +148,20 @@ class CallbackProgress(Progress):
 
     def _cancel_requested(self):
         return self._should_cancel is not None and bool(self._should_cancel())
+
+
+@contextlib.contextmanager
+def reporting(progress):
+    """`with reporting(progress) as report: helper.call(..., progress=report)`: the reporter
+    of the Progress `progress` (None for None) for a helper call, and the helper's Cancelled
+    turned into the one progress.check() raises, whose message says who cancelled and in
+    which stage."""
+    try:
+        yield None if progress is None else progress.reporter()
+    except Cancelled:
+        if progress is not None and progress.cancelled:
+            raise progress._cancelled_error() from None
+        raise
 
 
 def as_progress(progress):

@@ -7,11 +7,19 @@ direction field -> cut graph -> seamless integer-grid map -> quad extraction -> 
     result.quads                 # PolygonMesh: quads and trimmed boundary polygons
     result.measures["gamma"], result.measures["phi"], result.timings["total"]
 
-Stages: refine (1-to-4 splits while the mean edge is longer than panel_size / 1.5: a coarse
-input cannot carry a map with panels of that size), field (sspq_workbench.conjugate_field,
-mode "conjugate" or "principal" = plain MIQ input), cut_graph, parameterisation
-(integer_grid_map), extraction (quad_extraction), measures. Distances are measured against
-the original input, not the refined one.
+Stages: refine, field (sspq_workbench.conjugate_field, mode "conjugate" or "principal" =
+plain MIQ input), cut_graph, parameterisation (integer_grid_map), extraction
+(quad_extraction), measures. Refine: an input that is coarse (mean edge longer than
+panel_size / 1.5: it cannot carry a map with panels of that size) or badly shaped (more than
+1% of its triangles with an angle below 10 degrees: slivers spoil the curvature and the map)
+is remeshed by CGAL's isotropic remeshing (helper.isotropic_remesh: vertices on the input
+surface, boundary kept on the input's boundary) to edges of panel_size / 3, or for a badly
+shaped but fine input to its own resolution (the edge of an equilateral triangle of its mean
+area, at least panel_size / 10); the measures say so (input_remeshed, input_remesh_edge,
+input_remesh_reason). Parameterisation: integer_grid_map with DIRECTION_WEIGHT; when its
+remaining folds make the panels non-manifold (coarse panels, cones about a panel apart),
+again with weight 1 (plain MIQ); measures["direction_weight"] says which. Distances are
+measured against the original input, not the remeshed one.
 Measures: gamma (paper Eq. 9, over the quads, dimensionless), phi (Eq. 8, radians, over
 interior valence-4 vertices), quads, other_faces, valence histogram, max_distance and
 mean_distance of the vertices to the input surface (model units), per-panel planarity
@@ -30,16 +38,22 @@ from dataclasses import dataclass, field as dataclass_field
 
 import numpy as np
 
-from .conjugate_field import DEFAULT_EPS, MODES, conjugate_field
+from .conjugate_field import DEFAULT_ALIGNMENT, DEFAULT_EPS, MODES, conjugate_field
 from .cut_graph import cut_graph, frame_matching
 from .errors import InvalidMeshError, ParameterisationError
-from .integer_grid_map import integer_grid_map
+from .integer_grid_map import DIRECTION_WEIGHT, integer_grid_map
 from .mesh_arrays import as_triangle_mesh
 from .polygon_mesh import PolygonMesh
+from .progress import as_progress
+from .boundary_cleanup import remove_boundary_slivers
 from .quad_extraction import extract_quads
 
-REFINE_EDGE_RATIO = 1.5   # refine until the mean edge is at most panel_size / this
-MAX_REFINEMENTS = 4
+STAGES = ("refine", "field", "cut_graph", "parameterisation", "extraction", "measures")
+COARSE_EDGE_RATIO = 1.5     # an input whose mean edge exceeds panel_size / this is coarse
+SLIVER_ANGLE_DEG = 10.0     # a triangle with a smaller angle is a sliver
+MAX_SLIVER_SHARE = 0.01     # an input with more slivers than this share is badly shaped
+REMESH_EDGE_RATIO = 3.0     # remeshed inputs get edges of panel_size / this ...
+MAX_REMESH_EDGE_RATIO = 10.0  # ... or of their own resolution, but not below panel_size / this
 
 
 @dataclass(frozen=True)
@@ -50,21 +64,71 @@ class RemeshResult:
     measures: dict = dataclass_field(default_factory=dict)
     timings: dict = dataclass_field(default_factory=dict)
     singularity_count: int = 0
-    refined_V: np.ndarray = None   # the triangle mesh the map lives on (input if unrefined)
+    refined_V: np.ndarray = None   # the triangle mesh the map lives on (the input unless
+                                   # it was remeshed)
     refined_F: np.ndarray = None
 
 
-def refine_1_to_4(V, F):
-    """Split every triangle into four at its edge midpoints (shared midpoints)."""
-    edges = np.sort(np.concatenate([F[:, [0, 1]], F[:, [1, 2]], F[:, [2, 0]]]), axis=1)
-    unique, inverse = np.unique(edges, axis=0, return_inverse=True)
-    mid = len(V) + inverse.reshape(3, -1).T  # (m, 3): midpoints of edges 01, 12, 20
-    V2 = np.vstack([V, 0.5 * (V[unique[:, 0]] + V[unique[:, 1]])])
-    a, b, c = F[:, 0], F[:, 1], F[:, 2]
-    ab, bc, ca = mid[:, 0], mid[:, 1], mid[:, 2]
-    F2 = np.concatenate([np.stack([a, ab, ca], 1), np.stack([ab, b, bc], 1),
-                         np.stack([ca, bc, c], 1), np.stack([ab, bc, ca], 1)])
-    return V2, F2.astype(np.int32)
+def smallest_angles(V, F):
+    """(m,) smallest interior angle of each triangle, in degrees."""
+    smallest = np.full(len(F), 180.0)
+    for k in range(3):
+        a, b = V[F[:, (k + 1) % 3]] - V[F[:, k]], V[F[:, (k + 2) % 3]] - V[F[:, k]]
+        cos = np.einsum("ij,ij->i", a, b) / (np.linalg.norm(a, axis=1) * np.linalg.norm(b, axis=1))
+        smallest = np.minimum(smallest, np.degrees(np.arccos(np.clip(cos, -1.0, 1.0))))
+    return smallest
+
+
+def input_remeshing(V, F, panel_size):
+    """The target edge length for remeshing the input (see the module docstring), and why;
+    (None, None) when the input can be used as it is."""
+    edge = float(np.linalg.norm(V[F] - V[F[:, [1, 2, 0]]], axis=2).mean())
+    slivers = float(np.mean(smallest_angles(V, F) < SLIVER_ANGLE_DEG))
+    if edge > panel_size / COARSE_EDGE_RATIO:
+        return panel_size / REMESH_EDGE_RATIO, (
+            f"mean edge {edge:.4g} longer than panel size / {COARSE_EDGE_RATIO:g}")
+    if slivers > MAX_SLIVER_SHARE:
+        # Keep the input's resolution: the edge of an equilateral triangle of its mean area.
+        area = PolygonMesh.from_faces(V, F).areas().mean()
+        equilateral = math.sqrt(4.0 * area / math.sqrt(3.0))
+        target = min(max(equilateral, panel_size / MAX_REMESH_EDGE_RATIO),
+                     panel_size / REMESH_EDGE_RATIO)
+        return target, (f"{100 * slivers:.1f}% of the triangles have an angle below "
+                        f"{SLIVER_ANGLE_DEG:g} degrees")
+    return None, None
+
+
+def _directions_on(V, F, u, v):
+    """u, v (per face) projected into the planes of the faces (V, F) and normalised."""
+    n = PolygonMesh.from_faces(V, F).vector_areas()
+    n /= np.linalg.norm(n, axis=1, keepdims=True)
+    out = []
+    for d in (u, v):
+        d = d - np.einsum("ij,ij->i", d, n)[:, None] * n
+        out.append(d / np.linalg.norm(d, axis=1, keepdims=True))
+    return out
+
+
+def _extract(V, F, across, cut, grid, panel_size):
+    """The panel mesh of the integer-grid map `grid` and the extraction result; raises
+    ParameterisationError when no panel comes out or the map's folds make it non-manifold."""
+    from ._native import helper
+
+    extracted = extract_quads(V, F, across, cut.twin, cut.matching, grid.uv)
+    if not extracted.faces:
+        raise ParameterisationError("no panel came out of the parameterisation (panel size "
+                                    f"{panel_size:g} too large for this shell?)")
+    quads = PolygonMesh.from_faces(extracted.V, extracted.faces)
+    if not np.any(quads.corner_counts() == 4):
+        raise ParameterisationError(f"no quad panel fits at panel size {panel_size:g}")
+    try:
+        helper.polygon_vertex_rings(quads.V, quads.start, quads.index)
+    except InvalidMeshError as exc:
+        raise ParameterisationError(
+            f"the integer-grid map folds over ({int(grid.flipped.sum())} flipped triangles "
+            f"remain after the repair), so the panels do not form a manifold mesh ({exc}); "
+            "try another panel size") from None
+    return quads, extracted
 
 
 def _check(panel_size, field, eps):
@@ -79,14 +143,6 @@ def _check(panel_size, field, eps):
         raise ValueError(f"eps must be >= 1, got {eps!r}")
 
 
-def _polygon_areas(V, start, index):
-    area = np.zeros(len(start) - 1)
-    for f in range(len(start) - 1):
-        P = V[index[start[f]:start[f + 1]]]
-        area[f] = 0.5 * np.linalg.norm(np.cross(P, np.roll(P, -1, axis=0)).sum(axis=0))
-    return area
-
-
 def quad_mesh_report(quads, reference_V, reference_F):
     """The measures of a polygon mesh against its reference surface (module docstring)."""
     from ._native import helper
@@ -97,13 +153,8 @@ def quad_mesh_report(quads, reference_V, reference_F):
     to_surface, _ = helper.reference_distances(quads.V, reference_V, reference_F)
     _, _, deviation = helper.polygon_planes(quads.V, quads.start, quads.index)
     corners = quads.corner_counts()
-    diagonal = np.zeros(quads.face_count)
-    for f in range(quads.face_count):
-        P = quads.V[quads.index[quads.start[f]:quads.start[f + 1]]]
-        diagonal[f] = np.max(np.linalg.norm(P[:, None] - P[None], axis=2))
-    ref_area = 0.5 * np.linalg.norm(np.cross(reference_V[reference_F[:, 1]] - reference_V[reference_F[:, 0]],
-                                             reference_V[reference_F[:, 2]] - reference_V[reference_F[:, 0]]),
-                                    axis=1).sum()
+    diagonal = quads.longest_diagonals()
+    ref_area = PolygonMesh.from_faces(reference_V, reference_F).areas().sum()
     interior_valence = np.bincount(valence[~on_boundary])
     quad = corners == 4
     return {
@@ -116,106 +167,119 @@ def quad_mesh_report(quads, reference_V, reference_F):
         "max_planarity_deviation": float(deviation[quad].max()) if quad.any() else 0.0,
         "max_planarity_deviation_ratio": float((deviation[quad] / diagonal[quad]).max())
         if quad.any() else 0.0,
-        "area_ratio": float(_polygon_areas(quads.V, quads.start, quads.index).sum() / ref_area),
+        "area_ratio": float(quads.areas().sum() / ref_area),
     }
 
 
-def remesh(V, F=None, panel_size=None, field="conjugate", eps=DEFAULT_EPS, directions=None):
+def remesh(V, F=None, panel_size=None, field="conjugate", eps=DEFAULT_EPS,
+           alignment=DEFAULT_ALIGNMENT, directions=None, progress=None):
     """Quad-dominant panel mesh of a triangle mesh (see the module docstring).
 
     V, F: vertex positions (n, 3) and triangles (m, 3); or, with F omitted, a FreeCAD mesh.
     panel_size: target panel edge length h (model units).
     field: "conjugate" (the paper's field) or "principal" (plain MIQ).
     eps: free-face threshold of the conjugate field (>= 1).
+    alignment: the field's pull towards the principal directions against its smoothness
+    (conjugate_field's `alignment`, >= 0; lower is smoother).
     directions: optional (u, v), two (m, 3) arrays of directions per input face in the face
-    planes (e.g. an exact field), used instead of computing the field; their matchings are
-    found by transport (cut_graph.frame_matching).
+    planes (e.g. an exact field), used instead of computing the field (on a remeshed input
+    each new face takes those of the input face nearest it); their matchings are found by
+    transport (cut_graph.frame_matching).
+    progress: a progress.Progress (stages STAGES); cancelling raises Cancelled.
     Returns a RemeshResult.
     """
     if F is None:
         from .freecad_mesh import mesh_to_arrays
         V, F = mesh_to_arrays(V)
     _check(panel_size, field, eps)
-    V0, F0 = as_triangle_mesh(V, F)
-    from ._native import helper
+    progress = as_progress(progress)
+    with progress.run(STAGES):
+        progress.stage("refine")
+        V0, F0 = as_triangle_mesh(V, F)
+        from ._native import helper
 
-    timings = {}
-    t0 = time.perf_counter()
-    across = helper.validate_mesh(V0, F0)["face_across"]
-    extent = float(np.max(V0.max(axis=0) - V0.min(axis=0)))
-    if panel_size > 0.5 * extent:
-        raise ParameterisationError(
-            f"panel size {panel_size:g} is larger than half the shell's extent "
-            f"({extent:g}): no panel mesh can be made")
-    V1, F1 = V0, F0
-    refinements = 0
-    while refinements < MAX_REFINEMENTS:
-        edge = np.linalg.norm(V1[F1] - V1[F1[:, [1, 2, 0]]], axis=2).mean()
-        if edge <= panel_size / REFINE_EDGE_RATIO:
-            break
-        V1, F1 = refine_1_to_4(V1, F1)
-        refinements += 1
-    if refinements:
-        across = helper.validate_mesh(V1, F1)["face_across"]
-    timings["refine"] = time.perf_counter() - t0
+        timings = {}
+        t0 = time.perf_counter()
+        across = helper.validate_mesh(V0, F0)["face_across"]
+        extent = float(np.max(V0.max(axis=0) - V0.min(axis=0)))
+        if panel_size > 0.5 * extent:
+            raise ParameterisationError(
+                f"panel size {panel_size:g} is larger than half the shell's extent "
+                f"({extent:g}): no panel mesh can be made")
+        V1, F1, origin = V0, F0, None
+        target_edge, reason = input_remeshing(V0, F0, float(panel_size))
+        if target_edge is not None:
+            V1, F1, origin = helper.isotropic_remesh(V0, F0, target_edge)
+            across = helper.validate_mesh(V1, F1)["face_across"]
+        timings["refine"] = time.perf_counter() - t0
 
-    t = time.perf_counter()
-    if directions is None:
-        fld = conjugate_field(V1, F1, eps=eps, mode=field)
-        u, v, matching = fld.u, fld.v, fld.matching.astype(np.int64)
-        singularities = fld.singularity_count
-    else:
-        u, v = (np.asarray(d, dtype=np.float64) for d in directions)
-        if u.shape != F0.shape or v.shape != F0.shape or not (np.isfinite(u).all()
-                                                              and np.isfinite(v).all()):
-            raise ValueError(f"directions must be two finite arrays of shape {F0.shape}")
-        u, v = np.tile(u, (4 ** refinements, 1)), np.tile(v, (4 ** refinements, 1))
-        matching = frame_matching(V1, F1, across, u)
-    timings["field"] = time.perf_counter() - t
+        progress.stage("field")
+        t = time.perf_counter()
+        if directions is None:
+            fld = conjugate_field(V1, F1, eps=eps, mode=field, alignment=alignment,
+                                  progress=progress)
+            u, v, matching = fld.u, fld.v, fld.matching.astype(np.int64)
+            singularities = fld.singularity_count
+        else:
+            u, v = (np.asarray(d, dtype=np.float64) for d in directions)
+            if u.shape != F0.shape or v.shape != F0.shape or not (
+                    np.isfinite(u).all() and np.isfinite(v).all()):
+                raise ValueError(f"directions must be two finite arrays of shape {F0.shape}")
+            if origin is not None:
+                u, v = _directions_on(V1, F1, u[origin], v[origin])
+            matching = frame_matching(V1, F1, across, u)
+        timings["field"] = time.perf_counter() - t
 
-    t = time.perf_counter()
-    area = 0.5 * np.linalg.norm(np.cross(V1[F1[:, 1]] - V1[F1[:, 0]], V1[F1[:, 2]] - V1[F1[:, 0]]),
-                                axis=1)
-    cut = cut_graph(V1, F1, across, matching, area)
-    if directions is not None:
-        singularities = int(cut.singular.sum())
-    timings["cut_graph"] = time.perf_counter() - t
+        progress.stage("cut_graph")
+        t = time.perf_counter()
+        area = 0.5 * np.linalg.norm(np.cross(V1[F1[:, 1]] - V1[F1[:, 0]],
+                                             V1[F1[:, 2]] - V1[F1[:, 0]]), axis=1)
+        cut = cut_graph(V1, F1, across, matching, area)
+        if directions is not None:
+            singularities = int(cut.singular.sum())
+        timings["cut_graph"] = time.perf_counter() - t
 
-    t = time.perf_counter()
-    grid = integer_grid_map(V1, F1, u, v, cut, float(panel_size))
-    timings["parameterisation"] = time.perf_counter() - t
+        # A strong direction weight can leave folds that plain MIQ does not (coarse panels,
+        # cones about a panel apart): then the map is made again with weight 1.
+        for direction_weight in (DIRECTION_WEIGHT, 1.0):
+            progress.stage("parameterisation")
+            t = time.perf_counter()
+            grid = integer_grid_map(V1, F1, u, v, cut, float(panel_size),
+                                    direction_weight=direction_weight)
+            timings["parameterisation"] = time.perf_counter() - t
+            progress.stage("extraction")
+            t = time.perf_counter()
+            try:
+                quads, extracted = _extract(V1, F1, across, cut, grid, panel_size)
+                break
+            except ParameterisationError:
+                if direction_weight == 1.0:
+                    raise
+        cleanup = remove_boundary_slivers(quads, float(panel_size), extracted.face,
+                                          extracted.barycentric)
+        quads = cleanup.mesh
+        timings["extraction"] = time.perf_counter() - t
 
-    t = time.perf_counter()
-    extracted = extract_quads(V1, F1, across, cut.twin, cut.matching, grid.uv)
-    if not extracted.faces:
-        raise ParameterisationError("no panel came out of the parameterisation (panel size "
-                                    f"{panel_size:g} too large for this shell?)")
-    quads = PolygonMesh.from_faces(extracted.V, extracted.faces)
-    if not np.any(quads.corner_counts() == 4):
-        raise ParameterisationError(f"no quad panel fits at panel size {panel_size:g}")
-    try:
-        helper.polygon_vertex_rings(quads.V, quads.start, quads.index)
-    except InvalidMeshError as exc:
-        raise ParameterisationError(
-            f"the integer-grid map folds over ({int(grid.flipped.sum())} flipped triangles "
-            f"remain after the repair), so the panels do not form a manifold mesh ({exc}); "
-            "try another panel size") from None
-    timings["extraction"] = time.perf_counter() - t
-
-    t = time.perf_counter()
-    measures = quad_mesh_report(quads, V0, F0)
-    measures.update({
-        "panel_size": float(panel_size), "field": field, "eps": float(eps),
-        "input_faces": int(len(F0)), "refinements": refinements, "map_faces": int(len(F1)),
-        "singularities": singularities,
-        "interior_singularities": int(cut.singular.sum()),
-        "cut_edges": cut.cut_edge_count, "integer_variables": grid.integer_variables,
-        "flipped_faces_initial": grid.flipped_initial, "flipped_faces": int(grid.flipped.sum()),
-        "dropped_faces": extracted.dropped_faces,
-    })
-    timings["measures"] = time.perf_counter() - t
-    timings["total"] = time.perf_counter() - t0
-    return RemeshResult(quads=quads, face=extracted.face, barycentric=extracted.barycentric,
+        progress.stage("measures")
+        t = time.perf_counter()
+        measures = quad_mesh_report(quads, V0, F0)
+        measures.update({
+            "panel_size": float(panel_size), "field": field, "eps": float(eps),
+            "alignment": float(alignment), "direction_weight": direction_weight,
+            "input_faces": int(len(F0)), "map_faces": int(len(F1)),
+            "input_remeshed": target_edge is not None,
+            "input_remesh_edge": float(target_edge or 0.0), "input_remesh_reason": reason or "",
+            "singularities": singularities,
+            "interior_singularities": int(cut.singular.sum()),
+            "cut_edges": cut.cut_edge_count, "integer_variables": grid.integer_variables,
+            "flipped_faces_initial": grid.flipped_initial,
+            "flipped_faces": int(grid.flipped.sum()),
+            "dropped_faces": extracted.dropped_faces,
+            "slivers_removed": cleanup.removed_faces, "slivers_left": cleanup.slivers_left,
+        })
+        timings["measures"] = time.perf_counter() - t
+        timings["total"] = time.perf_counter() - t0
+    return RemeshResult(quads=quads, face=cleanup.face, barycentric=cleanup.barycentric,
                         measures=measures, timings=timings,
                         singularity_count=singularities,
                         refined_V=V1, refined_F=F1)

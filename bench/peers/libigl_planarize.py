@@ -16,35 +16,27 @@ sparse system; it has no closeness or boundary term.
 """
 
 import sys
-import time
 
 import numpy as np
 
+from libigl_peer import input_and_output_paths, libigl_version, timed_calls
+
 
 def main(argv):
-    if len(argv) != 3:
-        print(__doc__, file=sys.stderr)
+    paths = input_and_output_paths(argv, __doc__)
+    if paths is None:
         return 2
     import igl
 
-    data = np.load(argv[1])
+    data = np.load(paths[0])
     V = np.ascontiguousarray(data["V"], dtype=np.float64)
     Q = np.ascontiguousarray(data["Q"], dtype=np.int64)
     max_iter = int(data["max_iter"])
     threshold = float(data["threshold"])
     repeats = int(data["repeats"]) if "repeats" in data else 2
-    times = []
-    for _ in range(max(1, repeats)):
-        t0 = time.perf_counter()
-        out = igl.planarize_quad_mesh(V, Q, max_iter, threshold)
-        times.append(time.perf_counter() - t0)
-    try:
-        from importlib.metadata import version
-        igl_version = version("libigl")
-    except Exception:  # pragma: no cover
-        igl_version = "unknown"
-    np.savez(argv[2], V=np.asarray(out), time_s=float(np.median(times)),
-             times_s=np.asarray(times), libigl_version=igl_version)
+    out, times = timed_calls(lambda: igl.planarize_quad_mesh(V, Q, max_iter, threshold), repeats)
+    np.savez(paths[1], V=np.asarray(out), time_s=float(np.median(times)),
+             times_s=np.asarray(times), libigl_version=libigl_version())
     return 0
 
 

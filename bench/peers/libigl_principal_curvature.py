@@ -32,6 +32,8 @@ import time
 
 import numpy as np
 
+from libigl_peer import input_and_output_paths, libigl_version, timed_calls
+
 
 def face_frames(V, F):
     """Unit normals n (cross product) and an orthonormal frame e1 (along the first edge), e2."""
@@ -72,35 +74,27 @@ def vertex_to_face(V, F, PD1, PD2, PV1, PV2):
 
 
 def main(argv):
-    if len(argv) != 3:
-        print(__doc__, file=sys.stderr)
+    paths = input_and_output_paths(argv, __doc__)
+    if paths is None:
         return 2
     import igl
 
-    data = np.load(argv[1])
+    data = np.load(paths[0])
     V = np.ascontiguousarray(data["V"], dtype=np.float64)
     F = np.ascontiguousarray(data["F"], dtype=np.int64)
     radius = int(data["radius"]) if "radius" in data else 5
     repeats = int(data["repeats"]) if "repeats" in data else 3
 
-    times = []
-    for _ in range(max(1, repeats)):
-        t0 = time.perf_counter()
-        PD1, PD2, PV1, PV2, bad = igl.principal_curvature(V, F, radius, True)
-        times.append(time.perf_counter() - t0)
+    (PD1, PD2, PV1, PV2, bad), times = timed_calls(
+        lambda: igl.principal_curvature(V, F, radius, True), repeats)
     t0 = time.perf_counter()
     k1, k2, d1, d2 = vertex_to_face(V, F, PD1, PD2, PV1, PV2)
     t_faces = time.perf_counter() - t0
 
-    try:
-        from importlib.metadata import version
-        igl_version = version("libigl")
-    except Exception:  # pragma: no cover
-        igl_version = "unknown"
-    np.savez(argv[2], k1=k1, k2=k2, d1=d1, d2=d2, PD1=PD1, PD2=PD2, PV1=PV1, PV2=PV2,
+    np.savez(paths[1], k1=k1, k2=k2, d1=d1, d2=d2, PD1=PD1, PD2=PD2, PV1=PV1, PV2=PV2,
              bad_vertices=np.asarray(bad, dtype=np.int64),
              time_igl_s=float(np.median(times)), times_igl_s=np.asarray(times),
-             time_to_faces_s=t_faces, libigl_version=igl_version, radius=radius)
+             time_to_faces_s=t_faces, libigl_version=libigl_version(), radius=radius)
     return 0
 
 

@@ -3,7 +3,10 @@
 // Arrays in, arrays out: V as an (n, 3) float array, F as an (m, 3) integer array. Every
 // argument is checked here before any stage runs, and every C++ exception becomes an
 // exception of sspq_workbench.errors, so no input can take the Python process down.
-// Long computations release the GIL.
+// Long computations release the GIL. Those that take a `progress` callable (fraction 0..1
+// -> bool, or None) call it with the GIL held, from the calling thread, at most once per
+// `progress_interval` seconds; a false return (None goes on) raises Cancelled, an exception
+// raised by the callable propagates as itself, and either way no result is returned.
 #include <pybind11/eigen.h>
 #include <pybind11/numpy.h>
 #include <pybind11/pybind11.h>
@@ -18,14 +21,17 @@
 #include "conjugate_directions.h"
 #include "curvature_rusinkiewicz.h"
 #include "free_faces.h"
+#include "isotropic_remesh.h"
 #include "mesh_error.h"
 #include "mesh_io.h"
 #include "principal_cross_field.h"
 #include "planarize_quad_mesh.h"
 #include "polygon_planes.h"
 #include "polygon_vertex_rings.h"
+#include "progress_callback.h"
 #include "quad_mesh_measures.h"
 #include "reference_surface.h"
+#include "sparse_cholesky.h"
 #include "validate_mesh.h"
 
 namespace py = pybind11;
@@ -73,17 +79,90 @@ Faces faces_from(const py::array& array) {
   return F;
 }
 
+struct TriangleArrays {
+  Vertices V;
+  Faces F;
+};
+
+TriangleArrays triangles_from(const py::array& V_in, const py::array& F_in) {
+  return {vertices_from(V_in), faces_from(F_in)};
+}
+
+template <class T>
+py::array_t<T> array_of(const std::vector<T>& values) {
+  return py::array_t<T>(static_cast<py::ssize_t>(values.size()), values.data());
+}
+
+// Per-element flags (stored as char) as a bool array.
+py::array_t<bool> bool_array_of(const std::vector<char>& flags) {
+  py::array_t<bool> out(static_cast<py::ssize_t>(flags.size()));
+  std::copy(flags.begin(), flags.end(), out.mutable_data());
+  return out;
+}
+
+// Least time between two progress calls, in seconds: fine enough for a progress bar, and
+// the GIL is then taken 20 times a second at most (each time it may wait for another
+// Python thread's switch interval, 5 ms).
+constexpr double kProgressInterval = 0.05;
+
+// The Progress of one call from a Python callable or None (see the header comment). The
+// computation runs without the GIL, so the callable is called with it taken. What it raises
+// is kept and the computation stopped with Cancelled, so that the stages unwind as they do
+// for a cancel; run() raises it again once the GIL is back.
+class PythonProgress {
+ public:
+  PythonProgress(const py::object& callable, const char* call, double interval)
+      : callable_(callable) {
+    if (callable.is_none()) return;
+    if (!PyCallable_Check(callable.ptr()))
+      throw py::type_error("progress must be a callable (fraction -> bool) or None");
+    progress_ = Progress([this](double fraction) { return call_python(fraction); }, call,
+                         interval);
+  }
+  PythonProgress(const PythonProgress&) = delete;
+  PythonProgress& operator=(const PythonProgress&) = delete;
+
+  // work(progress), a function that releases the GIL itself.
+  template <class Work>
+  auto run(Work&& work) {
+    try {
+      return work(progress_);
+    } catch (const Cancelled&) {
+      if (error_) std::rethrow_exception(error_);
+      throw;
+    }
+  }
+
+ private:
+  bool call_python(double fraction) {
+    py::gil_scoped_acquire gil;
+    try {
+      const py::object answer = callable_(fraction);
+      if (answer.is_none()) return true;
+      const int truth = PyObject_IsTrue(answer.ptr());
+      if (truth < 0) throw py::error_already_set();
+      return truth == 1;
+    } catch (...) {
+      error_ = std::current_exception();
+      return false;
+    }
+  }
+
+  py::object callable_;
+  Progress progress_;
+  std::exception_ptr error_;
+};
+
 py::tuple curvature(const py::array& V_in, const py::array& F_in, const std::string& method) {
   if (method != "paper" && method != "ring" && method != "rusinkiewicz")
     throw std::invalid_argument("unknown curvature method '" + method +
                                 "': use 'paper', 'ring' or 'rusinkiewicz'");
-  const Vertices V = vertices_from(V_in);
-  const Faces F = faces_from(F_in);
+  const TriangleArrays mesh = triangles_from(V_in, F_in);
   auto compute = [&] {
     py::gil_scoped_release release;
-    const EdgeTopology topology = validate_mesh(V, F);
-    if (method == "rusinkiewicz") return curvature_rusinkiewicz(V, F);
-    return curvature_normal_fit(V, F, topology,
+    const EdgeTopology topology = validate_mesh(mesh.V, mesh.F);
+    if (method == "rusinkiewicz") return curvature_rusinkiewicz(mesh.V, mesh.F);
+    return curvature_normal_fit(mesh.V, mesh.F, topology,
                                 method == "paper" ? NormalFitMethod::paper
                                                   : NormalFitMethod::ring);
   };
@@ -95,18 +174,29 @@ py::tuple curvature(const py::array& V_in, const py::array& F_in, const std::str
 }
 
 py::dict validate(const py::array& V_in, const py::array& F_in) {
-  const Vertices V = vertices_from(V_in);
-  const Faces F = faces_from(F_in);
+  const TriangleArrays mesh = triangles_from(V_in, F_in);
   EdgeTopology topology;
   {
     py::gil_scoped_release release;
-    topology = validate_mesh(V, F);
+    topology = validate_mesh(mesh.V, mesh.F);
   }
   py::dict info;
   info["face_across"] = topology.face_across;
   info["boundary_edges"] = topology.boundary_edge_count;
   info["interior_edges"] = topology.interior_edge_count;
   return info;
+}
+
+py::tuple remesh_isotropically(const py::array& V_in, const py::array& F_in,
+                                double target_edge_length, int iterations,
+                                long long max_faces) {
+  const TriangleArrays mesh = triangles_from(V_in, F_in);
+  IsotropicRemesh out;
+  {
+    py::gil_scoped_release release;
+    out = isotropic_remesh(mesh.V, mesh.F, target_edge_length, iterations, max_faces);
+  }
+  return py::make_tuple(out.V, out.F, out.origin_face);
 }
 
 py::tuple read_mesh_file(const std::string& path) {
@@ -124,29 +214,34 @@ py::tuple read_polygon_mesh_file(const std::string& path) {
     py::gil_scoped_release release;
     mesh = read_polygon_mesh(path);
   }
-  const auto as_array = [](const std::vector<int>& v) {
-    return py::array_t<int>(static_cast<py::ssize_t>(v.size()), v.data());
-  };
-  return py::make_tuple(mesh.V, as_array(mesh.start), as_array(mesh.index));
+  return py::make_tuple(mesh.V, array_of(mesh.start), array_of(mesh.index));
 }
 
 void write_mesh_file(const std::string& path, const py::array& V_in, const py::array& F_in) {
-  const Vertices V = vertices_from(V_in);
-  const Faces F = faces_from(F_in);
+  const TriangleArrays mesh = triangles_from(V_in, F_in);
   py::gil_scoped_release release;
-  validate_mesh(V, F);
-  write_polygon_mesh(path, polygon_mesh_from_triangles(V, F));
+  validate_mesh(mesh.V, mesh.F);
+  write_polygon_mesh(path, polygon_mesh_from_triangles(mesh.V, mesh.F));
 }
 
-void write_polygon_mesh_file(const std::string& path, const py::array& V_in,
-                             const py::array_t<int, py::array::c_style | py::array::forcecast>& start,
-                             const py::array_t<int, py::array::c_style | py::array::forcecast>& index) {
+using IndexArray = py::array_t<int, py::array::c_style | py::array::forcecast>;
+
+// A polygon mesh from V (n, 3), face offsets (m + 1) and corner indices, checked.
+PolygonMesh polygon_mesh_from(const py::array& V_in, const IndexArray& start,
+                              const IndexArray& index) {
   if (start.ndim() != 1 || index.ndim() != 1 || start.shape(0) < 1)
     throw InvalidMeshError("a polygon mesh needs 1-D face offsets and corner indices");
   PolygonMesh mesh;
   mesh.V = vertices_from(V_in);
   mesh.start.assign(start.data(), start.data() + start.shape(0));
   mesh.index.assign(index.data(), index.data() + index.shape(0));
+  check_polygon_mesh(mesh);
+  return mesh;
+}
+
+void write_polygon_mesh_file(const std::string& path, const py::array& V_in,
+                             const IndexArray& start, const IndexArray& index) {
+  const PolygonMesh mesh = polygon_mesh_from(V_in, start, index);
   py::gil_scoped_release release;
   write_polygon_mesh(path, mesh);
 }
@@ -191,18 +286,16 @@ void check_free_threshold(double eps) {
 
 py::dict singularities_dict(const CrossFieldSingularities& s) {
   py::dict d;
-  d["vertices"] = py::array_t<int>(static_cast<py::ssize_t>(s.vertex.size()), s.vertex.data());
-  d["quarter_turns"] =
-      py::array_t<int>(static_cast<py::ssize_t>(s.quarter_turns.size()), s.quarter_turns.data());
-  py::array_t<bool> boundary(static_cast<py::ssize_t>(s.on_boundary.size()));
-  std::copy(s.on_boundary.begin(), s.on_boundary.end(), boundary.mutable_data());
-  d["on_boundary"] = boundary;
+  d["vertices"] = array_of(s.vertex);
+  d["quarter_turns"] = array_of(s.quarter_turns);
+  d["on_boundary"] = bool_array_of(s.on_boundary);
   return d;
 }
 
 py::dict cross_field(const py::array& V_in, const py::array& F_in, const py::array& k1_in,
                      const py::array& k2_in, const py::array& d1_in, double alignment,
-                     double eps, double cancel_distance) {
+                     double eps, double cancel_distance, const py::object& progress,
+                     double progress_interval) {
   if (!std::isfinite(alignment) || alignment < 0.0)
     throw std::invalid_argument("alignment must be a finite number >= 0, got " +
                                 std::to_string(alignment));
@@ -210,24 +303,28 @@ py::dict cross_field(const py::array& V_in, const py::array& F_in, const py::arr
     throw std::invalid_argument("cancel_distance must be a finite number >= 0, got " +
                                 std::to_string(cancel_distance));
   check_free_threshold(eps);
-  const Vertices V = vertices_from(V_in);
-  const Faces F = faces_from(F_in);
+  const TriangleArrays mesh = triangles_from(V_in, F_in);
+  const Vertices& V = mesh.V;
+  const Faces& F = mesh.F;
   const Scalars k1 = per_face(k1_in, F.rows(), 1, "k1");
   const Scalars k2 = per_face(k2_in, F.rows(), 1, "k2");
   const Vectors3 d1 = per_face(d1_in, F.rows(), 3, "d1");
+  PythonProgress reporter(progress, "cross field", progress_interval);
   PrincipalCrossField field;
   int euler_characteristic = 0;
-  {
+  reporter.run([&](const Progress& p) {
     py::gil_scoped_release release;
+    p.report(0.0);  // a cancel asked for before the call stops it before any work
     const EdgeTopology topology = validate_mesh(V, F);
     field = principal_cross_field(V, F, topology, k1, k2, d1,
-                                  CrossFieldParameters{alignment, eps, cancel_distance});
+                                  CrossFieldParameters{alignment, eps, cancel_distance}, p);
     std::vector<char> used(static_cast<size_t>(V.rows()), 0);
     for (Eigen::Index k = 0; k < F.size(); ++k) used[F.data()[k]] = 1;
     euler_characteristic = static_cast<int>(std::count(used.begin(), used.end(), 1)) -
                            topology.boundary_edge_count - topology.interior_edge_count +
                            static_cast<int>(F.rows());
-  }
+    p.finish();
+  });
   py::dict d;
   d["c1"] = field.c1;
   d["c2"] = field.c2;
@@ -261,51 +358,32 @@ py::tuple conjugate_field_directions(const py::array& k1_in, const py::array& k2
     field = stretch ? conjugate_directions(k1, k2, d1, d2, c1, c2, is_free)
                     : FieldDirections{c1, c2};
   }
-  py::array_t<bool> free_out(static_cast<py::ssize_t>(m));
-  std::copy(is_free.begin(), is_free.end(), free_out.mutable_data());
-  return py::make_tuple(field.u, field.v, free_out);
+  return py::make_tuple(field.u, field.v, bool_array_of(is_free));
 }
 
 
 // --- Planarisation and panel measures (issue 5) ---
 
-using IndexArray = py::array_t<int, py::array::c_style | py::array::forcecast>;
-
-// A polygon mesh from V (n, 3), face offsets (m + 1) and corner indices, checked.
-PolygonMesh polygon_mesh_from(const py::array& V_in, const IndexArray& start,
-                              const IndexArray& index) {
-  if (start.ndim() != 1 || index.ndim() != 1 || start.shape(0) < 1)
-    throw InvalidMeshError("a polygon mesh needs 1-D face offsets and corner indices");
-  PolygonMesh mesh;
-  mesh.V = vertices_from(V_in);
-  mesh.start.assign(start.data(), start.data() + start.shape(0));
-  mesh.index.assign(index.data(), index.data() + index.shape(0));
-  check_polygon_mesh(mesh);
-  return mesh;
-}
-
-template <class T>
-py::array_t<T> array_of(const std::vector<T>& values) {
-  return py::array_t<T>(static_cast<py::ssize_t>(values.size()), values.data());
-}
-
 py::dict planarize(const py::array& V_in, const IndexArray& start, const IndexArray& index,
                    const py::array& reference_V, const py::array& reference_F,
                    double tolerance, int max_iterations, double planarity_weight,
                    double closeness_weight, double boundary_weight, double fairness_weight,
-                   double position_weight, int history) {
+                   double position_weight, int history, const py::object& progress,
+                   double progress_interval) {
   const PolygonMesh mesh = polygon_mesh_from(V_in, start, index);
-  const Vertices ref_V = vertices_from(reference_V);
-  const Faces ref_F = faces_from(reference_F);
+  const TriangleArrays reference_mesh = triangles_from(reference_V, reference_F);
   const PlanarizeParameters parameters{tolerance,       max_iterations,  planarity_weight,
                                        closeness_weight, boundary_weight, fairness_weight,
                                        position_weight, history};
+  PythonProgress reporter(progress, "planarisation", progress_interval);
   PlanarizeResult result;
-  {
+  reporter.run([&](const Progress& p) {
     py::gil_scoped_release release;
-    const ReferenceSurface reference(ref_V, ref_F);
-    result = planarize_quad_mesh(mesh, reference, parameters);
-  }
+    p.report(0.0);
+    const ReferenceSurface reference(reference_mesh.V, reference_mesh.F);
+    result = planarize_quad_mesh(mesh, reference, parameters, p);
+    p.finish();
+  });
   std::vector<double> deviation, mean_distance, max_distance, weight;
   for (const PlanarizeIteration& it : result.history) {
     deviation.push_back(it.max_deviation);
@@ -323,9 +401,7 @@ py::dict planarize(const py::array& V_in, const IndexArray& start, const IndexAr
                      : result.stop == PlanarizeStop::stalled ? "stalled"
                      : result.stop == PlanarizeStop::folding ? "folding"
                                                              : "iteration limit";
-  py::array_t<bool> held(static_cast<py::ssize_t>(result.held.size()));
-  std::copy(result.held.begin(), result.held.end(), held.mutable_data());
-  d["held_boundary"] = held;
+  d["held_boundary"] = bool_array_of(result.held);
   return d;
 }
 
@@ -364,9 +440,8 @@ py::tuple vertex_rings(const py::array& V_in, const IndexArray& start, const Ind
     py::gil_scoped_release release;
     rings = polygon_vertex_rings(mesh);
   }
-  py::array_t<bool> boundary(static_cast<py::ssize_t>(rings.on_boundary.size()));
-  std::copy(rings.on_boundary.begin(), rings.on_boundary.end(), boundary.mutable_data());
-  return py::make_tuple(array_of(rings.start), array_of(rings.neighbour), boundary);
+  return py::make_tuple(array_of(rings.start), array_of(rings.neighbour),
+                        bool_array_of(rings.on_boundary));
 }
 
 py::tuple reference_distances(const py::array& points_in, const py::array& reference_V,
@@ -375,12 +450,11 @@ py::tuple reference_distances(const py::array& points_in, const py::array& refer
   for (Eigen::Index i = 0; i < P.rows(); ++i)
     if (!P.row(i).allFinite())
       throw InvalidMeshError("point " + std::to_string(i) + " has a NaN or infinite coordinate");
-  const Vertices ref_V = vertices_from(reference_V);
-  const Faces ref_F = faces_from(reference_F);
+  const TriangleArrays reference_mesh = triangles_from(reference_V, reference_F);
   Scalars to_surface(P.rows()), to_boundary(P.rows());
   {
     py::gil_scoped_release release;
-    const ReferenceSurface reference(ref_V, ref_F);
+    const ReferenceSurface reference(reference_mesh.V, reference_mesh.F);
     to_surface = distances_to_surface(reference, P);
     for (Eigen::Index i = 0; i < P.rows(); ++i) {
       const Eigen::Vector3d p = P.row(i).transpose();
@@ -388,6 +462,39 @@ py::tuple reference_distances(const py::array& points_in, const py::array& refer
     }
   }
   return py::make_tuple(to_surface, to_boundary);
+}
+
+// The functions of a polygon mesh alone take the same three arguments.
+template <class Function>
+void def_on_polygon_mesh(py::module_& m, const char* name, Function function, const char* doc) {
+  m.def(name, function, py::arg("V"), py::arg("start"), py::arg("index"), doc);
+}
+
+// A SparseCholesky of the CSC arrays of an n x n scipy.sparse matrix (indptr, indices, data).
+std::unique_ptr<SparseCholesky> sparse_cholesky_of(int n, const py::array& indptr,
+                                                   const py::array& indices,
+                                                   const py::array& data) {
+  const auto start = py::array_t<int, py::array::c_style | py::array::forcecast>(indptr);
+  const auto row = py::array_t<int, py::array::c_style | py::array::forcecast>(indices);
+  const auto value = py::array_t<double, py::array::c_style | py::array::forcecast>(data);
+  if (n <= 0 || start.ndim() != 1 || start.shape(0) != n + 1)
+    throw std::invalid_argument("sparse Cholesky: indptr must have n + 1 entries");
+  const int entries = start.data()[n];
+  if (entries < 0 || row.ndim() != 1 || value.ndim() != 1 || row.shape(0) < entries ||
+      value.shape(0) < entries)
+    throw std::invalid_argument("sparse Cholesky: indices and data must have indptr[n] entries");
+  py::gil_scoped_release release;
+  return std::make_unique<SparseCholesky>(n, start.data(), row.data(), value.data());
+}
+
+Eigen::MatrixXd solve_with(const SparseCholesky& factor, const Eigen::MatrixXd& B) {
+  py::gil_scoped_release release;
+  return factor.solve(B);
+}
+
+Eigen::VectorXd solve_vector_with(const SparseCholesky& factor, const Eigen::VectorXd& b) {
+  py::gil_scoped_release release;
+  return factor.solve(b);
 }
 
 }  // namespace
@@ -399,6 +506,7 @@ PYBIND11_MODULE(_sspq, m) {
   const py::module_ errors = py::module_::import("sspq_workbench.errors");
   static py::object invalid_mesh = errors.attr("InvalidMeshError");
   static py::object mesh_io = errors.attr("MeshIOError");
+  static py::object cancelled = errors.attr("Cancelled");
   py::register_exception_translator([](std::exception_ptr p) {
     try {
       if (p) std::rethrow_exception(p);
@@ -406,14 +514,30 @@ PYBIND11_MODULE(_sspq, m) {
       PyErr_SetString(invalid_mesh.ptr(), e.what());
     } catch (const MeshIOError& e) {
       PyErr_SetString(mesh_io.ptr(), e.what());
+    } catch (const Cancelled& e) {
+      PyErr_SetString(cancelled.ptr(), e.what());
     }
   });
+  const auto with_progress = [](const char* doc) {
+    return std::string(doc) +
+           " progress: None or a callable fraction (0..1, never decreasing) -> bool, called "
+           "with the GIL held at most once per progress_interval seconds and with 1 at the "
+           "end; a false return (None goes on) raises sspq_workbench.errors.Cancelled, an "
+           "exception it raises propagates; either way nothing is returned.";
+  };
 
   m.def("validate_mesh", &validate, py::arg("V"), py::arg("F"),
         "Checks a triangle mesh; returns its edge adjacency ('face_across', m x 3, -1 on "
         "the boundary) and edge counts. Raises InvalidMeshError naming what is wrong.");
   m.def("curvature", &curvature, py::arg("V"), py::arg("F"), py::arg("method"),
         "Per-face principal curvatures: (k1, k2, d1, d2, support), k1 <= k2, C dr = dn.");
+  m.def("isotropic_remesh", &remesh_isotropically, py::arg("V"), py::arg("F"),
+        py::arg("target_edge_length"), py::arg("iterations") = 5,
+        py::arg("max_faces") = 2000000,
+        "CGAL's isotropic remeshing to the target edge length (unit of V): (V, F, "
+        "origin_face: per new face the input face nearest its centroid). Interior "
+        "vertices on the input surface, boundary split to the target and then kept on the "
+        "input's boundary polyline. Raises InvalidMeshError for a bad mesh or parameter.");
   m.def("read_mesh", &read_mesh_file, py::arg("path"),
         "Reads OBJ/PLY/OFF/STL: (V, F, number of polygons that were triangulated).");
   m.def("write_mesh", &write_mesh_file, py::arg("path"), py::arg("V"), py::arg("F"),
@@ -425,12 +549,15 @@ PYBIND11_MODULE(_sspq, m) {
         "Writes a polygon mesh given as V, face offsets and corner indices (STL: triangles).");
   m.def("cross_field", &cross_field, py::arg("V"), py::arg("F"), py::arg("k1"), py::arg("k2"),
         py::arg("d1"), py::arg("alignment"), py::arg("eps"), py::arg("cancel_distance"),
-        "Smoothed principal cross field: dict with c1, c2 (m x 3), alignment_weight, matching "
-        "(m x 3), the raw and smoothed singularities (vertices, quarter_turns, on_boundary), "
-        "euler_characteristic (V - E + F over the vertices in use), "
-        "solved_singularity_count (before the pair moves), cancelled_pairs and the "
-        "smoothness energies raw_energy, smoothed_energy. cancel_distance is a fraction of "
-        "the bounding-box diagonal.");
+        py::arg("progress") = py::none(), py::arg("progress_interval") = kProgressInterval,
+        with_progress(
+            "Smoothed principal cross field: dict with c1, c2 (m x 3), alignment_weight, "
+            "matching (m x 3), the raw and smoothed singularities (vertices, quarter_turns, "
+            "on_boundary), euler_characteristic (V - E + F over the vertices in use), "
+            "solved_singularity_count (before the pair moves), cancelled_pairs and the "
+            "smoothness energies raw_energy, smoothed_energy. cancel_distance is a fraction "
+            "of the bounding-box diagonal.")
+            .c_str());
   m.def("conjugate_directions", &conjugate_field_directions, py::arg("k1"), py::arg("k2"),
         py::arg("d1"), py::arg("d2"), py::arg("c1"), py::arg("c2"), py::arg("eps"),
         py::arg("stretch"),
@@ -440,25 +567,39 @@ PYBIND11_MODULE(_sspq, m) {
         py::arg("reference_V"), py::arg("reference_F"), py::arg("tolerance"),
         py::arg("max_iterations"), py::arg("planarity_weight"), py::arg("closeness_weight"),
         py::arg("boundary_weight"), py::arg("fairness_weight"),
-        py::arg("position_weight"), py::arg("history"),
-        "Planarises a polygon mesh (V, face offsets, corner indices) near the triangle surface "
-        "(reference_V, reference_F): dict with V and, per iteration (0: the input), "
-        "max_deviation, mean_distance, max_distance (length unit of V) and planarity_weight; "
-        "stop_reason ('tolerance', 'stalled': no progress at the largest planarity weight, "
-        "'folding': the next step would have folded a face, 'iteration limit'); held_boundary (n,) bool: the "
-        "vertices kept on the reference's boundary.");
-  m.def("polygon_planes", &planes_of_polygons, py::arg("V"), py::arg("start"), py::arg("index"),
-        "Best-fit plane of every face: (centroid (m, 3), unit normal (m, 3), deviation (m,): "
-        "largest corner distance from the plane).");
-  m.def("quad_mesh_measures", &measures_of_quad_mesh, py::arg("V"), py::arg("start"),
-        py::arg("index"),
-        "gamma (Eq. 9, over the quads), phi (Eq. 8, radians, over interior valence-4 "
-        "vertices) and the counts quad_count, regular_vertex_count.");
-  m.def("polygon_vertex_rings", &vertex_rings, py::arg("V"), py::arg("start"), py::arg("index"),
-        "Neighbours of each vertex in order around it, CSR (start (n + 1), neighbour), and "
-        "on_boundary (n,) bool.");
+        py::arg("position_weight"), py::arg("history"), py::arg("progress") = py::none(),
+        py::arg("progress_interval") = kProgressInterval,
+        with_progress(
+            "Planarises a polygon mesh (V, face offsets, corner indices) near the triangle "
+            "surface (reference_V, reference_F): dict with V and, per iteration (0: the "
+            "input), max_deviation, mean_distance, max_distance (length unit of V) and "
+            "planarity_weight; stop_reason ('tolerance', 'stalled': no progress at the "
+            "largest planarity weight, 'folding': the next step would have folded a face, "
+            "'iteration limit'); held_boundary (n,) bool: the vertices kept on the "
+            "reference's boundary.")
+            .c_str());
+  def_on_polygon_mesh(m, "polygon_planes", &planes_of_polygons,
+                      "Best-fit plane of every face: (centroid (m, 3), unit normal (m, 3), "
+                      "deviation (m,): largest corner distance from the plane).");
+  def_on_polygon_mesh(m, "quad_mesh_measures", &measures_of_quad_mesh,
+                      "gamma (Eq. 9, over the quads), phi (Eq. 8, radians, over interior "
+                      "valence-4 vertices) and the counts quad_count, regular_vertex_count.");
+  def_on_polygon_mesh(m, "polygon_vertex_rings", &vertex_rings,
+                      "Neighbours of each vertex in order around it, CSR (start (n + 1), "
+                      "neighbour), and on_boundary (n,) bool.");
   m.def("reference_distances", &reference_distances, py::arg("points"), py::arg("reference_V"),
         py::arg("reference_F"),
         "Distances of points (k, 3) to the triangle surface and to its boundary edges "
         "(the surface itself when it has none): two (k,) arrays.");
+  py::class_<SparseCholesky>(m, "SparseCholesky",
+                             "CHOLMOD factorisation of a sparse symmetric positive definite "
+                             "matrix, for many solves. Raises RuntimeError when the matrix "
+                             "is not positive definite, ValueError for malformed arrays.")
+      .def(py::init(&sparse_cholesky_of), py::arg("n"), py::arg("indptr"), py::arg("indices"),
+           py::arg("data"),
+           "From the CSC arrays of an n x n matrix (scipy.sparse.csc_matrix's indptr, "
+           "indices, data); only the lower triangle is read.")
+      .def_property_readonly("size", &SparseCholesky::size)
+      .def("solve", &solve_vector_with, py::arg("b"), "x with A x = b, b of shape (n,).")
+      .def("solve", &solve_with, py::arg("B"), "X with A X = B, B of shape (n, k).");
 }

@@ -30,7 +30,7 @@ CancelledField cancel_singularity_pairs(const Vertices& V, const Faces& F,
                                         const FaceTransport& transport,
                                         const VertexFaces& vertex_faces, const Scalars& angle,
                                         const CrossFieldSingularities& singularities,
-                                        double cancel_distance) {
+                                        double cancel_distance, const Progress& progress) {
   const int m = static_cast<int>(F.rows());
   CancelledField result{angle, singularities, 0};
   if (!(cancel_distance > 0.0)) return result;
@@ -50,6 +50,9 @@ CancelledField cancel_singularity_pairs(const Vertices& V, const Faces& F,
   std::vector<int> in_region(static_cast<size_t>(m), -1);  // local index, or -1
   std::vector<char> claimed(static_cast<size_t>(m), 0);
   for (int round = 0; round < kMaxRounds; ++round) {
+    const Progress this_round =
+        progress.part(static_cast<double>(round) / kMaxRounds,
+                      static_cast<double>(round + 1) / kMaxRounds);
     if (round > 0)
       result.singularities =
           cross_field_singularities(V, F, topology, geometry, transport, vertex_faces, theta);
@@ -66,7 +69,9 @@ CancelledField cancel_singularity_pairs(const Vertices& V, const Faces& F,
     std::vector<char> paired(static_cast<size_t>(V.rows()), 0);
     std::fill(claimed.begin(), claimed.end(), 0);
     int kept = 0;
-    for (const Pair& pair : candidates) {
+    for (size_t tried = 0; tried < candidates.size(); ++tried) {
+      const Pair& pair = candidates[tried];
+      this_round.report(static_cast<double>(tried) / candidates.size());
       if (paired[pair.a] || paired[pair.b]) continue;
       // The region: faces near the pair's midpoint, grown across edges from both vertices.
       const Eigen::Vector3d middle = 0.5 * (V.row(pair.a) + V.row(pair.b)).transpose();

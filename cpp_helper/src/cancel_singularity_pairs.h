@@ -15,12 +15,15 @@
 // at most 4 times.
 // Same-index singularities need no move of their own: the smoothness energy already keeps
 // them apart (a -1/2 umbilic of the principal field comes out as two -1/4 a distance apart).
+// Progress: per pair tried, each round a quarter.
 // Output: the new angle per face, its singularities and the number of pairs cancelled.
+// Throws Cancelled when progress asks to stop.
 #pragma once
 #include "cross_field_singularities.h"
 #include "edge_topology.h"
 #include "face_geometry.h"
 #include "face_transport.h"
+#include "progress_callback.h"
 #include "triangle_mesh.h"
 #include "vertex_faces.h"
 
@@ -38,6 +41,7 @@ CancelledField cancel_singularity_pairs(const Vertices& V, const Faces& F,
                                         const FaceTransport& transport,
                                         const VertexFaces& vertex_faces, const Scalars& angle,
                                         const CrossFieldSingularities& singularities,
-                                        double cancel_distance);
+                                        double cancel_distance,
+                                        const Progress& progress = {});
 
 }  // namespace sspq

@@ -12,6 +12,10 @@ namespace {
 using Complex = std::complex<double>;
 
 constexpr double kTolerance = 1e-3;        // relative residual of each solve
+constexpr int kMaxIterations = 200;        // 13 to 23 are needed (hermitian_multigrid.h)
+// Shares of the time on the 200k-face dome: assembling the matrix, building the solver's
+// hierarchy, solving.
+constexpr double kAssembled = 0.15, kSetUp = 0.41;
 constexpr double kNegligibleAlignment = 1e-6;  // sum of A_f omega_f (dimensionless)
 constexpr int kInverseIterations = 2;
 constexpr double kInverseIterationTolerance = 1e-2;
@@ -51,7 +55,8 @@ std::vector<int> breadth_first_positions(const FaceTransport& transport, Eigen::
 }  // namespace
 
 Scalars cross_field_smooth(const FaceGeometry& geometry, const FaceTransport& transport,
-                           const Scalars& target_angle, const Scalars& alignment_weight) {
+                           const Scalars& target_angle, const Scalars& alignment_weight,
+                           const Progress& progress) {
   const Eigen::Index m = geometry.area.size(), edges = transport.weight.size();
   const std::vector<int> position = breadth_first_positions(transport, m);
   Eigen::VectorXd diagonal = Eigen::VectorXd::Zero(m);
@@ -80,20 +85,23 @@ Scalars cross_field_smooth(const FaceGeometry& geometry, const FaceTransport& tr
   }
   ComplexSparse A(m, m);
   A.setFromTriplets(entries.begin(), entries.end());
+  progress.report(kAssembled);
   HermitianMultigrid solver;
-  solver.compute(A);
+  solver.compute(A, progress.part(kAssembled, kSetUp));
 
   Eigen::VectorXcd z;
   if (geometry.area.dot(alignment_weight) >= kNegligibleAlignment) {
-    solver.solve(rhs, z, kTolerance);
+    solver.solve(rhs, z, kTolerance, kMaxIterations, progress.part(kSetUp, 1.0));
   } else {
     z = solver.coarse_smallest_eigenvector(mass, target);
+    const double share = (1.0 - kSetUp) / kInverseIterations;
     for (int iteration = 0; iteration < kInverseIterations; ++iteration) {
       z /= z.norm();
       const Eigen::VectorXcd mass_z = (mass.array() * z.array()).matrix();
       // Start from the multiple of z closest to the new iterate in the energy norm.
       z *= z.dot(mass_z) / z.dot(A * z);
-      solver.solve(mass_z, z, kInverseIterationTolerance);
+      solver.solve(mass_z, z, kInverseIterationTolerance, kMaxIterations,
+                   progress.part(kSetUp + iteration * share, kSetUp + (iteration + 1) * share));
     }
   }
   Scalars angle(m);

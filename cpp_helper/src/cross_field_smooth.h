@@ -21,15 +21,18 @@
 // (HermitianMultigrid::coarse_smallest_eigenvector), then 2 inverse iterations on the mesh
 // (relative residual 1e-2). On a sphere the smoothest cross fields have 8 singularities of
 // index 1/4.
-// Output: the angle per face, in [-pi/4, pi/4).
+// Progress: the solver's set-up, then its iterations (see HermitianMultigrid).
+// Output: the angle per face, in [-pi/4, pi/4). Throws Cancelled when progress asks to stop.
 #pragma once
 #include "face_geometry.h"
 #include "face_transport.h"
+#include "progress_callback.h"
 #include "triangle_mesh.h"
 
 namespace sspq {
 
 Scalars cross_field_smooth(const FaceGeometry& geometry, const FaceTransport& transport,
-                           const Scalars& target_angle, const Scalars& alignment_weight);
+                           const Scalars& target_angle, const Scalars& alignment_weight,
+                           const Progress& progress = {});
 
 }  // namespace sspq

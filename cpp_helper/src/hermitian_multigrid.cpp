@@ -102,11 +102,14 @@ HermitianMultigrid::Level::Level(ComplexSparse matrix)
 HermitianMultigrid::HermitianMultigrid() = default;
 HermitianMultigrid::~HermitianMultigrid() = default;
 
-void HermitianMultigrid::compute(const ComplexSparse& A, int coarse_size) {
+void HermitianMultigrid::compute(const ComplexSparse& A, const Progress& progress,
+                                 int coarse_size) {
   if (A.rows() != A.cols()) throw InvalidMeshError("multigrid: the matrix is not square");
   levels_.clear();
   levels_.emplace_back(A);
   while (levels_.back().A.rows() > coarse_size) {
+    // A level costs in proportion to its rows, and each has about a quarter of the last.
+    progress.report(1.0 - static_cast<double>(levels_.back().A.rows()) / A.rows());
     Level& fine = levels_.back();
     fine.parent.assign(static_cast<size_t>(fine.A.rows()), 0);
     std::iota(fine.parent.begin(), fine.parent.end(), 0);
@@ -199,7 +202,7 @@ Eigen::VectorXcd HermitianMultigrid::coarse_smallest_eigenvector(
 }
 
 int HermitianMultigrid::solve(const Eigen::VectorXcd& b, Eigen::VectorXcd& x, double tolerance,
-                              int max_iterations) const {
+                              int max_iterations, const Progress& progress) const {
   const ComplexSparse& A = levels_.front().A;
   const Eigen::Index n = A.rows();
   const double b_norm = b.norm();
@@ -220,7 +223,12 @@ int HermitianMultigrid::solve(const Eigen::VectorXcd& b, Eigen::VectorXcd& x, do
   p = z;
   double rz = r.dot(z).real();
   int iteration = 0;
-  while (iteration < max_iterations && r.norm() > tolerance * b_norm) {
+  // Share done: how much of the residual's way down to the tolerance, on a log scale.
+  const double start_norm = r.norm();
+  const double way_down = std::log(tolerance * b_norm / start_norm);
+  for (double r_norm = start_norm; iteration < max_iterations && r_norm > tolerance * b_norm;
+       r_norm = r.norm()) {
+    progress.report(std::log(r_norm / start_norm) / way_down);
     for (Eigen::Index i = 0; i < n; ++i) Ap(i) = row_times(A, i, p);
     const double alpha = rz / p.dot(Ap).real();
     x += alpha * p;

@@ -21,12 +21,17 @@
 // The scaling makes the preconditioner slightly nonlinear, so the outer iteration is
 // flexible (Polak-Ribiere) conjugate gradients. Measured on the 200k-face systems: 13 to 23
 // iterations to a relative residual of 1e-3, about 30 ms each.
-// Throws InvalidMeshError when the coarse factorisation fails or the matrix is not square.
+// Progress: compute reports per level (the share of the rows coarsened away), solve per
+// iteration (how far the residual has come down to the tolerance, on a log scale).
+// Throws InvalidMeshError when the coarse factorisation fails or the matrix is not square,
+// Cancelled when the progress callback asks to stop.
 #pragma once
 #include <Eigen/SparseCore>
 #include <complex>
 #include <memory>
 #include <vector>
+
+#include "progress_callback.h"
 
 namespace sspq {
 
@@ -38,12 +43,12 @@ class HermitianMultigrid {
   ~HermitianMultigrid();
 
   // Builds the hierarchy of A (both triangles stored).
-  void compute(const ComplexSparse& A, int coarse_size = 3000);
+  void compute(const ComplexSparse& A, const Progress& progress = {}, int coarse_size = 3000);
 
   // Solves A x = b starting from x (in and out) to a relative residual |b - A x| / |b| below
   // `tolerance`; returns the number of iterations.
   int solve(const Eigen::VectorXcd& b, Eigen::VectorXcd& x, double tolerance = 1e-8,
-            int max_iterations = 200) const;
+            int max_iterations = 200, const Progress& progress = {}) const;
 
   // An approximation of the eigenvector of the smallest eigenvalue of A x = lambda M x,
   // M = diag(mass): inverse iteration on the coarsest level's Galerkin pair (P^H A P,

@@ -177,7 +177,8 @@ double energy(const Problem& problem, const Vertices& X, const LocalStep& local,
 }  // namespace
 
 PlanarizeResult planarize_quad_mesh(const PolygonMesh& mesh, const ReferenceSurface& reference,
-                                    const PlanarizeParameters& parameters) {
+                                    const PlanarizeParameters& parameters,
+                                    const Progress& progress) {
   check_parameters(parameters);
   check_polygon_mesh(mesh);
   const VertexRings rings = polygon_vertex_rings(mesh);
@@ -256,6 +257,10 @@ PlanarizeResult planarize_quad_mesh(const PolygonMesh& mesh, const ReferenceSurf
       result.stop = PlanarizeStop::iteration_limit;
       break;
     }
+    progress.report(std::max(
+        std::log(local.max_deviation / result.history[0].max_deviation) /
+            std::log(parameters.tolerance / result.history[0].max_deviation),
+        static_cast<double>(k) / parameters.max_iterations));
     auto stalled_over = [&](int window, double ratio) {
       return k - last_growth >= window &&
              local.max_deviation > ratio * result.history[k - window].max_deviation;

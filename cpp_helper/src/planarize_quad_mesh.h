@@ -52,16 +52,20 @@
 // Stops when every face deviates at most `tolerance` from its best-fit plane (deviation as in
 // polygon_planes), when stalled or folding, or after max_iterations global steps.
 //
+// Progress, per iteration: the share of the largest deviation's way down to the tolerance (on
+// a log scale), or of max_iterations when that is more.
 // Input:  mesh (checked: check_polygon_mesh, polygon_vertex_rings, polygon_planes), the
-//         reference surface, parameters (tolerance in the mesh's length unit).
+//         reference surface, parameters (tolerance in the mesh's length unit), progress.
 // Output: the moved vertices; per iteration k (k = 0: the input) the largest face deviation,
 //         the mean and largest vertex distance to the reference surface (mesh units) and w_p;
 //         why it stopped; which vertices were held on the boundary.
-// Throws InvalidMeshError for a bad mesh, std::invalid_argument for bad parameters.
+// Throws InvalidMeshError for a bad mesh, std::invalid_argument for bad parameters,
+// Cancelled when progress asks to stop.
 #pragma once
 #include <vector>
 
 #include "polygon_mesh.h"
+#include "progress_callback.h"
 #include "reference_surface.h"
 
 namespace sspq {
@@ -94,6 +98,7 @@ struct PlanarizeResult {
 };
 
 PlanarizeResult planarize_quad_mesh(const PolygonMesh& mesh, const ReferenceSurface& reference,
-                                    const PlanarizeParameters& parameters);
+                                    const PlanarizeParameters& parameters,
+                                    const Progress& progress = {});
 
 }  // namespace sspq

@@ -12,11 +12,14 @@
 // matchings; the singularities of the raw principal field (the crosses of d1), after the
 // global solve (count only) and of the result; the pairs cancelled; the smoothness
 // energies (cross_field_energy) of the raw field and of the result; the alignment weights.
+// Progress: between the steps and inside the solve and the pair moves, which take most of
+// the time. Throws Cancelled when progress asks to stop.
 #pragma once
 #include <cmath>
 
 #include "cross_field_singularities.h"
 #include "edge_topology.h"
+#include "progress_callback.h"
 #include "triangle_mesh.h"
 
 namespace sspq {
@@ -39,6 +42,7 @@ struct PrincipalCrossField {
 PrincipalCrossField principal_cross_field(const Vertices& V, const Faces& F,
                                           const EdgeTopology& topology, const Scalars& k1,
                                           const Scalars& k2, const Vectors3& d1,
-                                          const CrossFieldParameters& parameters);
+                                          const CrossFieldParameters& parameters,
+                                          const Progress& progress = {});
 
 }  // namespace sspq

@@ -68,6 +68,11 @@ Eigen::Vector3d ReferenceSurface::closest_boundary_point(const Eigen::Vector3d& 
   return vector(trees_->segment_tree.closest_point(point(p)));
 }
 
+int ReferenceSurface::closest_face(const Eigen::Vector3d& p) const {
+  const auto hit = trees_->triangle_tree.closest_point_and_primitive(point(p));
+  return static_cast<int>(hit.second - trees_->triangles.cbegin());
+}
+
 bool ReferenceSurface::has_boundary() const { return !trees_->segments.empty(); }
 
 Scalars distances_to_surface(const ReferenceSurface& surface, const Vertices& P) {

@@ -2,7 +2,8 @@
 // closest-point queries (CGAL AABB trees; queries are thread-safe once built).
 //
 // Input:  V (n x 3), F (m x 3), checked here by validate_mesh (length unit L, FreeCAD: mm).
-// Queries: the closest point (L) of the surface, or of its boundary edges, to a point.
+// Queries: the closest point (L) of the surface, or of its boundary edges, to a point; the
+// face (row of F) that holds the closest point of the surface.
 // A closed surface has no boundary: closest_boundary_point then returns closest_point.
 #pragma once
 #include <memory>
@@ -20,6 +21,7 @@ class ReferenceSurface {
 
   Eigen::Vector3d closest_point(const Eigen::Vector3d& p) const;
   Eigen::Vector3d closest_boundary_point(const Eigen::Vector3d& p) const;
+  int closest_face(const Eigen::Vector3d& p) const;
   bool has_boundary() const;
 
  private:

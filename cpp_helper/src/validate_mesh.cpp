@@ -4,10 +4,68 @@
 #include <algorithm>
 #include <cmath>
 #include <sstream>
+#include <vector>
 
 #include "mesh_error.h"
+#include "vertex_faces.h"
 
 namespace sspq {
+namespace {
+
+constexpr size_t kListedFaces = 8;  // per fan, in the message
+
+// Throws InvalidMeshError for the first vertex whose faces are not one fan: a fan is what
+// turning around the vertex across the edges that contain it reaches from one face.
+void check_vertex_fans(const Faces& F, const EdgeTopology& topology, int vertex_count) {
+  const VertexFaces around = vertex_faces(F, vertex_count);
+  std::vector<int> reached_at(static_cast<size_t>(F.rows()), -1);  // the vertex last turned about
+  std::vector<int> fan;
+  // Adds the fan of vertex v through face `first` to `fan`.
+  auto turn = [&](int v, int first) {
+    reached_at[first] = v;
+    fan.push_back(first);
+    // Edge c of a face runs from corner c to corner c + 1: from v (forward) and into v
+    // (backward, corner c + 2).
+    for (int step : {0, 2}) {
+      for (int f = first;;) {
+        const int c = F(f, 0) == v ? 0 : F(f, 1) == v ? 1 : 2;
+        const int g = topology.face_across(f, (c + step) % 3);
+        if (g < 0 || reached_at[g] == v) break;
+        reached_at[g] = v;
+        fan.push_back(g);
+        f = g;
+      }
+    }
+  };
+  for (int v = 0; v < vertex_count; ++v) {
+    const int valence = around.start[v + 1] - around.start[v];
+    if (valence == 0) continue;
+    fan.clear();
+    turn(v, around.index[around.start[v]]);
+    if (static_cast<int>(fan.size()) == valence) continue;
+    std::vector<std::vector<int>> fans{fan};
+    for (int k = around.start[v]; k < around.start[v + 1]; ++k)
+      if (reached_at[around.index[k]] != v) {
+        fan.clear();
+        turn(v, around.index[k]);
+        fans.push_back(fan);
+      }
+    std::ostringstream s;
+    s << "non-manifold vertex " << v << ": its faces form " << fans.size()
+      << " fans that meet only at this vertex (faces ";
+    for (size_t i = 0; i < fans.size(); ++i) {
+      std::sort(fans[i].begin(), fans[i].end());
+      s << (i ? "; " : "");
+      for (size_t j = 0; j < std::min(fans[i].size(), kListedFaces); ++j)
+        s << (j ? ", " : "") << fans[i][j];
+      if (fans[i].size() > kListedFaces) s << ", ...";
+    }
+    s << "); the faces around a vertex must be joined across its edges";
+    throw InvalidMeshError(s.str());
+  }
+}
+
+}  // namespace
 
 EdgeTopology validate_mesh(const Vertices& V, const Faces& F) {
   const Eigen::Index n = V.rows(), m = F.rows();
@@ -46,7 +104,9 @@ EdgeTopology validate_mesh(const Vertices& V, const Faces& F) {
       throw InvalidMeshError(s.str());
     }
   }
-  return edge_topology(F, static_cast<int>(n));
+  EdgeTopology topology = edge_topology(F, static_cast<int>(n));
+  check_vertex_fans(F, topology, static_cast<int>(n));
+  return topology;
 }
 
 }  // namespace sspq

@@ -6,7 +6,9 @@
 // Throws InvalidMeshError naming the first offending vertex or face: an empty mesh, a NaN
 // or infinite coordinate, an index out of range, a face using a vertex twice, a degenerate
 // face (its three corners collinear to round-off: twice its area below 1e-12 of the
-// squared longest edge), and the topological errors of edge_topology.
+// squared longest edge), the topological errors of edge_topology, and a non-manifold vertex
+// (a "bowtie": its faces form two or more fans that meet only at the vertex, so that no
+// disc around it lies in the surface; the message lists the fans' faces).
 #pragma once
 #include "edge_topology.h"
 #include "triangle_mesh.h"

@@ -5,6 +5,7 @@
 #include <Eigen/CholmodSupport>
 #include <Eigen/Geometry>
 #include <random>
+#include <vector>
 
 #include "cancel_singularity_pairs.h"
 #include "comb_cross_field.h"
@@ -15,6 +16,7 @@
 #include "field_test_meshes.h"
 #include "hermitian_multigrid.h"
 #include "principal_cross_field.h"
+#include "progress_recorder.h"
 #include "validate_mesh.h"
 #include "vertex_faces.h"
 
@@ -287,7 +289,7 @@ TEST(HermitianMultigrid, SolvesAConnectionLaplacianLikeCholesky) {
   const Eigen::VectorXcd b = Eigen::VectorXcd::Random(n);
 
   HermitianMultigrid solver;
-  solver.compute(A, 500);
+  solver.compute(A, {}, 500);
   EXPECT_GT(solver.level_count(), 2);
   Eigen::VectorXcd x;
   solver.solve(b, x, 1e-10, 500);
@@ -297,4 +299,67 @@ TEST(HermitianMultigrid, SolvesAConnectionLaplacianLikeCholesky) {
   llt.compute(Eigen::SparseMatrix<std::complex<double>>(A));
   const Eigen::VectorXcd exact = llt.solve(b);
   EXPECT_LT((x - exact).norm(), 1e-7 * exact.norm());
+}
+
+TEST(HermitianMultigrid, ReportsEveryLevelAndIteration) {
+  const FieldMesh m(test::torus(80, 30, std::sqrt(10.0), 1.0, 0.2));
+  const Eigen::Index n = m.mesh.F.rows();
+  std::vector<Eigen::Triplet<std::complex<double>>> entries;
+  for (Eigen::Index e = 0; e < m.transport.weight.size(); ++e) {
+    const int a = m.transport.faces(e, 0), b = m.transport.faces(e, 1);
+    const double w = m.transport.weight(e);
+    entries.emplace_back(a, a, w);
+    entries.emplace_back(b, b, w);
+    entries.emplace_back(b, a, -w * std::polar(1.0, 4.0 * m.transport.rotation(e)));
+    entries.emplace_back(a, b, -w * std::polar(1.0, -4.0 * m.transport.rotation(e)));
+  }
+  for (Eigen::Index f = 0; f < n; ++f) entries.emplace_back(f, f, 1e-3);
+  ComplexSparse A(n, n);
+  A.setFromTriplets(entries.begin(), entries.end());
+  test::ProgressRecorder recorder;
+  const Progress progress = recorder.progress();
+  std::vector<double>& shares = recorder.shares;
+  HermitianMultigrid solver;
+  solver.compute(A, progress.part(0.0, 0.5), 500);
+  EXPECT_EQ(static_cast<int>(shares.size()), solver.level_count() - 1);  // one per coarsening
+  shares.clear();
+  Eigen::VectorXcd x;
+  const int iterations = solver.solve(Eigen::VectorXcd::Ones(n), x, 1e-8, 500,
+                                      progress.part(0.5, 1.0));
+  ASSERT_GT(iterations, 3);
+  EXPECT_EQ(static_cast<int>(shares.size()), iterations);
+  EXPECT_TRUE(std::is_sorted(shares.begin(), shares.end()));
+  EXPECT_GE(shares.front(), 0.5);
+  EXPECT_LT(shares.back(), 1.0);
+  // Before the last iteration the residual had come most of its (log) way down.
+  EXPECT_GT(shares.back(), 0.5 + 0.5 * 0.7);
+}
+
+TEST(PrincipalCrossField, ReportsProgressAndStopsWhenAsked) {
+  const FieldMesh m(test::torus(120, 40, std::sqrt(10.0), 1.0, 0.2));
+  const PrincipalCurvature c =
+      curvature_normal_fit(m.mesh.V, m.mesh.F, m.topology, NormalFitMethod::ring);
+  const PrincipalCrossField plain =
+      principal_cross_field(m.mesh.V, m.mesh.F, m.topology, c.k1, c.k2, c.d1, {});
+  test::ProgressRecorder recorder;
+  const Progress progress = recorder.progress();
+  std::vector<double>& shares = recorder.shares;
+  const PrincipalCrossField reported =
+      principal_cross_field(m.mesh.V, m.mesh.F, m.topology, c.k1, c.k2, c.d1, {}, progress);
+  // Stage ends and the solver's levels and iterations: more than ten reports, in order.
+  EXPECT_GT(shares.size(), 10u);
+  EXPECT_TRUE(std::is_sorted(shares.begin(), shares.end()));
+  EXPECT_EQ(shares.front(), 0.0);
+  EXPECT_GT(shares.back(), 0.9);
+  EXPECT_LE(shares.back(), 1.0);
+  EXPECT_EQ(reported.angle, plain.angle);  // reporting changes nothing
+
+  for (const size_t stop : {size_t{1}, shares.size() / 2, shares.size()}) {
+    shares.clear();
+    recorder.stop_at = stop;
+    EXPECT_THROW(
+        principal_cross_field(m.mesh.V, m.mesh.F, m.topology, c.k1, c.k2, c.d1, {}, progress),
+        Cancelled);
+    EXPECT_EQ(shares.size(), stop);  // not called again once it said stop
+  }
 }

@@ -10,6 +10,7 @@
 #include "planarize_quad_mesh.h"
 #include "polygon_planes.h"
 #include "polygon_vertex_rings.h"
+#include "progress_recorder.h"
 #include "quad_mesh_measures.h"
 #include "reference_surface.h"
 #include "test_meshes.h"
@@ -410,4 +411,34 @@ TEST(PlanarizeQuadMesh, RejectsBadParametersAndMeshes) {
   PolygonMesh empty;
   expect_invalid_mesh([&] { planarize_quad_mesh(empty, reference, PlanarizeParameters{}); },
                       "no vertices");
+}
+
+TEST(PlanarizeQuadMesh, ReportsEveryIterationAndStopsWhenAsked) {
+  const double c = 2000.0 * 2000.0 / 600.0;
+  const auto hypar = [c](double x, double y) { return (x - 1000) * (y - 1000) / c; };
+  PolygonMesh mesh = quad_grid(10, 10, 1600, 1600, [&](double x, double y) {
+    return hypar(x + 200, y + 200);
+  });
+  mesh.V.leftCols(2).array() += 200;  // the middle of the reference, as in TwistedGrid...
+  const test::Mesh surface = reference_grid(80, 2000, 2000, hypar);
+  const ReferenceSurface reference(surface.V, surface.F);
+  PlanarizeParameters parameters;
+  parameters.tolerance = 0.2;
+  test::ProgressRecorder recorder;
+  const Progress progress = recorder.progress();
+  std::vector<double>& shares = recorder.shares;
+  const PlanarizeResult result = planarize_quad_mesh(mesh, reference, parameters, progress);
+  ASSERT_EQ(result.stop, PlanarizeStop::tolerance);
+  EXPECT_EQ(shares.size(), result.history.size() - 1);  // one per iteration
+  ASSERT_GT(shares.size(), 5u);
+  EXPECT_TRUE(std::is_sorted(shares.begin(), shares.end()));
+  EXPECT_EQ(shares.front(), 0.0);
+  EXPECT_GT(shares.back(), 0.5);  // the deviation's way down, on a log scale
+  EXPECT_LT(shares.back(), 1.0);
+  EXPECT_EQ(planarize_quad_mesh(mesh, reference, parameters).V, result.V);
+
+  shares.clear();
+  recorder.stop_at = 3;
+  EXPECT_THROW(planarize_quad_mesh(mesh, reference, parameters, progress), Cancelled);
+  EXPECT_EQ(shares.size(), 3u);
 }

@@ -1,5 +1,7 @@
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 #include "mesh_error.h"
 #include "test_meshes.h"
 #include "validate_mesh.h"
@@ -84,4 +86,46 @@ TEST(ValidateMesh, RejectsEveryBadInputWithItsLocation) {
   Faces three(3, 3);
   three << 0, 1, 2, 2, 1, 3, 1, 2, 4;
   expect_invalid(fan, three, "non-manifold edge (1, 2): shared by 3 faces");
+}
+
+TEST(ValidateMesh, RejectsNonManifoldVerticesNamingTheirFans) {
+  // Two triangles touching only at vertex 0 (open fans).
+  Vertices V(5, 3);
+  V << 0, 0, 0, 1, 0, 0, 0, 1, 0, -1, 0, 0, 0, -1, 0;
+  Faces bowtie(2, 3);
+  bowtie << 0, 1, 2, 0, 3, 4;
+  expect_invalid(V, bowtie,
+                 "non-manifold vertex 0: its faces form 2 fans that meet only at this vertex "
+                 "(faces 0; 1)");
+
+  // Two closed tetrahedra sharing vertex 0 (closed fans: no boundary edge gives it away).
+  Vertices W(7, 3);
+  W << 0, 0, 0, 1, 0, 1, 0, 1, 1, 1, 1, 1, -1, 0, -1, 0, -1, -1, -1, -1, -1;
+  Faces cones(8, 3);
+  cones << 0, 1, 2, 0, 3, 1, 0, 2, 3, 1, 3, 2,  // tetrahedron 0, 1, 2, 3
+      0, 4, 5, 0, 6, 4, 0, 5, 6, 4, 6, 5;       // tetrahedron 0, 4, 5, 6
+  expect_invalid(W, cones, "non-manifold vertex 0: its faces form 2 fans");
+  expect_invalid(W, cones, "(faces 0, 1, 2; 4, 5, 6)");
+  // Either tetrahedron alone is a closed manifold.
+  const EdgeTopology one = validate_mesh(W, cones.topRows(4));
+  EXPECT_EQ(one.boundary_edge_count, 0);
+  EXPECT_EQ(one.interior_edge_count, 6);
+
+  // A disc whose fans at the centre are joined: manifold, however many faces meet there.
+  const double pi = std::acos(-1.0);
+  Vertices hexagon(7, 3);
+  hexagon.row(0) << 0, 0, 0;
+  Faces disc(6, 3);
+  for (int k = 0; k < 6; ++k) {
+    hexagon.row(k + 1) << std::cos(k * pi / 3), std::sin(k * pi / 3), 0;
+    disc.row(k) << 0, k + 1, (k + 1) % 6 + 1;
+  }
+  EXPECT_EQ(validate_mesh(hexagon, disc).interior_edge_count, 6);
+  // Without one face the centre is still one (open) fan; without two opposite ones, two.
+  Faces open(5, 3), split(4, 3);
+  open << disc.topRows(5);
+  split << disc.row(0), disc.row(1), disc.row(3), disc.row(4);
+  EXPECT_EQ(validate_mesh(hexagon, open).boundary_edge_count, 7);
+  expect_invalid(hexagon, split, "non-manifold vertex 0: its faces form 2 fans that meet only "
+                                 "at this vertex (faces 0, 1; 2, 3)");
 }

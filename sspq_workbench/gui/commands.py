@@ -1,10 +1,15 @@
 """The SSPQ workbench's commands, registered with FreeCADGui on import.
 
-Each command asks for its options (a dialog, or for the field a task panel), then calls a
-non-GUI factory (sspq_workbench.document, field_object, self_support_display) inside one
-undo transaction. Errors that SSPQ anticipates (SSPQError: invalid meshes, unreadable files,
-a missing helper, Cancelled; ValueError: a bad parameter) go to the Report view as one line
+Each command asks for its options (a dialog, a task panel, or a folder), then calls a
+non-GUI factory (sspq_workbench.document, field_object, self_support_display,
+remesh_object, panel_object) inside one undo transaction (gui.transactions). Errors that
+SSPQ anticipates (SSPQError: invalid meshes, unreadable files, a missing helper, a failed
+parameterisation, Cancelled; ValueError: a bad parameter) go to the Report view as one line
 and undo the partial changes. Long stages show FreeCAD's progress bar (gui.progress).
+
+The pipeline: SSPQ_Remesh (a mesh -> a parametric PQ mesh), SSPQ_Panels (the PQ mesh ->
+glass panels coloured by planarity deviation), SSPQ_PlanarityReport (report.json/.csv/.html
+in a folder and a spreadsheet) and SSPQ_Export (panels.step, cutsheets.dxf/.svg).
 """
 
 import warnings
@@ -14,38 +19,18 @@ import FreeCADGui
 
 from sspq_workbench import CURVATURE_METHODS, sample_names
 from sspq_workbench import document
-from sspq_workbench.errors import Cancelled, SSPQError
 from sspq_workbench.gui import dialogs
 from sspq_workbench.gui import progress as gui_progress
 from sspq_workbench.gui.resources import icon_path
+from sspq_workbench.gui.transactions import run_in_transaction
 
 # False: commands open no dialog and use their defaults (SSPQ_ImportMesh, which has none,
 # still asks for its file). GUI tests and scripted sessions set it, so that
 # FreeCADGui.runCommand never waits for a person.
 ask_for_options = True
-
-
-def _run_in_transaction(doc, title, action):
-    """Run action() inside the undo transaction `title` of `doc`, then recompute. An
-    SSPQError is reported as one line and its partial changes are undone. Returns
-    action()'s result, or None after an SSPQError."""
-    doc.openTransaction(title)
-    try:
-        result = action()
-        doc.recompute()
-    except (SSPQError, ValueError) as exc:
-        doc.abortTransaction()
-        doc.recompute()
-        # One line, whatever line breaks the message (e.g. from a file reader) carries.
-        report = FreeCAD.Console.PrintWarning if isinstance(exc, Cancelled) else \
-            FreeCAD.Console.PrintError
-        report(f"{title}: {' '.join(str(exc).split())}\n")
-        return None
-    except BaseException:
-        doc.abortTransaction()
-        raise
-    doc.commitTransaction()
-    return result
+# A folder: SSPQ_PlanarityReport and SSPQ_Export write there without asking for one
+# (GUI tests and scripted sessions set it).
+output_folder = None
 
 
 def _target_document():
@@ -56,9 +41,30 @@ def _show_new_object():
     FreeCADGui.SendMsgToActiveView("ViewFit")
 
 
+def _is_mesh(obj):
+    return obj.isDerivedFrom("Mesh::Feature")
+
+
 def _selected_meshes():
-    return [obj for obj in FreeCADGui.Selection.getSelection()
-            if obj.isDerivedFrom("Mesh::Feature")]
+    return [obj for obj in FreeCADGui.Selection.getSelection() if _is_mesh(obj)]
+
+
+def _single_selected(is_kind):
+    """The one selected object for which is_kind(obj) holds, or None."""
+    chosen = [obj for obj in FreeCADGui.Selection.getSelection() if is_kind(obj)]
+    return chosen[0] if len(chosen) == 1 else None
+
+
+def _run_stage(title, input_obj, action, summary):
+    """One pipeline stage on `input_obj` as one undo step: action(progress) with FreeCAD's
+    progress bar; then the input is hidden and summary(result) goes to the Report view.
+    Returns the result, or None after an error (reported in one line)."""
+    progress = gui_progress.FreeCADProgress(f"SSPQ {title.lower()}")
+    result = run_in_transaction(input_obj.Document, title, lambda: action(progress))
+    if result is not None:
+        input_obj.ViewObject.Visibility = False
+        FreeCAD.Console.PrintMessage(f"{summary(result)}\n")
+    return result
 
 
 class SampleShellCommand:
@@ -82,7 +88,7 @@ class SampleShellCommand:
                 return
         name, faces = options
         doc = _target_document()
-        obj = _run_in_transaction(doc, "Sample shell",
+        obj = run_in_transaction(doc, "Sample shell",
                                   lambda: document.make_sample_shell(doc, name, faces))
         if obj is not None:
             FreeCAD.Console.PrintMessage(
@@ -112,7 +118,7 @@ class ImportMeshCommand:
         doc = _target_document()
         with warnings.catch_warnings(record=True) as caught:
             warnings.simplefilter("always")
-            obj = _run_in_transaction(doc, "Import mesh",
+            obj = run_in_transaction(doc, "Import mesh",
                                       lambda: document.make_imported_mesh(doc, path))
         for warning in caught:
             FreeCAD.Console.PrintWarning(f"Import mesh: {warning.message}\n")
@@ -148,7 +154,7 @@ class CurvatureCommand:
                 return
         quantity, method = options
         meshes = _selected_meshes()
-        summaries = _run_in_transaction(
+        summaries = run_in_transaction(
             meshes[0].Document, "Curvature",
             lambda: [document.color_by_curvature(obj, quantity, method) for obj in meshes])
         for summary in summaries or []:
@@ -156,42 +162,74 @@ class CurvatureCommand:
 
 
 def _single_selected_mesh():
-    meshes = _selected_meshes()
-    return meshes[0] if len(meshes) == 1 else None
+    return _single_selected(_is_mesh)
 
 
-class FieldCommand:
-    """Add the conjugate direction field of the selected mesh as a parametric Field."""
+def _is_remesh(obj):
+    from sspq_workbench.remesh_object import is_remesh
+    return is_remesh(obj)
+
+
+def _is_panels(obj):
+    from sspq_workbench.panel_object import is_panels
+    return is_panels(obj)
+
+
+class _SelectionCommand:
+    """A command on the one selected object for which `is_input(obj)` holds, active only
+    then; its icon file, menu text and tooltip are class attributes."""
+
+    icon = menu_text = tooltip = None
 
     def GetResources(self):
-        return {
-            "Pixmap": icon_path("SSPQ_Field.svg"),
-            "MenuText": "Conjugate field",
-            "ToolTip": "Compute the smoothed conjugate direction field of the selected mesh "
-                       "as a parametric Field object: u/v segments, free (green) and fixed "
-                       "(brown) faces, singularities coloured by index",
-        }
+        return {"Pixmap": icon_path(self.icon), "MenuText": self.menu_text,
+                "ToolTip": self.tooltip}
 
     def IsActive(self):
-        return _single_selected_mesh() is not None
+        return _single_selected(self.is_input) is not None
+
+
+class _StageCommand(_SelectionCommand):
+    """A command that makes a stage's parametric object from the one selected input: through
+    the stage's task panel, or with its defaults when ask_for_options is False. A subclass
+    gives the resources, `title`, `is_input(obj)`, `panel` (the name of its class in
+    gui.task_panels, whose static `summary(obj)` reports the result) and
+    `make(input_obj, progress)`."""
+
+    title = panel = None
 
     def Activated(self):
-        from sspq_workbench import field_object
         from sspq_workbench.gui import task_panels
 
-        mesh = _single_selected_mesh()
-        if mesh is None:
+        input_obj = _single_selected(self.is_input)
+        if input_obj is None:
             return
+        panel_class = getattr(task_panels, self.panel)
         if ask_for_options:
-            task_panels.show(lambda: task_panels.FieldTaskPanel(mesh_obj=mesh))
+            task_panels.show(lambda: panel_class(input_obj=input_obj))
             return
-        doc = mesh.Document
-        progress = gui_progress.FreeCADProgress("SSPQ field")
-        obj = _run_in_transaction(
-            doc, "Field", lambda: field_object.make_field(doc, mesh, progress=progress))
+        obj = _run_stage(self.title, input_obj, lambda progress: self.make(input_obj, progress),
+                         lambda obj: f"{self.title}: {panel_class.summary(obj)}")
         if obj is not None:
-            mesh.ViewObject.Visibility = False
-            FreeCAD.Console.PrintMessage(f"Field: {obj.Summary}\n")
+            task_panels.show_result(obj, input_obj)
+
+
+class FieldCommand(_StageCommand):
+    """Add the conjugate direction field of the selected mesh as a parametric Field."""
+
+    icon = "SSPQ_Field.svg"
+    menu_text = "Conjugate field"
+    tooltip = ("Compute the smoothed conjugate direction field of the selected mesh as a "
+               "parametric Field object: u/v segments, free (green) and fixed (brown) faces, "
+               "singularities coloured by index")
+    title = "Field"
+
+    is_input = staticmethod(_is_mesh)
+    panel = "FieldTaskPanel"
+
+    def make(self, mesh, progress):
+        from sspq_workbench.field_object import make_field
+        return make_field(mesh.Document, mesh, progress=progress)
 
 
 class CheckSelfSupportCommand:
@@ -218,24 +256,133 @@ class CheckSelfSupportCommand:
         mesh = _single_selected_mesh()
         if mesh is None:
             return
-        doc = mesh.Document
-        progress = gui_progress.FreeCADProgress("SSPQ self-support check")
-
-        def action():
+        def action(progress):
             with progress.run(["thrust network fit", "display"]):
                 progress.stage("thrust network fit")
                 V, F = mesh_to_arrays(mesh)
                 result = check_self_supporting(V, F)
                 progress.stage("display")
                 self_support_display.show_self_support(
-                    doc, V, F, result, label=f"{mesh.Label}: self-support check")
+                    mesh.Document, V, F, result, label=f"{mesh.Label}: self-support check")
             return result
 
-        result = _run_in_transaction(doc, "Check self-support", action)
-        if result is not None:
-            mesh.ViewObject.Visibility = False
-            FreeCAD.Console.PrintMessage(
-                f"Self-support check of {mesh.Label}: {result.report_line()}\n")
+        _run_stage("Check self-support", mesh, action,
+                   lambda result: f"Self-support check of {mesh.Label}: "
+                                  f"{result.report_line()}")
+
+
+class RemeshCommand(_StageCommand):
+    """Remesh the selected mesh into a parametric planar-quad panel mesh."""
+
+    icon = "SSPQ_Remesh.svg"
+    menu_text = "PQ remesh"
+    tooltip = ("Remesh the selected shell into quad panels of a chosen size along its "
+               "conjugate directions: a parametric PQ mesh object (change PanelSize and it "
+               "remeshes), with gamma, phi and the panel counts as results")
+    title = "PQ remesh"
+
+    is_input = staticmethod(_is_mesh)
+    panel = "RemeshTaskPanel"
+
+    def make(self, mesh, progress):
+        from sspq_workbench.remesh_object import make_remesh
+        return make_remesh(mesh.Document, mesh, progress=progress)
+
+
+class PanelsCommand(_StageCommand):
+    """Build the glass panels of the selected PQ mesh."""
+
+    icon = "SSPQ_Panels.svg"
+    menu_text = "Build panels"
+    tooltip = ("Planarise the selected PQ mesh (a PQ remesh object) near its shell to the "
+               "tolerance and make one glass solid per panel, coloured by planarity deviation "
+               "(green flat, red at the tolerance, magenta above); it follows changes of the "
+               "PQ mesh")
+    title = "Build panels"
+
+    is_input = staticmethod(_is_remesh)
+    panel = "PanelsTaskPanel"
+
+    def make(self, remesh_obj, progress):
+        from sspq_workbench.gui.task_panels import build_panels
+        return build_panels(remesh_obj.Document, remesh_obj, progress)
+
+
+class _PanelFilesCommand(_SelectionCommand):
+    """A command that writes files of the one selected panel object into a folder (asked
+    for, or output_folder). A subclass gives the resources, `folder_title` and
+    `write(panels, folder)`."""
+
+    folder_title = None
+    is_input = staticmethod(_is_panels)
+
+    def Activated(self):
+        panels = _single_selected(_is_panels)
+        if panels is None:
+            return
+        folder = output_folder or dialogs.ask_folder(self.folder_title)
+        if folder is not None:
+            self.write(panels, folder)
+
+
+class PlanarityReportCommand(_PanelFilesCommand):
+    """Write the planarity report of the selected panels and show it as a spreadsheet."""
+
+    icon = "SSPQ_PlanarityReport.svg"
+    menu_text = "Planarity report"
+    tooltip = ("Write report.json, report.csv and report.html (per panel: area, deviation "
+               "before and after planarisation, distance to the shell; heat map and "
+               "histogram) of the selected panels into a folder, add the table as a "
+               "spreadsheet and colour the panels by deviation")
+    folder_title = "Folder for the planarity report"
+
+    def write(self, panels, folder):
+        from sspq_workbench.panel_object import write_planarity_report
+
+        doc = panels.Document
+        progress = gui_progress.FreeCADProgress("SSPQ planarity report")
+        written = run_in_transaction(
+            doc, "Planarity report",
+            lambda: write_planarity_report(doc, panels, folder, progress))
+        if written is None:
+            return
+        result, paths, sheet = written
+        summary = result.summary
+        FreeCAD.Console.PrintMessage(
+            f"Planarity report of {panels.Label}: {summary['within_tolerance']} of "
+            f"{summary['panels']} panels within {summary['tolerance_mm']:g} mm, largest "
+            f"deviation {summary['max_deviation_mm']:.3g} mm; colours green (flat) to red "
+            f"(the tolerance), magenta above it; {', '.join(paths)} in {folder}, table in "
+            f"{sheet.Label}\n")
+
+
+class ExportCommand(_PanelFilesCommand):
+    """Export the selected panels: STEP solids and cut sheets."""
+
+    icon = "SSPQ_Export.svg"
+    menu_text = "Export panels"
+    tooltip = ("Write the selected panels into a folder as panels.step (one named solid per "
+               "panel) and cut sheets cutsheets.dxf and cutsheets.svg (the glass outlines "
+               "laid flat on sheets, with their names), in mm")
+    folder_title = "Folder for the panel files"
+
+    def write(self, panels, folder):
+        from sspq_workbench.gui.transactions import ANTICIPATED, report_error
+        from sspq_workbench.panel_object import export_panels
+
+        progress = gui_progress.FreeCADProgress("SSPQ export")
+        try:   # writes files only: nothing to undo in the document
+            paths = export_panels(panels, folder, progress)
+        except ANTICIPATED as exc:
+            report_error("Export panels", exc)
+            return
+        finally:
+            # The STEP writer's temporary document clears the selection when it closes.
+            FreeCADGui.Selection.clearSelection()
+            FreeCADGui.Selection.addSelection(panels)
+        FreeCAD.Console.PrintMessage(
+            f"Exported {panels.Label}: {len(panels.PanelNames)} panels to "
+            f"{', '.join(paths)} in {folder}\n")
 
 
 FreeCADGui.addCommand("SSPQ_SampleShell", SampleShellCommand())
@@ -243,12 +390,17 @@ FreeCADGui.addCommand("SSPQ_ImportMesh", ImportMeshCommand())
 FreeCADGui.addCommand("SSPQ_Curvature", CurvatureCommand())
 FreeCADGui.addCommand("SSPQ_Field", FieldCommand())
 FreeCADGui.addCommand("SSPQ_CheckSelfSupport", CheckSelfSupportCommand())
+FreeCADGui.addCommand("SSPQ_Remesh", RemeshCommand())
+FreeCADGui.addCommand("SSPQ_Panels", PanelsCommand())
+FreeCADGui.addCommand("SSPQ_PlanarityReport", PlanarityReportCommand())
+FreeCADGui.addCommand("SSPQ_Export", ExportCommand())
 
-# Recomputes of Field objects show FreeCAD's progress bar; stored colours are redrawn when
-# a document is opened (field_view's observer).
+# Recomputes of Field and remesh objects show FreeCAD's progress bar; stored colours are
+# redrawn when a document is opened (field_view's observer).
 gui_progress.install()
 from sspq_workbench.gui import field_view  # noqa: E402,F401  (registers the observer)
 
 TOOLBAR = ["SSPQ_SampleShell", "SSPQ_ImportMesh", "SSPQ_Curvature", "SSPQ_Field",
-           "SSPQ_CheckSelfSupport"]
+           "SSPQ_CheckSelfSupport", "SSPQ_Remesh", "SSPQ_Panels", "SSPQ_PlanarityReport",
+           "SSPQ_Export"]
 MENU = TOOLBAR

@@ -55,6 +55,12 @@ def ask_mesh_file():
     return path or None
 
 
+def ask_folder(title):
+    """Ask for a folder to write files into; its path, or None."""
+    path = QtGui.QFileDialog.getExistingDirectory(_main_window(), title, "")
+    return path or None
+
+
 def _run_with_buttons(dialog, form):
     """Add OK and Cancel below the form, run the dialog; True if OK was pressed."""
     buttons = QtGui.QDialogButtonBox(

@@ -1,5 +1,6 @@
 """View providers of the Field objects (sspq_workbench.field_object) and the redraw of
-stored mesh face colours after a document is opened.
+stored colours after a document is opened (also for the remesh and panel objects of
+gui.stage_views, when a script made them without the GUI).
 
 ViewProviderField colours the Field's shape from its stored outputs: u segments orange, v
 segments blue (LineColorArray, one colour per edge), singularity spheres by index
@@ -21,8 +22,7 @@ import FreeCADGui
 from sspq_workbench.field_display import OTHER_INDEX_COLOR, INDEX_COLORS, U_COLOR, V_COLOR
 from sspq_workbench.field_object import FIELD_FACES_TYPE, FIELD_TYPE, faces_of
 from sspq_workbench.freecad_mesh import FACE_COLORS_PROPERTY
-from sspq_workbench.gui.resources import icon_path
-from sspq_workbench.proxy_state import StatelessProxy
+from sspq_workbench.gui.stage_views import EditedInTaskPanel, StatelessViewProvider
 
 MARKER_EDGE_COLOR = (0.2, 0.2, 0.2)
 LINE_WIDTH = 2.5
@@ -56,21 +56,10 @@ def redraw_face_colors(vobj):
     vobj.Coloring = True
 
 
-class _StatelessViewProvider(StatelessProxy):
-    def __init__(self, vobj):
-        vobj.Proxy = self
-
-    def attach(self, vobj):
-        # Kept for claimChildren and setEdit, which FreeCAD calls without the view object;
-        # never saved (StatelessProxy).
-        self.ViewObject = vobj
-
-
-class ViewProviderField(_StatelessViewProvider):
+class ViewProviderField(EditedInTaskPanel):
     """The Field's segments and singularities, coloured; FieldFaces as child."""
 
-    def getIcon(self):
-        return icon_path("SSPQ_Field.svg")
+    icon = "SSPQ_Field.svg"
 
     def attach(self, vobj):
         super().attach(vobj)
@@ -80,30 +69,15 @@ class ViewProviderField(_StatelessViewProvider):
         if prop in ("Shape", "SegmentCount", "SingularIndices"):
             apply_field_colors(obj.ViewObject)
 
-    def onChanged(self, vobj, prop):
-        pass
-
     def claimChildren(self):
         vobj = getattr(self, "ViewObject", None)
         return faces_of(vobj.Object) if vobj is not None else []
 
-    def doubleClicked(self, vobj):
-        from sspq_workbench.gui import task_panels
 
-        return task_panels.edit_field(vobj.Object)
-
-    def setEdit(self, vobj, mode=0):
-        return False  # editing goes through doubleClicked's task panel
-
-    def unsetEdit(self, vobj, mode=0):
-        return False
-
-
-class ViewProviderFieldFaces(_StatelessViewProvider):
+class ViewProviderFieldFaces(StatelessViewProvider):
     """The free/fixed faces: FaceColors redrawn whenever they or the mesh change."""
 
-    def getIcon(self):
-        return icon_path("SSPQ_Field.svg")
+    icon = "SSPQ_Field.svg"
 
     def attach(self, vobj):
         super().attach(vobj)
@@ -144,9 +118,18 @@ def _redraw_later(name, attempt=0):
 
 
 def redraw_document(name):
-    """Redraw the SSPQ colours of every object of the document `name`."""
+    """Redraw the SSPQ colours of every object of the document `name`; objects that a
+    script made without the GUI get their view providers (and the panels their colours by
+    deviation) now."""
     from sspq_workbench.field_object import is_field
+    from sspq_workbench.gui import stage_views
+    from sspq_workbench.panel_object import PROXY_TYPE as PANELS_TYPE
+    from sspq_workbench.panels import color_panels_by_deviation
+    from sspq_workbench.remesh_object import REMESH_TYPE
 
+    view_providers = {FIELD_TYPE: ViewProviderField, FIELD_FACES_TYPE: ViewProviderFieldFaces,
+                      REMESH_TYPE: stage_views.ViewProviderRemesh,
+                      PANELS_TYPE: stage_views.ViewProviderPanels}
     doc = FreeCAD.listDocuments().get(name)
     if doc is None or FreeCADGui.getDocument(name) is None:
         return
@@ -155,14 +138,12 @@ def redraw_document(name):
         if vobj is None:
             continue
         proxy_type = getattr(getattr(obj, "Proxy", None), "Type", None)
-        if not isinstance(getattr(vobj, "Proxy", None), _StatelessViewProvider):
-            # Made by a script without the GUI: give it its view provider now.
-            if proxy_type == FIELD_TYPE:
-                ViewProviderField(vobj)
-                vobj.Proxy.attach(vobj)
-            elif proxy_type == FIELD_FACES_TYPE:
-                ViewProviderFieldFaces(vobj)
-                vobj.Proxy.attach(vobj)
+        if (proxy_type in view_providers
+                and not isinstance(getattr(vobj, "Proxy", None), StatelessViewProvider)):
+            view_providers[proxy_type](vobj)
+            vobj.Proxy.attach(vobj)
+            if proxy_type == PANELS_TYPE:
+                color_panels_by_deviation(obj)
         if obj.isDerivedFrom("Mesh::Feature"):
             redraw_face_colors(vobj)
         elif is_field(obj):

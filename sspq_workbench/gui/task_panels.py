@@ -1,25 +1,22 @@
 """Task panels of the SSPQ workbench (FreeCAD's Tasks tab), built from Qt Designer files in
 resources/ui/ with FreeCADGui.PySideUic.loadUi.
 
-FieldTaskPanel asks for the conjugate field's parameters (field mode, free-face threshold
-eps, smoothing strength = alignment, curvature method), for a new Field of a mesh or to
-edit an existing Field (double-click on it). The panel opens an undo transaction when it
-is shown; OK runs the stage with FreeCAD's progress bar and commits it, Cancel aborts it, so
-the document is left exactly as it was. Errors and cancellation are one line in the
-Report view.
+Each panel makes a stage's parametric object from its input, or edits an existing one
+(double-click on it):
+- FieldTaskPanel: the conjugate field of a mesh (field mode, free-face threshold eps,
+  smoothing strength = alignment, curvature method; field_object.make_field);
+- RemeshTaskPanel: the PQ mesh of a mesh (panel size h, with a live estimate of the panel
+  count, shell area / h^2; field mode; eps; smoothing strength = alignment;
+  remesh_object.make_remesh);
+- PanelsTaskPanel: the glass panels of a PQ mesh (thickness, joint gap, planarity
+  tolerance; panel_object.make_panels).
+Lengths are shown and stored in mm, FreeCAD's internal unit.
 
-Design note for the stages that follow (remesh, panels). Each stage gets its own .ui file
-and its own panel class built on StagePanel below: StagePanel owns the transaction, the
-progress bar and the error reporting, and a subclass only provides `ui_name`, `title`,
-`read_defaults()`, `parameters()` (a dict read from the widgets) and `run(parameters,
-progress)`. Planned widgets of the remesh/panel panel: panel size h (a QuantitySpinBox or
-QDoubleSpinBox with the document's length unit), and next to it a label with the live
-estimate of the panel count, surface area / h^2, updated from the spin box's valueChanged
-signal (the area is the source mesh's `Mesh.Area`, known when the panel opens); glass
-thickness, joint gap and planarity tolerance (lengths, same unit handling); and the unit
-shown (FreeCAD stores millimetres; FreeCAD.Units.Quantity formats them in the user's
-unit schema). Those widgets belong in that stage's own .ui file, added with its parameters,
-not in this one.
+The panel opens an undo transaction when it is shown; OK runs the stage with FreeCAD's
+progress bar and commits it, Cancel aborts it, so the document is left exactly as it was.
+Errors and cancellation are one line in the Report view. StagePanel owns the transaction,
+the progress bar and the error reporting; ParametricStagePanel adds the new-or-edit logic,
+and a stage's class only names its widgets, its object's properties and its functions.
 """
 
 import os
@@ -28,11 +25,11 @@ import FreeCAD
 import FreeCADGui
 
 import sspq_workbench
-from sspq_workbench import field_object
+from sspq_workbench import field_object, panel_object, remesh_object
 from sspq_workbench.conjugate_field import MODES
 from sspq_workbench.curvature import METHODS as CURVATURE_METHODS
-from sspq_workbench.errors import Cancelled, SSPQError
 from sspq_workbench.gui.progress import FreeCADProgress
+from sspq_workbench.gui.transactions import ANTICIPATED, abort, report_error
 
 UI_DIR = os.path.join(
     os.path.dirname(os.path.dirname(os.path.abspath(sspq_workbench.__file__))),
@@ -41,10 +38,6 @@ UI_DIR = os.path.join(
 
 def ui_path(name):
     return os.path.join(UI_DIR, name)
-
-
-def one_line(exc):
-    return " ".join(str(exc).split())
 
 
 class StagePanel:
@@ -70,13 +63,9 @@ class StagePanel:
         progress = FreeCADProgress(f"SSPQ {self.title.lower()}")
         try:
             self.result = self.run(self.parameters(), progress)
-        except (SSPQError, ValueError) as exc:
+        except ANTICIPATED as exc:
             self._abort()
-            self.error = f"{self.title}: {one_line(exc)}"
-            if isinstance(exc, Cancelled):
-                FreeCAD.Console.PrintWarning(self.error + "\n")
-            else:
-                FreeCAD.Console.PrintError(self.error + "\n")
+            self.error = report_error(self.title, exc)
         except BaseException:
             self._abort()
             raise
@@ -100,8 +89,7 @@ class StagePanel:
         if commit:
             self.doc.commitTransaction()
         else:
-            self.doc.abortTransaction()
-            self.doc.recompute()
+            abort(self.doc)
 
     # Subclasses provide these.
     def parameters(self):
@@ -111,64 +99,216 @@ class StagePanel:
         raise NotImplementedError
 
 
-class FieldTaskPanel(StagePanel):
-    """Parameters of a new Field of `mesh_obj`, or of the existing Field `field_obj`."""
+def _value(prop):
+    """A property's value as a widget shows it: lengths (Quantity) in mm."""
+    return getattr(prop, "Value", prop)
+
+
+class ParametricStagePanel(StagePanel):
+    """A stage panel for a new object made from `input_obj`, or for the existing object
+    `edited_obj`. A subclass gives:
+      properties  {parameter: (widget name, property of the object)}, in order
+      choices     {widget name: list of texts} for its combo boxes
+      defaults()  {parameter: value} for a new object
+      make(parameters, progress)  the new object (the stage's make_* factory)
+      update(obj, progress)       recompute the edited object from its properties
+      summary(obj)                (static) one line for the Report view
+      describe(source, edited)    the panel's first line, naming its input
+      is_dependent(obj)           objects made from the edited one, rebuilt after it
+    """
+
+    properties = {}
+    choices = {}
+
+    def __init__(self, input_obj=None, edited_obj=None):
+        if (input_obj is None) == (edited_obj is None):
+            raise ValueError(f"{self.title}: give either the input object or the object to edit")
+        self.input_obj = input_obj
+        self.edited_obj = edited_obj
+        super().__init__((input_obj or edited_obj).Document)
+        self.form.setWindowTitle(self.window_title)
+        for name, texts in self.choices.items():
+            getattr(self.form, name).addItems(list(texts))
+        if edited_obj is None:
+            values = self.defaults()
+        else:
+            values = {key: _value(getattr(edited_obj, prop))
+                      for key, (_widget, prop) in self.properties.items()}
+        for key, (widget, _prop) in self.properties.items():
+            box = getattr(self.form, widget)
+            if hasattr(box, "findText"):
+                box.setCurrentIndex(max(0, box.findText(str(values[key]))))
+            else:
+                box.setValue(float(values[key]))
+        self.form.sourceLabel.setText(self.describe())
+
+    def parameters(self):
+        values = {}
+        for key, (widget, _prop) in self.properties.items():
+            box = getattr(self.form, widget)
+            values[key] = box.currentText() if hasattr(box, "currentText") else box.value()
+        return values
+
+    def run(self, parameters, progress):
+        if self.edited_obj is None:
+            obj = self.make(parameters, progress)
+            show_result(obj, self.input_obj)
+        else:
+            obj = self.edited_obj
+            for key, (_widget, prop) in self.properties.items():
+                setattr(obj, prop, parameters[key])
+            self.update(obj, progress)
+            obj.purgeTouched()   # recomputed above: rebuild only what was made from it
+            for dependent in obj.InList:
+                if self.is_dependent(dependent):
+                    dependent.touch()
+            self.doc.recompute()
+        FreeCAD.Console.PrintMessage(f"{self.title}: {self.summary(obj)}\n")
+        return obj
+
+    def is_dependent(self, obj):
+        return False
+
+
+class FieldTaskPanel(ParametricStagePanel):
+    """Parameters of a new Field of a mesh, or of an existing Field."""
 
     ui_name = "field_task_panel.ui"
     title = "Field"
+    window_title = "SSPQ conjugate field"
+    properties = {"mode": ("modeBox", "Mode"), "eps": ("epsBox", "Eps"),
+                  "alignment": ("alignmentBox", "Alignment"),
+                  "curvature_method": ("curvatureBox", "CurvatureMethod")}
+    choices = {"modeBox": MODES, "curvatureBox": CURVATURE_METHODS}
 
-    def __init__(self, mesh_obj=None, field_obj=None):
-        if (mesh_obj is None) == (field_obj is None):
-            raise ValueError("give either a mesh object or a Field object")
-        self.mesh_obj = mesh_obj
-        self.field_obj = field_obj
-        source = mesh_obj if field_obj is None else field_obj.Source
-        super().__init__((mesh_obj or field_obj).Document)
-        form = self.form
-        form.setWindowTitle("SSPQ conjugate field")
-        form.modeBox.addItems(list(MODES))
-        form.curvatureBox.addItems(list(CURVATURE_METHODS))
-        if field_obj is not None:
-            values = (str(field_obj.Mode), float(field_obj.Eps), float(field_obj.Alignment),
-                      str(field_obj.CurvatureMethod))
-        else:
-            values = (field_object.DEFAULT_MODE, field_object.DEFAULT_EPS,
-                      field_object.DEFAULT_ALIGNMENT, field_object.DEFAULT_CURVATURE_METHOD)
-        mode, eps, alignment, method = values
-        form.modeBox.setCurrentIndex(max(0, form.modeBox.findText(mode)))
-        form.epsBox.setValue(eps)
-        form.alignmentBox.setValue(alignment)
-        form.curvatureBox.setCurrentIndex(max(0, form.curvatureBox.findText(method)))
+    def defaults(self):
+        return {"mode": field_object.DEFAULT_MODE, "eps": field_object.DEFAULT_EPS,
+                "alignment": field_object.DEFAULT_ALIGNMENT,
+                "curvature_method": field_object.DEFAULT_CURVATURE_METHOD}
+
+    def describe(self):
+        source = self.input_obj if self.edited_obj is None else self.edited_obj.Source
         faces = source.Mesh.CountFacets if source is not None else 0
-        what = "new field of" if field_obj is None else f"{field_obj.Label}, on"
-        form.sourceLabel.setText(
-            f"Mesh: {what} {source.Label if source is not None else '(none)'} "
-            f"({faces} faces)")
+        what = "new field of" if self.edited_obj is None else f"{self.edited_obj.Label}, on"
+        return f"Mesh: {what} {getattr(source, 'Label', '(none)')} ({faces} faces)"
 
-    def parameters(self):
-        form = self.form
-        return {"mode": form.modeBox.currentText(), "eps": form.epsBox.value(),
-                "alignment": form.alignmentBox.value(),
-                "curvature_method": form.curvatureBox.currentText()}
+    def make(self, parameters, progress):
+        return field_object.make_field(self.doc, self.input_obj, progress=progress,
+                                       **parameters)
 
-    def run(self, parameters, progress):
-        if self.field_obj is None:
-            obj = field_object.make_field(self.doc, self.mesh_obj, progress=progress,
-                                          **parameters)
-            self.mesh_obj.ViewObject.Visibility = False
-        else:
-            obj = self.field_obj
-            obj.Mode = parameters["mode"]
-            obj.Eps = parameters["eps"]
-            obj.Alignment = parameters["alignment"]
-            obj.CurvatureMethod = parameters["curvature_method"]
-            field_object.update_field(obj, progress)
-            obj.purgeTouched()
-            for faces in field_object.faces_of(obj):
-                faces.touch()
-            self.doc.recompute()
-        FreeCAD.Console.PrintMessage(f"Field: {obj.Summary}\n")
-        return obj
+    def update(self, obj, progress):
+        field_object.update_field(obj, progress)
+
+    @staticmethod
+    def summary(obj):
+        return obj.Summary
+
+    def is_dependent(self, obj):
+        return obj in field_object.faces_of(self.edited_obj)
+
+
+class RemeshTaskPanel(ParametricStagePanel):
+    """Parameters of a new PQ mesh of a shell, or of an existing remesh object; the
+    estimate of the panel count follows the panel size as it is typed."""
+
+    ui_name = "remesh_task_panel.ui"
+    title = "PQ remesh"
+    window_title = "SSPQ PQ remesh"
+    properties = {"panel_size": ("panelSizeBox", "PanelSize"), "field": ("fieldBox", "Field"),
+                  "eps": ("epsBox", "Eps"), "alignment": ("alignmentBox", "Alignment")}
+    choices = {"fieldBox": MODES}
+
+    def __init__(self, input_obj=None, edited_obj=None):
+        shell = input_obj if edited_obj is None else edited_obj.Source
+        self.area = remesh_object.shell_area(shell) if shell is not None else 0.0
+        super().__init__(input_obj, edited_obj)
+        self.form.panelSizeBox.valueChanged.connect(self.show_estimate)
+        self.show_estimate(self.form.panelSizeBox.value())
+
+    def show_estimate(self, panel_size):
+        count = remesh_object.estimated_panel_count(self.area, panel_size) if panel_size else 0
+        self.form.estimateLabel.setText(f"about {count:.0f}")
+
+    def defaults(self):
+        return {"panel_size": remesh_object.default_panel_size(self.area),
+                "field": remesh_object.DEFAULT_FIELD, "eps": remesh_object.DEFAULT_EPS,
+                "alignment": remesh_object.DEFAULT_ALIGNMENT}
+
+    def describe(self):
+        shell = self.input_obj if self.edited_obj is None else self.edited_obj.Source
+        what = "new PQ mesh of" if self.edited_obj is None else f"{self.edited_obj.Label}, of"
+        return (f"Shell: {what} {getattr(shell, 'Label', '(none)')} "
+                f"({self.area / 1e6:.1f} m\u00b2)")
+
+    def make(self, parameters, progress):
+        return remesh_object.make_remesh(self.doc, self.input_obj, progress=progress,
+                                         **parameters)
+
+    def update(self, obj, progress):
+        remesh_object.update_remesh(obj, progress)
+
+    @staticmethod
+    def summary(obj):
+        return obj.Status
+
+    def is_dependent(self, obj):
+        return panel_object.is_panels(obj)
+
+
+class PanelsTaskPanel(ParametricStagePanel):
+    """Glass parameters of new panels of a remesh object, or of an existing panel object."""
+
+    ui_name = "panels_task_panel.ui"
+    title = "Build panels"
+    window_title = "SSPQ glass panels"
+    properties = {"thickness": ("thicknessBox", "Thickness"), "gap": ("gapBox", "JointGap"),
+                  "tolerance": ("toleranceBox", "Tolerance")}
+
+    def defaults(self):
+        return {"thickness": panel_object.DEFAULT_THICKNESS, "gap": panel_object.DEFAULT_GAP,
+                "tolerance": panel_object.DEFAULT_TOLERANCE}
+
+    def describe(self):
+        source = self.input_obj if self.edited_obj is None else self.edited_obj.Source
+        panels = max(len(getattr(source, "FaceStart", [])) - 1, 0)
+        what = "new panels of" if self.edited_obj is None else f"{self.edited_obj.Label}, of"
+        return f"PQ mesh: {what} {getattr(source, 'Label', '(none)')} ({panels} panels)"
+
+    def make(self, parameters, progress):
+        return build_panels(self.doc, self.input_obj, progress, **parameters)
+
+    def update(self, obj, progress):
+        panel_object.rebuild_panels(obj, progress)
+
+    @staticmethod
+    def summary(obj):
+        return panels_summary(obj)
+
+
+def build_panels(doc, remesh_obj, progress, **parameters):
+    """panel_object.make_panels with FreeCAD's progress bar shown while it runs."""
+    with progress.run(["panels"]):
+        progress.stage("panels")
+        return panel_object.make_panels(doc, remesh_obj, **parameters)
+
+
+def panels_summary(obj):
+    """One line: how many panels, how flat, against which tolerance."""
+    deviation = list(obj.Deviation)
+    tolerance = obj.Tolerance.Value
+    within = sum(d <= tolerance for d in deviation)
+    return (f"{obj.Label}: {len(deviation)} panels, {within} within the tolerance of "
+            f"{tolerance:g} mm, largest deviation {max(deviation, default=0.0):.3g} mm; "
+            f"{obj.Status}")
+
+
+def show_result(obj, input_obj):
+    """The new object `obj` replaces its input on screen, and the view fits it."""
+    input_obj.ViewObject.Visibility = False
+    obj.ViewObject.Visibility = True
+    FreeCADGui.SendMsgToActiveView("ViewFit")
+
+
 
 
 # The panel shown last (tests and scripts answer it through this).
@@ -191,4 +331,16 @@ def show(make_panel):
 
 def edit_field(field_obj):
     """Open the field task panel on an existing Field object; True when it opened."""
-    return show(lambda: FieldTaskPanel(field_obj=field_obj)) is not None
+    return show(lambda: FieldTaskPanel(edited_obj=field_obj)) is not None
+
+
+def edit_stage(obj):
+    """Open the task panel of the Field, remesh or panel object `obj` on it; True when it
+    opened."""
+    if field_object.is_field(obj):
+        return edit_field(obj)
+    if remesh_object.is_remesh(obj):
+        return show(lambda: RemeshTaskPanel(edited_obj=obj)) is not None
+    if panel_object.is_panels(obj):
+        return show(lambda: PanelsTaskPanel(edited_obj=obj)) is not None
+    return False

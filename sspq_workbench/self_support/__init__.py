@@ -3,6 +3,7 @@
     from sspq_workbench.self_support import check_self_supporting, vertices_below
     result = check_self_supporting(V, F)                    # supports: the boundary
     result = check_self_supporting(V, quads, material="glass", supports=vertices_below(V, 1.0))
+    result = check_self_supporting(V, quads, material="glass", panel_diagonals=True)  # plates
     print(result.report_line()); summary = result.to_dict()  # JSON-serialisable
 
 check.py: loads, supports, measures and the result; thrust_fit.py: the force-density fit

@@ -4,8 +4,10 @@
 fits compression-only force densities to the mesh's edges (thrust_fit), and measures how
 far the best such thrust network is from equilibrium: residual force per vertex, its
 maximum and mean relative to the vertex load, sigma_S, sigma_D and theta (algorithm
-notes Sec. 7; formulas in docs/self_support.md). Polygon meshes use their polygon sides
-only, no diagonals: a panel mesh carries its thrust along the panel joints.
+notes Sec. 7; formulas in docs/self_support.md). The network's bars are the polygon
+sides (the panel joints: Vouga et al. 2012's reading of a PQ mesh), and with
+`panel_diagonals` also every diagonal of every face (each panel a rigid plate that carries
+in-plane shear).
 """
 
 import time
@@ -14,8 +16,8 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..errors import InvalidMeshError
-from .polygon_geometry import (as_polygon_mesh, boundary_vertices, face_corner_pairs,
-                           face_vector_areas, mesh_edges, vertex_normals)
+from .polygon_geometry import (as_polygon_mesh, boundary_vertices, face_vector_areas,
+                               network_members, vertex_normals)
 from .thrust_fit import equilibrium_heights, fit_force_densities
 
 GRAVITY = 9.80665                      # m/s^2, standard gravity
@@ -50,9 +52,12 @@ DEGENERATE_AREA = 1e-14   # face area, relative to the squared bounding-box diag
 class SelfSupportResult:
     """What check_self_supporting found. Length unit L is the mesh's (`length_unit`).
 
-    Per edge (k edges, `edges` (k, 2) int64 with edges[:, 0] < edges[:, 1]):
+    Per edge (k bars, `edges` (k, 2) int64 with edges[:, 0] < edges[:, 1]: the polygon
+    sides, and with panel_diagonals the face diagonals too):
       force_density (k,) N/L, w_e >= 0 (compression); edge_force (k,) N, w_e times the
-      edge length (0 on edges between two supported vertices: not part of the fit).
+      edge length (0 on edges between two supported vertices: not part of the fit);
+      is_diagonal (k,) bool, the bars that are a face diagonal (all False without
+      panel_diagonals).
     Per vertex (n): loads (n,) N downwards; supported (n,) bool; residual (n, 3) N, the
       force left unbalanced at each free vertex, sum_j w_ij (v_i - v_j) - P_i e_z (zero at
       supported vertices); relative_residual (n,) |residual_i| / P_i (0 at supports);
@@ -64,12 +69,14 @@ class SelfSupportResult:
       sigma_S, sigma_D (percent); theta (per mille; None when some free vertex has no path
       of loaded edges to a support, so that no change of heights can balance it);
       self_supporting: max_rel_residual <= tolerance. Settings: length_unit, material,
-      density (kg/m^3), thickness (L), max_force_density (N/L or None). Solver:
+      density (kg/m^3), thickness (L), max_force_density (N/L or None), panel_diagonals
+      (bool). Solver:
       iterations, converged, seconds (wall time of the whole check).
     """
     edges: np.ndarray
     force_density: np.ndarray
     edge_force: np.ndarray
+    is_diagonal: np.ndarray
     loads: np.ndarray
     supported: np.ndarray
     residual: np.ndarray
@@ -88,6 +95,7 @@ class SelfSupportResult:
     density: float
     thickness: float
     max_force_density: object
+    panel_diagonals: bool
     iterations: int
     converged: bool
     seconds: float
@@ -99,6 +107,8 @@ class SelfSupportResult:
             "vertices": int(len(self.loads)),
             "faces": int(len(self.face_differential_stress)),
             "edges": int(len(self.edges)),
+            "diagonal_edges": int(self.is_diagonal.sum()),
+            "panel_diagonals": bool(self.panel_diagonals),
             "supported_vertices": int(self.supported.sum()),
             "free_vertices": int(free.sum()),
             "length_unit": self.length_unit,
@@ -129,6 +139,8 @@ class SelfSupportResult:
         """One line for a terminal or FreeCAD's Report view."""
         theta = "undefined" if self.theta is None else f"{self.theta:.3g} per mille"
         verdict = "self-supporting" if self.self_supporting else "NOT self-supporting"
+        if self.panel_diagonals:
+            verdict += " as plates (panel diagonals as bars)"
         return (f"{verdict} (max relative residual {self.max_rel_residual:.3g} against "
                 f"{self.tolerance:g}); mean {self.mean_rel_residual:.3g}, sigma_S "
                 f"{self.sigma_S:.3g}%, sigma_D {self.sigma_D:.3g}%, theta {theta}; "
@@ -144,7 +156,7 @@ def vertices_below(V, height):
 
 def check_self_supporting(V, faces, supports="boundary", thickness=None, density=None,
                           material="shell", length_unit="mm", max_force_density=None,
-                          tolerance=DEFAULT_TOLERANCE):
+                          tolerance=DEFAULT_TOLERANCE, panel_diagonals=False):
     """Check whether the mesh (V, faces) can stand as a compression-only thrust network
     under its self-weight.
 
@@ -154,7 +166,11 @@ def check_self_supporting(V, faces, supports="boundary", thickness=None, density
     `thickness` (length_unit) and `density` (kg/m^3), by default those of MATERIALS[material]
     ("shell": 2400 kg/m^3, 100 mm; "glass": 2500 kg/m^3, 10 mm). max_force_density: None or
     an upper bound of every w (N per length_unit). tolerance: the largest relative residual
-    at any vertex for the mesh to count as self-supporting.
+    at any vertex for the mesh to count as self-supporting. panel_diagonals: also give
+    every face a bar along each of its diagonals (none for triangles), the reading of a
+    panel as a rigid plate that carries in-plane shear; by default the bars are the polygon
+    sides only (the joints between panels), the reading in which a PQ mesh stands only if
+    it is also conjugate to the Airy stress surface (docs/self_support.md).
     Returns a SelfSupportResult. Raises InvalidMeshError for a bad mesh, a face of zero area
     or bad supports; ValueError for a bad parameter."""
     start = time.perf_counter()
@@ -164,7 +180,8 @@ def check_self_supporting(V, faces, supports="boundary", thickness=None, density
     if max_force_density is not None:
         _check_positive(max_force_density=max_force_density)
 
-    edges, edge_of_corner, faces_per_edge = mesh_edges(corners, starts)
+    edges, member_face, member_edge, is_diagonal = network_members(corners, starts,
+                                                                   panel_diagonals)
     supported = _support_mask(supports, corners, starts, len(V))
     vector_areas = face_vector_areas(V, corners, starts)
     _check_face_areas(V, vector_areas)
@@ -177,12 +194,12 @@ def check_self_supporting(V, faces, supports="boundary", thickness=None, density
     relative = np.linalg.norm(residual, axis=1) / np.where(free, loads, 1.0)
     relative[supported] = 0.0
     heights = equilibrium_heights(V, edges, w, loads, supported)
-    face_stress = face_differential_stress(V, corners, starts, edge_of_corner, faces_per_edge, w,
-                                           vector_areas)
+    face_stress = face_differential_stress(V, edges, member_face, member_edge, w, vector_areas)
     max_rel = float(relative[free].max())
     return SelfSupportResult(
         edges=edges, force_density=w,
         edge_force=w * np.linalg.norm(V[edges[:, 1]] - V[edges[:, 0]], axis=1),
+        is_diagonal=is_diagonal,
         loads=loads, supported=supported, residual=residual, relative_residual=relative,
         height_correction=np.full(len(V), np.nan) if heights is None else heights - V[:, 2],
         face_differential_stress=face_stress,
@@ -192,7 +209,8 @@ def check_self_supporting(V, faces, supports="boundary", thickness=None, density
                                                   supported),
         self_supporting=max_rel <= tolerance, tolerance=float(tolerance),
         length_unit=length_unit, material=material, density=density, thickness=thickness,
-        max_force_density=max_force_density, iterations=fit.iterations,
+        max_force_density=max_force_density, panel_diagonals=bool(panel_diagonals),
+        iterations=fit.iterations,
         converged=fit.converged, seconds=time.perf_counter() - start)
 
 
@@ -220,21 +238,20 @@ def unbalanced_forces(V, edges, force_density, loads, supported):
     return net
 
 
-def face_differential_stress(V, corners, starts, edge_of_corner, faces_per_edge, force_density,
-                             vector_areas):
+def face_differential_stress(V, edges, member_face, member_edge, force_density, vector_areas):
     """(m,) float64 in [0, 1]: per face, |l1 - l2| / (l1 + l2) of the eigenvalues of its
-    in-plane stress tensor sum_e (w_e / c_e) p_e p_e^T / A_f over its edges (c_e faces share
-    edge e, p_e the edge vector projected onto the face plane, A_f the face area): 0 for
-    equal stress in every direction, 1 for stress along one direction only. NaN for faces
-    none of whose edges carries force. (A_f cancels in the ratio.)"""
-    tail, head = face_corner_pairs(corners, starts)
-    sizes = np.diff(starts)
+    in-plane stress tensor sum_e (w_e / c_e) p_e p_e^T / A_f over its bars (network_members:
+    member_face, member_edge sorted by face; c_e faces have bar e, p_e the bar's vector
+    projected onto the face plane, A_f the face area): 0 for equal stress in every
+    direction, 1 for stress along one direction only. NaN for faces none of whose bars
+    carries force. (A_f cancels in the ratio.)"""
     unit_normal = vector_areas / np.linalg.norm(vector_areas, axis=1, keepdims=True)
-    normal = np.repeat(unit_normal, sizes, axis=0)  # of each corner's face
-    p = V[head] - V[tail]
+    normal = unit_normal[member_face]
+    p = V[edges[member_edge, 1]] - V[edges[member_edge, 0]]
     p -= np.sum(p * normal, axis=1, keepdims=True) * normal
-    share = force_density[edge_of_corner] / faces_per_edge[edge_of_corner]
-    tensor = np.add.reduceat(share[:, None, None] * p[:, :, None] * p[:, None, :], starts[:-1],
+    share = force_density[member_edge] / np.bincount(member_edge)[member_edge]
+    first_member = np.flatnonzero(np.diff(member_face, prepend=-1))
+    tensor = np.add.reduceat(share[:, None, None] * p[:, :, None] * p[:, None, :], first_member,
                              axis=0)
     trace = np.trace(tensor, axis1=1, axis2=2)
     difference = np.sqrt(np.maximum(2.0 * np.sum(tensor ** 2, axis=(1, 2)) - trace ** 2, 0.0))

@@ -38,24 +38,55 @@ def face_corner_pairs(corners, starts):
     return corners, head
 
 
-def mesh_edges(corners, starts):
-    """The edges of the polygon mesh (polygon sides only, no diagonals).
+def face_diagonals(corners, starts):
+    """Every chord between two non-adjacent corners of every face: the two diagonals of a
+    quad, five of a pentagon, none of a triangle.
 
-    Returns (edges (k, 2) int64 with edges[:, 0] < edges[:, 1], sorted; edge_of_corner (c,)
-    int64, the edge from each corner to the next corner of its face; faces_per_edge (k,)
-    int64, how many faces share each edge: 1 on the boundary)."""
+    Returns (pairs (d, 2) int64, each row sorted; face (d,) int64, the face of each)."""
+    sizes = np.diff(starts)
+    pairs, face = [np.zeros((0, 2), dtype=np.int64)], [np.zeros(0, dtype=np.int64)]
+    for size in np.unique(sizes[sizes > 3]):
+        # corner positions a < b that are not neighbours around the polygon
+        a, b = np.triu_indices(size, 2)
+        chord = b - a <= size - 2
+        of_size = np.flatnonzero(sizes == size)
+        first = starts[of_size][:, None]
+        ends = np.stack((corners[first + a[chord]], corners[first + b[chord]]), axis=-1)
+        pairs.append(np.sort(ends.reshape(-1, 2), axis=1))
+        face.append(np.repeat(of_size, int(chord.sum())))
+    return np.concatenate(pairs), np.concatenate(face)
+
+
+def network_members(corners, starts, panel_diagonals=False):
+    """The bars of the thrust network and the faces they belong to: every polygon side,
+    and with panel_diagonals also every diagonal of every face (face_diagonals), which
+    models each face as a plate that carries in-plane shear.
+
+    Returns (edges (k, 2) int64 with edges[:, 0] < edges[:, 1], sorted; member_face (q,)
+    and member_edge (q,) int64, one entry per (face, bar of that face), sorted by face;
+    is_diagonal (k,) bool, the edges that are a diagonal of some face and a side of none)."""
     tail, head = face_corner_pairs(corners, starts)
     pairs = np.sort(np.column_stack((tail, head)), axis=1)
-    edges, edge_of_corner, faces_per_edge = np.unique(pairs, axis=0, return_inverse=True,
-                                                      return_counts=True)
-    return edges, edge_of_corner.ravel(), faces_per_edge
+    face = np.repeat(np.arange(len(starts) - 1), np.diff(starts))
+    is_side = np.ones(len(pairs), dtype=bool)
+    if panel_diagonals:
+        chords, chord_face = face_diagonals(corners, starts)
+        pairs = np.concatenate((pairs, chords))
+        face = np.concatenate((face, chord_face))
+        is_side = np.concatenate((is_side, np.zeros(len(chords), dtype=bool)))
+    edges, member_edge = np.unique(pairs, axis=0, return_inverse=True)
+    member_edge = member_edge.ravel()
+    is_diagonal = np.ones(len(edges), dtype=bool)
+    is_diagonal[member_edge[is_side]] = False
+    order = np.argsort(face, kind="stable")
+    return edges, face[order], member_edge[order], is_diagonal
 
 
 def boundary_vertices(corners, starts, n_vertices):
     """Boolean (n,): the vertices on an edge that only one face has."""
-    edges, _, faces_per_edge = mesh_edges(corners, starts)
+    edges, _, side_of_corner, _ = network_members(corners, starts)
     on_boundary = np.zeros(n_vertices, dtype=bool)
-    on_boundary[edges[faces_per_edge == 1].ravel()] = True
+    on_boundary[edges[np.bincount(side_of_corner) == 1].ravel()] = True
     return on_boundary
 
 

@@ -191,6 +191,11 @@ def bounded_least_squares(A, b, upper, column_points):
 
     k = A.shape[1]
     scale = np.abs(At @ b).max()
+    if scale == 0.0:
+        # No bar can take any share of the loads (a flat mesh under vertical loads):
+        # |A x - b|^2 = |A x|^2 + |b|^2 when A^T b = 0, so x = 0 is optimal, and every
+        # tolerance below, relative to max |A^T b|, would divide by zero.
+        return np.zeros(k), 0, True
     unconstrained = factor(np.full(k, shift))(At @ b)
     floor = START_FLOOR * np.abs(unconstrained).mean()
     if upper is not None:

@@ -24,6 +24,13 @@ def test_console_example(freecad, tmp_path, monkeypatch):
     exec(compile(example, "README.md", "exec"), namespace)
     assert (tmp_path / "dome.obj").is_file()
     assert len(namespace["k1"]) == len(namespace["shell"].Mesh.Topology[1])
+    quads, panels = namespace["quads"], namespace["panels"]
+    assert quads.PanelSize.Value == 1200 and len(panels.Shape.Solids) == len(panels.PanelNames)
+    # area / h^2 panels, give or take the trimmed ones along the boundary
+    expected = namespace["shell"].Mesh.Area / 1200 ** 2
+    assert 0.8 * expected < len(panels.PanelNames) < 1.3 * expected
+    for folder, name in (("readme_report", "report.json"), ("readme_export", "panels.step")):
+        assert (tmp_path / "out" / folder / name).stat().st_size > 0
     freecad.closeDocument(namespace["doc"].Name)
 
 
@@ -41,6 +48,10 @@ def test_command_line_examples(tmp_path):
     for run in ("dome", "demo"):
         report = json.loads((tmp_path / "out" / run / "report.json").read_text())
         assert report["panels"] > 0 and report["self_support"]["input"]["self_supporting"]
+        # The dome's panels stand as rigid plates (diagonals as bars), exactly up to the
+        # solver's tolerance; on their joints alone they do not (docs/self_support.md).
+        assert report["self_support"]["panels_as_plates"]["max_rel_residual"] < 1e-6
+        assert not report["self_support"]["panels"]["self_supporting"]
     assert (tmp_path / "dome_panels" / "cutsheets.svg").is_file()
 
 

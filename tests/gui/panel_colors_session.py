@@ -3,25 +3,20 @@ test_panel_colors_gui.py through tools/run_freecad_gui.sh (not collected by pyte
 Prints "SSPQ-CHECK ok|FAILED: ..." lines and "SSPQ-RESULT: N failed", then os._exit."""
 
 import os
-import traceback
+import sys
 
 import FreeCAD
 import FreeCADGui
 
-failures = []
-
-
-def check(condition, what):
-    print(f"SSPQ-CHECK {'ok' if condition else 'FAILED'}: {what}")
-    if not condition:
-        failures.append(what)
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from gui_checks import check, run_session  # noqa: E402
 
 
 def close(a, b):
     return all(abs(x - y) < 1e-3 for x, y in zip(a[:3], b[:3]))
 
 
-try:
+def session():
     import numpy as np
 
     import sspq_workbench  # noqa: F401  (the Mod folder is on sys.path)
@@ -57,8 +52,6 @@ try:
         if tolerance == 1.0:  # planarised to 0.05 mm, every panel ends just below it
             check(len({tuple(round(v, 3) for v in c[:3]) for c in colors}) > 1,
                   f"{label}: the panels are not all one colour")
-except Exception:
-    traceback.print_exc()
-    failures.append("exception")
-print(f"SSPQ-RESULT: {len(failures)} failed")
-os._exit(1 if failures else 0)
+
+
+run_session(session)

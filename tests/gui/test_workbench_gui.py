@@ -32,17 +32,25 @@ def run_gui_session(script, home, env_extra):
     return process.returncode, output
 
 
-@pytest.mark.skipif(not (shutil.which("freecad") and shutil.which("freecadcmd")
-                         and shutil.which("xvfb-run")),
-                    reason="needs FreeCAD's GUI (freecad, freecadcmd) and xvfb-run")
-def test_workbench_session(tmp_path):
-    screenshot = tmp_path / "workbench.png"
-    code, output = run_gui_session(HERE / "workbench_session.py", tmp_path / "home",
-                                   {"SSPQ_SCREENSHOT": str(screenshot)})
+needs_freecad_gui = pytest.mark.skipif(
+    not (shutil.which("freecad") and shutil.which("freecadcmd") and shutil.which("xvfb-run")),
+    reason="needs FreeCAD's GUI (freecad, freecadcmd) and xvfb-run")
+
+
+def assert_session_passed(code, output):
+    """Every check of the session passed, and FreeCAD printed no trace-back."""
     assert "SSPQ-RESULT: 0 failed" in output, output
     assert code == 0, output
     assert "Traceback" not in output, output
     # How FreeCAD reports an exception in an InitGui.py: no traceback, this line.
     assert "During initialization the error" not in output, output
     assert "SSPQ-CHECK FAILED" not in output, output
+
+
+@needs_freecad_gui
+def test_workbench_session(tmp_path):
+    screenshot = tmp_path / "workbench.png"
+    code, output = run_gui_session(HERE / "workbench_session.py", tmp_path / "home",
+                                   {"SSPQ_SCREENSHOT": str(screenshot)})
+    assert_session_passed(code, output)
     assert screenshot.stat().st_size > 10_000

@@ -11,20 +11,17 @@ os._exit ends the session: closing FreeCAD's main window under Xvfb can hang.
 import os
 import sys
 import tempfile
-import traceback
 
 import FreeCAD
 import FreeCADGui
 from PySide import QtCore, QtGui
 
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from gui_checks import (check, grab_main_window, grab_with_selected,  # noqa: E402
+                        report_text, run_session, run_with_aborted_progress_bar, show_only,
+                        task_button, wait_ms)
+
 EXPECTED_FACES = (3000, 5000)  # SSPQ_SampleShell's default dome has about 4000 faces
-failures = []
-
-
-def check(condition, what):
-    print(f"SSPQ-CHECK {'ok' if condition else 'FAILED'}: {what}")
-    if not condition:
-        failures.append(what)
 
 
 def answer_next_dialog(respond, attempts=100):
@@ -38,46 +35,8 @@ def answer_next_dialog(respond, attempts=100):
     QtCore.QTimer.singleShot(0, lambda: poll(attempts))
 
 
-def report_text():
-    """What the Report view shows; it receives messages through Qt events, so let them in."""
-    FreeCADGui.updateGui()
-    report = FreeCADGui.getMainWindow().findChild(QtGui.QDockWidget, "Report view")
-    return report.findChild(QtGui.QTextEdit).toPlainText()
-
-
 def meshes_of(doc):
     return [obj for obj in doc.Objects if obj.isDerivedFrom("Mesh::Feature")]
-
-
-def save_screenshot(path, shown):
-    """The main window as the X server shows it (QWidget.grab() leaves the 3D view blank),
-    with only the object `shown` visible, seen from the front at an angle."""
-    main_window = FreeCADGui.getMainWindow()
-    main_window.findChild(QtGui.QDockWidget, "Report view").show()
-    for obj in shown.Document.Objects:
-        obj.ViewObject.Visibility = obj is shown
-    view = FreeCADGui.ActiveDocument.ActiveView
-    view.setAnimationEnabled(False)
-    view.viewIsometric()
-    FreeCADGui.updateGui()
-    view.fitAll()
-    # Selected, so that every command's button is enabled; not selectable in the 3D view, so
-    # that it is drawn in its own colours rather than the selection's.
-    selectable = shown.ViewObject.Selectable
-    shown.ViewObject.Selectable = False
-    FreeCADGui.Selection.clearSelection()
-    FreeCADGui.Selection.addSelection(shown)
-    wait_ms(800)   # FreeCAD updates the toolbar buttons' state from a timer
-    image = QtGui.QApplication.primaryScreen().grabWindow(main_window.winId())
-    check(image.save(path), f"screenshot saved to {path}")
-    FreeCADGui.Selection.clearSelection()
-    shown.ViewObject.Selectable = selectable
-
-
-def wait_ms(ms):
-    loop = QtCore.QEventLoop()
-    QtCore.QTimer.singleShot(ms, loop.quit)
-    loop.exec_()
 
 
 def check_registration():
@@ -94,8 +53,9 @@ def check_registration():
     toolbar = FreeCADGui.getMainWindow().findChild(QtGui.QToolBar, "SSPQ")
     actions = [a.text() for a in toolbar.actions()] if toolbar else []
     check(actions == ["Sample shell", "Import mesh", "Curvature", "Conjugate field",
-                      "Check self-support"],
-          f"the SSPQ toolbar holds the five commands ({actions})")
+                      "Check self-support", "PQ remesh", "Build panels", "Planarity report",
+                      "Export panels"],
+          f"the SSPQ toolbar holds the nine commands ({actions})")
     check(all(not a.icon().isNull() for a in toolbar.actions()) if toolbar else False,
           "every toolbar button has its icon")
 
@@ -197,34 +157,6 @@ def check_commands_through_dialogs(doc, work_dir):
           f"a bad file is reported in one line and adds nothing ({errors})")
 
 
-def grab_main_window(path):
-    FreeCADGui.updateGui()
-    image = QtGui.QApplication.primaryScreen().grabWindow(FreeCADGui.getMainWindow().winId())
-    check(image.save(path), f"screenshot saved to {path}")
-
-
-def show_only(doc, shown):
-    for obj in doc.Objects:
-        if obj.ViewObject is not None:
-            obj.ViewObject.Visibility = obj in shown
-    view = FreeCADGui.ActiveDocument.ActiveView
-    view.setAnimationEnabled(False)
-    view.viewIsometric()
-    FreeCADGui.updateGui()
-    view.fitAll()
-    FreeCADGui.updateGui()
-
-
-def task_button(which):
-    """The visible OK or Cancel button of the Tasks tab."""
-    FreeCADGui.updateGui()
-    for box in FreeCADGui.getMainWindow().findChildren(QtGui.QDialogButtonBox):
-        button = box.button(which)
-        if button is not None and button.isVisible():
-            return button
-    return None
-
-
 def fields_of(doc):
     from sspq_workbench.field_object import is_field
     return [obj for obj in doc.Objects if is_field(obj)]
@@ -288,25 +220,10 @@ def check_field_and_self_support(doc, work_dir, shots):
 
     # The user aborts FreeCAD's progress bar (its next() raises then): one line, and the
     # document is left as it was.
-    class AbortedIndicator:
-        def start(self, text, steps):
-            pass
-
-        def next(self):
-            raise RuntimeError("abort progress indicator")
-
-        def stop(self):
-            pass
-
     names = sorted(o.Name for o in doc.Objects)
     undo = list(doc.UndoNames)
-    real_indicator = FreeCAD.Base.ProgressIndicator
-    FreeCAD.Base.ProgressIndicator = AbortedIndicator
-    try:
-        shell.ViewObject.Visibility = True
-        FreeCADGui.runCommand("SSPQ_Field")
-    finally:
-        FreeCAD.Base.ProgressIndicator = real_indicator
+    shell.ViewObject.Visibility = True
+    run_with_aborted_progress_bar("SSPQ_Field")
     lines = [l for l in report_text().splitlines() if "Field: cancelled by the user" in l]
     check(len(lines) == 1 and sorted(o.Name for o in doc.Objects) == names
           and list(doc.UndoNames) == undo and shell.ViewObject.Visibility,
@@ -390,7 +307,7 @@ def check_field_and_self_support(doc, work_dir, shots):
     field.ViewObject.Proxy.doubleClicked(field.ViewObject)
     panel = task_panels.current_panel
     check(FreeCADGui.Control.activeDialog() and panel is not None
-          and panel.field_obj == field and panel.form.epsBox.value() == round(field.Eps, 3),
+          and panel.edited_obj == field and panel.form.epsBox.value() == round(field.Eps, 3),
           "double-clicking a Field opens its panel with its parameters")
     panel.form.epsBox.setValue(1.0)
     ok = task_button(QtGui.QDialogButtonBox.Ok)
@@ -496,10 +413,13 @@ HEADLESS_SCRIPT = """
 import FreeCAD
 from sspq_workbench.document import make_sample_shell
 from sspq_workbench.field_object import make_field
+from sspq_workbench.panel_object import make_panels
+from sspq_workbench.remesh_object import make_remesh
 doc = FreeCAD.newDocument("headless")
 shell = make_sample_shell(doc, "dome", faces=1500)
 doc.recompute()
 make_field(doc, shell)
+make_panels(doc, make_remesh(doc, shell, panel_size=1500.0))
 doc.saveAs({path!r})
 """
 
@@ -526,6 +446,14 @@ def check_headless_document(work_dir):
           "a Field made without the GUI gets its view providers when opened")
     if fields:
         check_field_colors(fields[0], "headless field")
+    remesh_obj, panels = doc.getObject("Remesh"), doc.getObject("Panels")
+    check(type(remesh_obj.ViewObject.Proxy).__name__ == "ViewProviderRemesh"
+          and type(panels.ViewObject.Proxy).__name__ == "ViewProviderPanels",
+          "a PQ mesh and panels made without the GUI get their view providers when opened")
+    colors = panels.ViewObject.DiffuseColor
+    check(len(colors) == len(panels.Shape.Faces)
+          and len({tuple(round(v, 2) for v in c[:3]) for c in colors}) > 1,
+          f"and the panels their colours by deviation ({len(colors)} face colours)")
     FreeCAD.closeDocument(doc.Name)
 
 
@@ -537,7 +465,7 @@ def session():
     work_dir = tempfile.mkdtemp(dir=os.path.expanduser("~"))
     check_commands_through_dialogs(doc, work_dir)
     if dome is not None and os.environ.get("SSPQ_SCREENSHOT"):
-        save_screenshot(os.environ["SSPQ_SCREENSHOT"], dome)
+        grab_with_selected(os.environ["SSPQ_SCREENSHOT"], dome)
     if dome is not None:
         check_field_and_self_support(doc, work_dir, os.environ.get("SSPQ_SCREENSHOT_DIR"))
     check_headless_document(work_dir)
@@ -545,12 +473,4 @@ def session():
     check("Traceback" not in output, "the Report view shows no Python trace-back")
 
 
-try:
-    session()
-except Exception:
-    traceback.print_exc()
-    failures.append("the session raised an exception")
-print(f"SSPQ-RESULT: {len(failures)} failed check(s)")
-sys.stdout.flush()
-sys.stderr.flush()
-os._exit(1 if failures else 0)
+run_session(session)

@@ -36,6 +36,9 @@ BAD_MESHES = {
     "flipped face": (V, np.array([[0, 1, 2], [1, 2, 3]]), "inconsistent orientation: faces 0 and 1"),
     "non-manifold edge": (np.vstack([V, [[0, 0, 1]]]), np.array([[0, 1, 2], [2, 1, 3], [1, 2, 4]]),
                           r"non-manifold edge \(1, 2\): shared by 3 faces"),
+    "bowtie vertex": (np.vstack([V, [[-1, 0, 0], [0, -1, 0]]]), np.array([[0, 1, 2], [0, 4, 5]]),
+                      r"non-manifold vertex 0: its faces form 2 fans that meet only at this "
+                      r"vertex \(faces 0; 1\)"),
 }
 
 
@@ -77,3 +80,33 @@ def test_random_garbage_never_crashes_the_helper():
             helper.curvature(bad_V, bad_F, "paper")
         except sspq.InvalidMeshError as exc:
             assert str(exc)
+
+
+def test_pinched_closed_surfaces_are_a_non_manifold_vertex():
+    """Two octahedra sharing one vertex: every edge has two faces and every fan is closed, so
+    only the vertex check sees it."""
+    octahedron_V = np.array([[0, 0, 1], [1, 0, 0], [0, 1, 0], [-1, 0, 0], [0, -1, 0],
+                             [0, 0, -1]], dtype=float)
+    octahedron_F = np.array([[0, 1, 2], [0, 2, 3], [0, 3, 4], [0, 4, 1],
+                             [5, 2, 1], [5, 3, 2], [5, 4, 3], [5, 1, 4]])
+    helper.validate_mesh(octahedron_V, octahedron_F)
+    # A copy 2 below: its top is the first one's bottom (vertex 5), the rest are 6 to 10.
+    pinched_V = np.vstack([octahedron_V, octahedron_V[1:] - [0, 0, 2]])
+    pinched_F = np.vstack([octahedron_F, octahedron_F + 5])
+    with pytest.raises(sspq.InvalidMeshError,
+                       match=r"non-manifold vertex 5: its faces form 2 fans .*"
+                             r"\(faces 4, 5, 6, 7; 8, 9, 10, 11\)"):
+        sspq.curvature(pinched_V, pinched_F)
+
+
+def test_every_sample_shell_and_bundled_mesh_passes_the_checks():
+    import glob
+    import os
+
+    for name in sspq.sample_names():
+        helper.validate_mesh(*sspq.sample(name))
+    paths = glob.glob(os.path.join(os.path.dirname(sspq.__file__), os.pardir, "resources",
+                                   "samples", "*.obj"))
+    assert len(paths) >= 5
+    for path in paths:
+        helper.validate_mesh(*sspq.read_mesh(path))

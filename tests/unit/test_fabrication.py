@@ -178,6 +178,40 @@ def test_twisted_grid_is_planarised_and_boundary_of_a_covering_mesh_stays():
     assert to_boundary.max() < 0.25 * 0.5
 
 
+def test_remesh_output_of_the_square_vault_reaches_the_tolerance():
+    # 1000 panels on the 10 m vault, slivers collapsed by the remesh stage: the default
+    # weights reach 0.5 mm everywhere; with the old ones (planarity 100, boundary 1000) the
+    # held boundary stalled 4 corner panels above it.
+    V, F = sspq.sample("square", faces=8000)
+    area = 0.5 * np.linalg.norm(np.cross(V[F[:, 1]] - V[F[:, 0]], V[F[:, 2]] - V[F[:, 0]]),
+                                axis=1).sum()
+    quads = sspq.remesh(V, F, panel_size=float(np.sqrt(area / 1000))).quads
+    result = planarize(quads, V, F, tolerance=0.5)
+    assert result.stop_reason == "tolerance"
+    assert max(plane_deviation(result.mesh.V[f])[0] for f in result.mesh.faces()) <= 0.5
+    distance, to_boundary = helper.reference_distances(result.mesh.V, V, F)
+    assert distance.max() < 0.0025 * 10000.0
+    assert to_boundary[result.held_boundary].max() < 3.0   # 2.1 mm measured
+
+
+@pytest.mark.parametrize("tolerance", [0.5, 0.2])
+def test_asymptotic_grid_leaves_the_surface_rather_than_shrinking(tolerance):
+    # z = (x - 1000) (y - 1000) / c: a 10 x 10 grid of 160 mm quads along the asymptotic
+    # lines, twist tau = h^2 / c each. Planar within t needs the vertices to move along the
+    # normal by (tau - 2 t) (i - 5) (j - 5), 25 (tau - 2 t) at the corners; shrinking the
+    # grid in plan would flatten it too, at the cost of the panel layout.
+    c = 2000.0 ** 2 / 600.0
+    hypar = lambda x, y: (x - 1000) * (y - 1000) / c  # noqa: E731
+    grid = quad_grid(10, 10, 1600, 1600, lambda x, y: hypar(x + 200, y + 200))
+    grid = sspq.PolygonMesh(grid.V + [200.0, 200.0, 0.0], grid.start, grid.index)
+    V, F = grid_triangles(80, 2000, 2000, hypar)
+    result = planarize(grid, V, F, tolerance=tolerance)
+    assert result.stop_reason == "tolerance"
+    needed = (160.0 ** 2 / c - 2 * tolerance) * 25
+    assert 0.5 * needed < result.max_distance_mm[-1] < 1.5 * needed   # 0.85 to 0.93 measured
+    assert np.abs(result.mesh.V[:, :2] - grid.V[:, :2]).max() < 0.25 * needed   # 0.1 to 0.12
+
+
 def test_planar_mesh_is_left_unchanged():
     radius = 3000.0
     cylinder = lambda x, y: np.sqrt(radius ** 2 - (x - 1500) ** 2)  # noqa: E731

@@ -10,9 +10,10 @@ import pytest
 
 import sspq_workbench as sspq
 from sspq_workbench._native import helper
+from sspq_workbench.boundary_cleanup import panel_width
 from sspq_workbench.cut_graph import cut_graph, frame_matching
 from sspq_workbench.errors import InvalidMeshError, ParameterisationError
-from sspq_workbench.remesh import refine_1_to_4, remesh
+from sspq_workbench.remesh import remesh
 
 SHELLS = ("dome", "square", "rect", "lshape", "holes", "anisotropic")
 
@@ -41,7 +42,7 @@ def panel_size_for(V, F, panels):
 
 @pytest.mark.parametrize("h, n", [(1.0, 10), (2.5, 4), (0.5, 20)])
 def test_flat_square_with_constant_field_is_the_exact_grid(h, n):
-    V, F = flat_square()
+    V, F = flat_square(cells=40)  # fine enough for h = 0.5 not to be remeshed
     result = remesh(V, F, panel_size=h, directions=constant_directions(F, [1.0, 0.0, 0.0]))
     quads = result.quads
     assert quads.face_count == n * n
@@ -153,18 +154,46 @@ def test_several_boundary_loops_cut_to_a_disk():
     assert k - edges + len(F) == 1
 
 
-def test_coarse_input_is_refined_and_measured_against_the_original():
+def test_coarse_input_is_remeshed_and_measured_against_the_original():
     V, F = sspq.sample("dome", faces=300)
     h = panel_size_for(V, F, 400)
     result = remesh(V, F, panel_size=h)
-    assert result.measures["refinements"] >= 1
-    assert len(result.refined_F) == len(F) * 4 ** result.measures["refinements"]
-    assert result.measures["max_distance"] < 1e-6 * h
-    V2, F2 = refine_1_to_4(V, F)
-    edges = np.unique(np.sort(np.concatenate([F[:, [0, 1]], F[:, [1, 2]], F[:, [2, 0]]]), axis=1),
-                      axis=0)
-    assert len(F2) == 4 * len(F) and len(V2) == len(V) + len(edges)
-    helper.validate_mesh(V2, F2)  # consistently oriented and manifold
+    m = result.measures
+    assert m["input_remeshed"] and m["input_remesh_edge"] == pytest.approx(h / 3)
+    assert "longer than panel size" in m["input_remesh_reason"]
+    assert m["map_faces"] > 10 * len(F)
+    # The remeshed triangles are chords across the folds of the coarse input (edges of 700
+    # mm): 4.4 mm here, measured against the original.
+    assert m["max_distance"] < 0.01 * h
+    assert abs(m["area_ratio"] - 1.0) < 0.02 and m["flipped_faces"] == 0
+
+
+def with_needles(V, F):
+    """Each triangle split at a point next to the middle of its first edge (on the triangle):
+    a third of the new triangles are needles with angles of about 1 to 4 degrees."""
+    a, b, c = F[:, 0], F[:, 1], F[:, 2]
+    q = np.arange(len(V), len(V) + len(F))
+    Q = 0.96 * (V[a] + V[b]) / 2 + 0.04 * V[c]
+    F2 = np.concatenate([np.stack([a, b, q], 1), np.stack([b, c, q], 1), np.stack([c, a, q], 1)])
+    return np.vstack([V, Q]), F2.astype(np.int32)
+
+
+def test_badly_shaped_input_is_remeshed_and_panels_as_well_as_from_a_clean_one(monkeypatch):
+    V, F = sspq.sample("dome", faces=4000)
+    h = panel_size_for(V, F, 400)
+    Vn, Fn = with_needles(V, F)
+    clean, needles = remesh(V, F, panel_size=h).measures, remesh(Vn, Fn, panel_size=h).measures
+    assert not clean["input_remeshed"]
+    assert needles["input_remeshed"] and "33.3% of the triangles" in needles["input_remesh_reason"]
+    # Measured: gamma 26.8e-5 (clean), 28.6e-5 (needles, remeshed), 97e-5 and 15 folds left
+    # (needles used as they are).
+    assert needles["gamma"] < 1.3 * clean["gamma"]
+    assert needles["flipped_faces"] == 0 and abs(needles["area_ratio"] - 1.0) < 0.02
+    assert needles["max_distance"] < 0.005 * h  # chords of the remeshed input: 1.2 mm
+    monkeypatch.setattr(sys.modules["sspq_workbench.remesh"], "input_remeshing",
+                        lambda *args: (None, None))
+    as_is = remesh(Vn, Fn, panel_size=h).measures
+    assert as_is["gamma"] > 2 * needles["gamma"]
 
 
 def test_deterministic():
@@ -210,3 +239,22 @@ def test_command_line_report(tmp_path):
                          capture_output=True, text=True)
     assert bad.returncode == 2 and "panel size" in bad.stderr
     assert not (tmp_path / "x.obj").exists()
+
+
+@pytest.mark.parametrize("name", ("square", "holes", "anisotropic"))
+def test_boundary_slivers_are_collapsed_and_vertices_stay_on_the_surface(name):
+    # 600 panels: 45 to 60 slivers collapsed; the few left (at shell corners and along the
+    # holes) are counted, 2% to 6% of the boundary panels.
+    V, F = sspq.sample(name, faces=8000)
+    h = panel_size_for(V, F, 600)
+    result = remesh(V, F, panel_size=h)
+    quads, m = result.quads, result.measures
+    _, _, on_boundary = helper.polygon_vertex_rings(quads.V, quads.start, quads.index)
+    widths = np.array([panel_width(quads.V[f]) for f in quads.faces() if on_boundary[f].any()])
+    assert m["slivers_removed"] >= 40
+    assert np.count_nonzero(widths < h / 3) == m["slivers_left"] <= 0.1 * len(widths)
+    # the kept vertices' (face, barycentric) rows still give their positions
+    P = np.einsum("ij,ijk->ik", result.barycentric,
+                  result.refined_V[result.refined_F[result.face]])
+    np.testing.assert_allclose(P, quads.V, rtol=0, atol=1e-9 * h)
+    assert abs(m["area_ratio"] - 1.0) < 0.02

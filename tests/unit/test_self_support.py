@@ -2,6 +2,7 @@
 cannot stand, in triangle and polygon form, in mm and in m."""
 
 import json
+import warnings
 
 import numpy as np
 import pytest
@@ -11,7 +12,8 @@ from sspq_workbench.cli import main
 from sspq_workbench.errors import InvalidMeshError
 from sspq_workbench.self_support import MATERIALS, check_self_supporting, vertices_below
 from sspq_workbench.self_support.check import GRAVITY, face_differential_stress, unbalanced_forces
-from sspq_workbench.self_support.polygon_geometry import as_polygon_mesh, face_vector_areas, mesh_edges
+from sspq_workbench.self_support.polygon_geometry import (as_polygon_mesh, face_diagonals,
+                                                          face_vector_areas, network_members)
 from sspq_workbench.self_support.thrust_fit import equilibrium_heights
 
 SHELLS = ["dome", "square", "rect", "lshape", "holes", "anisotropic"]
@@ -104,7 +106,7 @@ def test_free_boundary_edges_quads_and_triangles():
         # Only the edges along x carry force.
         along_x = V[result.edges[:, 0], 1] == V[result.edges[:, 1], 1]
         assert result.force_density[~along_x].max() < 1e-9 * result.force_density.max()
-    # The quad mesh's network lives on its edges: no diagonals are added.
+    # The quad mesh's network lives on its edges: no diagonals unless asked for.
     V, quads, arch_ends, _ = barrel_vault(nx=16, ny=6)
     assert len(check_self_supporting(V, quads, supports=arch_ends).edges) == 16 * 7 + 17 * 6
 
@@ -207,19 +209,28 @@ def test_face_differential_stress_known_values():
     V = np.array([[0, 0, 0], [1, 0, 0], [1, 1, 0], [0, 1, 0], [0.5, -np.sqrt(0.75), 0.0]])
     faces = [[0, 1, 2, 3], [1, 0, 4]]
     V, corners, starts = as_polygon_mesh(V, faces)
-    edges, edge_of_corner, faces_per_edge = mesh_edges(corners, starts)
+    edges, member_face, member_edge, _ = network_members(corners, starts)
     areas = face_vector_areas(V, corners, starts)
+
+    def stress(w):
+        return face_differential_stress(V, edges, member_face, member_edge, w, areas)
+
     along_x = (V[edges[:, 0], 1] == V[edges[:, 1], 1]) & (edges != [0, 1]).any(axis=1)
     # The shared edge (0, 1) counts half for each face; give it twice the force density.
     equal = np.where((edges == [0, 1]).all(axis=1), 2.0, 1.0)
-    stress = face_differential_stress(V, corners, starts, edge_of_corner, faces_per_edge, equal, areas)
-    np.testing.assert_allclose(stress, [0.0, 0.0], atol=1e-12)
+    np.testing.assert_allclose(stress(equal), [0.0, 0.0], atol=1e-12)
     uniaxial = np.where(along_x | (edges == [0, 1]).all(axis=1), 1.0, 0.0)
-    stress = face_differential_stress(V, corners, starts, edge_of_corner, faces_per_edge, uniaxial, areas)
-    assert stress[0] == pytest.approx(1.0)
-    unloaded = face_differential_stress(V, corners, starts, edge_of_corner, faces_per_edge,
-                                        np.zeros(len(edges)), areas)
-    assert np.isnan(unloaded).all()
+    assert stress(uniaxial)[0] == pytest.approx(1.0)
+    assert np.isnan(stress(np.zeros(len(edges)))).all()
+
+    # With the square's diagonals as bars: the two diagonals alone, equally loaded, are
+    # isotropic too ((1, 1) (1, 1)^T + (1, -1) (1, -1)^T = 2 I); one of them alone is uniaxial.
+    edges, member_face, member_edge, is_diagonal = network_members(corners, starts,
+                                                                   panel_diagonals=True)
+    assert edges[is_diagonal].tolist() == [[0, 2], [1, 3]]
+    both_diagonals = is_diagonal.astype(float)
+    np.testing.assert_allclose(stress(both_diagonals)[0], 0.0, atol=1e-12)
+    assert stress(np.where((edges == [0, 2]).all(axis=1), 1.0, 0.0))[0] == pytest.approx(1.0)
 
 
 def test_equilibrium_heights_balance_the_fitted_network():
@@ -346,6 +357,89 @@ def test_pyramid_is_checked():
     assert np.all(result.force_density[~struts] == 0)   # base edges: support to support
 
 
+# ---- panels as plates: the diagonals ----------------------------------------------------
+
+def four_quads_on_a_low_crown(corner_height):
+    """A 2 x 2 grid of 1000 mm quads, the centre vertex 4 free at z = 0, the 8 boundary
+    vertices supported: the edge midpoints at z = 0 and the corners at `corner_height`.
+    The joints from the centre are all horizontal, so they cannot hold it up; with corners
+    below it, its diagonals can, in compression."""
+    x, y = np.meshgrid([-1000.0, 0.0, 1000.0], [-1000.0, 0.0, 1000.0])
+    corner = (x != 0) & (y != 0)
+    V = np.column_stack([x.ravel(), y.ravel(), np.where(corner, corner_height, 0.0).ravel()])
+    quads = [[0, 1, 4, 3], [1, 2, 5, 4], [3, 4, 7, 6], [4, 5, 8, 7]]
+    return V, quads
+
+
+def test_panel_diagonals_hold_what_the_joints_cannot():
+    V, quads = four_quads_on_a_low_crown(-500.0)
+    joints = check_self_supporting(V, quads)
+    plates = check_self_supporting(V, quads, panel_diagonals=True)
+    # Each quad's vector area: half the cross product of its diagonals (1000, 1000, -500)
+    # and (-1000, 1000, 0), |.| = 0.5e6 sqrt(4.5) mm^2; the centre carries a quarter of
+    # each of the four, so one quad's weight.
+    weight = 0.5 * np.sqrt(4.5) * 0.100 * 2400.0 * GRAVITY
+    assert joints.loads[4] == pytest.approx(weight, rel=1e-12)
+    # Horizontal bars leave the whole load unbalanced, whatever their force.
+    assert joints.max_rel_residual == pytest.approx(1.0, abs=1e-9) and not joints.self_supporting
+    assert len(joints.edges) == 12 and not joints.is_diagonal.any()
+    # With the plates' diagonals: exact, the four struts to the corners (vertical share
+    # 500 mm per unit force density) carry the load.
+    assert plates.max_rel_residual < EXACT and plates.self_supporting
+    assert len(plates.edges) == 12 + 8 and plates.is_diagonal.sum() == 8
+    struts = plates.is_diagonal & (plates.edges == 4).any(axis=1)
+    assert struts.sum() == 4
+    assert 500.0 * plates.force_density[struts].sum() == pytest.approx(weight, rel=1e-9)
+    assert plates.to_dict()["diagonal_edges"] == 8 and plates.to_dict()["panel_diagonals"]
+    assert plates.report_line().startswith("self-supporting as plates")
+    assert joints.report_line().startswith("NOT self-supporting (max relative residual 1 ")
+
+
+def test_panel_diagonals_do_not_pull():
+    # Corners above the centre: a hanging crown. The diagonals would have to pull, so the
+    # plate reading fails exactly as the joint reading does.
+    V, quads = four_quads_on_a_low_crown(+500.0)
+    for panel_diagonals in (False, True):
+        result = check_self_supporting(V, quads, panel_diagonals=panel_diagonals)
+        assert result.max_rel_residual == pytest.approx(1.0, abs=1e-9), panel_diagonals
+
+
+def test_flat_plate_carries_nothing_and_says_so_cleanly():
+    # A flat 3 m x 3 m plate of 6 x 6 quads on its boundary: no bar has a vertical share,
+    # so the best network is w = 0 and every free vertex keeps all its load (residual 1).
+    # This used to divide 0 by 0 in the interior-point tolerances (a RuntimeWarning).
+    x, y = np.meshgrid(np.linspace(0.0, 3000.0, 7), np.linspace(0.0, 3000.0, 7))
+    V = np.column_stack([x.ravel(), y.ravel(), np.zeros(x.size)])
+    quads = [[7 * j + i, 7 * j + i + 1, 7 * (j + 1) + i + 1, 7 * (j + 1) + i]
+             for j in range(6) for i in range(6)]
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        result = check_self_supporting(V, quads, panel_diagonals=True)
+    assert result.max_rel_residual == 1.0 and result.mean_rel_residual == 1.0
+    assert np.all(result.force_density == 0) and result.theta is None
+    assert result.supported.sum() == 24 and result.converged
+
+
+def test_triangles_have_no_diagonals():
+    V, F = samples.sample("dome", faces=FACES)
+    plain = check_self_supporting(V, F)
+    with_option = check_self_supporting(V, F, panel_diagonals=True)
+    assert np.array_equal(plain.edges, with_option.edges) and not with_option.is_diagonal.any()
+    assert with_option.max_rel_residual < EXACT
+
+
+def test_face_diagonals_of_polygons():
+    # A pentagon has 5 chords, a hexagon 9 (3 long, 6 short), a triangle none.
+    faces = [[0, 1, 2, 3, 4], [10, 11, 12, 13, 14, 15], [20, 21, 22]]
+    corners = np.concatenate(faces)
+    starts = np.cumsum([0] + [len(f) for f in faces])
+    pairs, face = face_diagonals(corners, starts)
+    assert sorted(map(tuple, pairs[face == 0].tolist())) == [(0, 2), (0, 3), (1, 3), (1, 4), (2, 4)]
+    hexagon = sorted(map(tuple, pairs[face == 1].tolist()))
+    assert len(hexagon) == 9 and {(10, 13), (11, 14), (12, 15)} <= set(hexagon)
+    assert not (face == 2).any()
+
+
 # ---- FreeCAD -------------------------------------------------------------------------------
 
 def test_show_in_freecad_document(doc):
@@ -363,3 +457,16 @@ def test_show_in_freecad_document(doc):
     loaded = int((result.force_density > 0).sum())
     assert sum(len(o.Shape.Edges) for o in shown.edge_objects) == loaded
     assert 1 <= len(shown.edge_objects) <= FORCE_BINS and len(shown.force_bin_limits) == FORCE_BINS + 1
+
+
+def test_show_plate_reading_draws_the_diagonals(doc):
+    from sspq_workbench.self_support_display import show_self_support
+
+    V, quads = four_quads_on_a_low_crown(-500.0)
+    result = check_self_supporting(V, quads, panel_diagonals=True)
+    shown = show_self_support(doc, V, quads, result, label="crown")
+    drawn = {tuple(sorted((round(e.Vertexes[0].Point.z), round(e.Vertexes[1].Point.z))))
+             for o in shown.edge_objects for e in o.Shape.Edges}
+    # The four struts from the centre (z = 0) down to the corners (z = -500) are drawn.
+    assert (-500, 0) in drawn
+    assert sum(len(o.Shape.Edges) for o in shown.edge_objects) == int((result.force_density > 0).sum())

@@ -1,0 +1,111 @@
+"""Removing boundary slivers from an extracted panel mesh (sspq_workbench.boundary_cleanup)."""
+
+import numpy as np
+import pytest
+
+from sspq_workbench._native import helper
+from sspq_workbench.boundary_cleanup import panel_width, remove_boundary_slivers
+from sspq_workbench.polygon_mesh import PolygonMesh
+
+
+def clipped_grid(offset, h=1.0, side=10.0):
+    """The square [0, side]^2 cut by the grid lines offset + k h in x and y: cells trimmed
+    at the square's edges, so a small offset leaves slivers `offset` wide along two sides."""
+    inside = offset + h * np.arange(int(np.ceil(side / h)) + 1)
+    lines = np.unique(np.r_[0.0, inside[(inside > 0) & (inside < side)], side])
+    n = len(lines)
+    x, y = np.meshgrid(lines, lines)
+    V = np.stack([x.ravel(), y.ravel(), np.zeros(x.size)], axis=1)
+    faces = [[j * n + i, j * n + i + 1, (j + 1) * n + i + 1, (j + 1) * n + i]
+             for j in range(n - 1) for i in range(n - 1)]
+    return PolygonMesh.from_faces(V, faces), lines
+
+
+def area(mesh):
+    return sum(0.5 * np.linalg.norm(np.cross(mesh.V[f], np.roll(mesh.V[f], -1, axis=0)).sum(axis=0))
+               for f in mesh.faces())
+
+
+def check_valid(mesh):
+    """Manifold, consistently oriented, no duplicate vertices, no unused vertex."""
+    helper.polygon_vertex_rings(mesh.V, mesh.start, mesh.index)   # raises if non-manifold
+    directed = [(a, b) for f in mesh.faces() for a, b in zip(f, f[1:] + f[:1])]
+    assert len(set(directed)) == len(directed)                     # orientation consistent
+    assert len(np.unique(mesh.V.round(9), axis=0)) == len(mesh.V)
+    assert np.array_equal(np.unique(mesh.index), np.arange(len(mesh.V)))
+
+
+def test_flat_square_with_offset_grid_loses_its_slivers():
+    mesh, lines = clipped_grid(offset=0.05)
+    assert np.diff(lines).min() == pytest.approx(0.05)      # slivers 0.05 h wide
+    face = np.arange(len(mesh.V))
+    bary = np.tile([1.0, 0.0, 0.0], (len(mesh.V), 1))
+    result = remove_boundary_slivers(mesh, 1.0, face, bary)
+    out = result.mesh
+    check_valid(out)
+    # The 0.05 column and row are collapsed into their neighbours: 10 x 10 quads, the first
+    # 1.05 wide, the last 0.95 wide, and the square covered exactly.
+    assert out.face_count == 100 and np.all(out.corner_counts() == 4)
+    assert result.removed_faces == mesh.face_count - 100 == 21
+    assert result.collapsed_vertices == 2 * 12 - 1
+    assert result.slivers_left == 0
+    assert np.allclose(np.unique(out.V[:, 0]), np.r_[0.0, 1.05 + np.arange(9), 10.0])
+    assert area(out) == pytest.approx(100.0, abs=1e-9)
+    assert min(panel_width(out.V[f]) for f in out.faces()) >= 0.95 - 1e-12
+    # kept vertices keep their positions and their surface points
+    assert np.array_equal(out.V, mesh.V[result.kept_vertices])
+    assert np.array_equal(result.face, result.kept_vertices)
+    assert result.barycentric.shape == (len(out.V), 3)
+    for f in out.faces():   # still counter-clockwise about +z
+        P = out.V[f]
+        assert np.cross(P, np.roll(P, -1, axis=0)).sum(axis=0)[2] > 0
+
+
+@pytest.mark.parametrize("offset", [0.2, 0.32])
+def test_every_boundary_panel_narrower_than_a_third_goes(offset):
+    mesh, _ = clipped_grid(offset=offset)
+    result = remove_boundary_slivers(mesh, 1.0)
+    check_valid(result.mesh)
+    widths = [panel_width(result.mesh.V[f]) for f in result.mesh.faces()]
+    assert min(widths) >= 1.0 / 3.0
+    assert area(result.mesh) == pytest.approx(100.0, abs=1e-9)
+    assert result.face is None and result.barycentric is None
+
+
+def test_wide_boundary_panels_are_left_alone():
+    mesh, _ = clipped_grid(offset=0.4)      # trimmed cells 0.4 and 0.6 wide
+    result = remove_boundary_slivers(mesh, 1.0)
+    assert result.collapsed_vertices == 0 and result.removed_faces == 0
+    assert np.array_equal(result.mesh.V, mesh.V) and np.array_equal(result.mesh.index, mesh.index)
+
+
+def test_slivers_along_an_arc_leave_two_corners_per_panel_on_it():
+    # Rows of quads in an annulus sector, the outer row 0.05 wide along the arc r = 10: the
+    # arc vertices are in no straight line, so no panel may end with three corners on it.
+    radii = np.array([8.0, 9.0, 9.95, 10.0])
+    angles = np.linspace(0.0, 0.6, 7)
+    V = np.array([[r * np.cos(a), r * np.sin(a), 0.0] for r in radii for a in angles])
+    n = len(angles)
+    faces = [[j * n + i, (j + 1) * n + i, (j + 1) * n + i + 1, j * n + i + 1]
+             for j in range(len(radii) - 1) for i in range(n - 1)]
+    mesh = PolygonMesh.from_faces(V, faces)
+    result = remove_boundary_slivers(mesh, 1.0)
+    out = result.mesh
+    check_valid(out)
+    assert result.slivers_left == 0 and result.removed_faces == n - 1
+    on_arc = np.isclose(np.linalg.norm(out.V, axis=1), 10.0)
+    assert max(int(on_arc[f].sum()) for f in out.faces()) == 2
+    # nothing narrower than the input's inner rows (0.8 along the r = 8 arc) is left
+    assert min(panel_width(out.V[f]) for f in out.faces()) == pytest.approx(
+        min(panel_width(mesh.V[f]) for f in mesh.faces()[:2 * (n - 1)]))
+    assert area(out) == pytest.approx(area(mesh), rel=1e-12)
+
+
+def test_bad_input():
+    mesh, _ = clipped_grid(offset=0.05)
+    with pytest.raises(ValueError, match="panel_size"):
+        remove_boundary_slivers(mesh, 0.0)
+    with pytest.raises(ValueError, match="panel_size"):
+        remove_boundary_slivers(mesh, float("nan"))
+    with pytest.raises(TypeError, match="PolygonMesh"):
+        remove_boundary_slivers(mesh.V, 1.0)
