@@ -13,8 +13,8 @@ Method (edge collapses, repeated until no sliver is left or none can be removed)
 panel (one with a corner on the mesh boundary) is a sliver when its width, the smallest
 extent of its corners perpendicular to one of its edges (exact for convex panels), is below
 min_width_ratio x panel_size. Its edges that join an interior vertex to a boundary vertex,
-shortest first and at most max_snap_ratio x panel_size long, are collapsed by moving the
-interior vertex onto the boundary vertex: the grid vertex is snapped onto the boundary, the
+shortest first and at most max_snap_ratio x panel_size long, are collapsed by replacing the
+interior vertex with the boundary vertex: the grid vertex is snapped onto the boundary, the
 sliver shrinks to nothing and its neighbour towards the interior takes its place, now with
 two corners on the boundary. An edge along the boundary between two boundary vertices is
 collapsed likewise (into a shell corner if one end is one: corners stay). A collapse is
@@ -22,9 +22,10 @@ made only if
 - it keeps the mesh a manifold (the faces holding both ends hold them as an edge; no other
   common neighbour, which would pinch the surface);
 - every changed panel stays a simple polygon turning the way it did (no fold, orientation
-  kept) and twists by at most MAX_TWIST_RATIO of its size, unless it did already (in a
+  kept) and twists by at most MAX_TWIST_RATIO of its size or twice its twist before (in a
   corner region a collapse can make a kite with two far corners: gamma 0.08 for one quad
-  of the L-shape);
+  of the L-shape; a vault's corner panel, in the plane of its supports after
+  planarisation, starts near 1%);
 - no panel gets a third corner on a curved stretch of the boundary or at a shell corner:
   three such corners fix the panel's plane (on a dome's circular support, the horizontal
   plane). Corners on straight support lines are free: the panels along one are coplanar
@@ -47,7 +48,8 @@ counter-clockwise, manifold), the target panel size h in the same unit, and opti
 (face (n,), barycentric (n, 3)) of its vertices on the input surface.
 Output: a SliverCleanup with the cleaned PolygonMesh, the kept vertices' face and
 barycentric rows (None if none were given), kept_vertices (old index of each new vertex),
-the numbers of collapsed vertices and removed panels, and the slivers that are left.
+the numbers of collapsed and dissolved vertices and of removed panels, and the slivers that
+are left.
 """
 
 import math
@@ -65,7 +67,7 @@ MAX_SNAP_RATIO = 0.5          # the longest edge collapsed, x h: no vertex jumps
 COLLINEAR_RATIO = 1e-3        # a boundary vertex this close (x h) to its neighbours' chord
                               # is on a straight stretch
 MAX_TWIST_RATIO = 0.01        # no collapse leaves a panel farther than this x its size from
-                              # planar (unless it was already)
+                              # planar, or than twice as far as it was
 MAX_PASSES = 10
 
 
@@ -229,7 +231,7 @@ class _Mesh:
                 return False
             if not self.boundary_corners_allowed(new, loop, leaving):
                 return False
-            if _twist_ratio(P_new) > max(MAX_TWIST_RATIO, _twist_ratio(P_old)):
+            if _twist_ratio(P_new) > max(MAX_TWIST_RATIO, 2 * _twist_ratio(P_old)):
                 return False
             new_faces[f] = new
         for f, new in new_faces.items():

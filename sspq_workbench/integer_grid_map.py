@@ -49,6 +49,7 @@ import scipy.sparse as sp
 
 from .cut_graph import CutGraph
 from .errors import ParameterisationError
+from .progress import as_progress
 
 ROTATIONS = [np.linalg.matrix_power(np.array([[0, 1], [-1, 0]], dtype=np.int64), p)
              for p in range(4)]
@@ -226,12 +227,11 @@ def _face_frames(V, F, u, v, turns):
     return area, grad, a, b, U, W
 
 
-def _direction_weights(V, F, singular, panel_size, direction_weight):
-    """Per face: direction_weight, falling linearly to 1 (plain MIQ) towards the interior
-    singular vertices within one panel size: there the field turns fast and following it
-    strictly squeezes the grid until panels merge."""
+def _direction_weights(V, F, cones, panel_size, direction_weight):
+    """Per face: direction_weight, falling linearly to 1 (plain MIQ) towards the vertices
+    `cones` within one panel size: there the field turns fast and following it strictly
+    squeezes the grid until it folds."""
     weight = np.full(len(F), float(direction_weight))
-    cones = np.flatnonzero(singular)
     if len(cones) == 0 or direction_weight <= 1:
         return weight
     from scipy.spatial import cKDTree
@@ -242,8 +242,10 @@ def _direction_weights(V, F, singular, panel_size, direction_weight):
 
 
 def integer_grid_map(V, F, u, v, cut: CutGraph, panel_size, flip_rounds=10,
-                     direction_weight=DIRECTION_WEIGHT):
-    """The seamless integer-grid map (see the module docstring). Returns IntegerGridMap."""
+                     direction_weight=DIRECTION_WEIGHT, progress=None):
+    """The seamless integer-grid map (see the module docstring). Returns IntegerGridMap.
+    progress: a progress.Progress whose current stage this is; told after every solve (a few
+    seconds at most at 200k faces), so cancelling raises Cancelled within one solve."""
     from ._native import helper
 
     m = len(F)
@@ -303,7 +305,8 @@ def integer_grid_map(V, F, u, v, cut: CutGraph, panel_size, flip_rounds=10,
     # Residual rows per face: 4f + 0: s along u (spacing), 4f + 1: s along v (direction),
     # 4f + 2: t along v (spacing), 4f + 3: t along u (direction). The direction rows have
     # target 0 (a.v = b.u = 0) and the direction weight of their face.
-    direction = _direction_weights(V, F, cut.singular, panel_size, direction_weight)
+    direction = _direction_weights(V, F, np.flatnonzero(cut.singular), panel_size,
+                                   direction_weight)
     along = np.stack([U, W, W, U], axis=1)  # (m, 4, 2)
     D_rows = np.concatenate([4 * fr + 2 * comp, 4 * fr + 2 * comp + 1])
     D_cols = np.tile(2 * cut.sector[fr, corner] + comp, 2)
@@ -369,13 +372,15 @@ def integer_grid_map(V, F, u, v, cut: CutGraph, panel_size, flip_rounds=10,
         d1, d2 = uv[:, 1] - uv[:, 0], uv[:, 2] - uv[:, 0]
         return d1[:, 0] * d2[:, 1] - d1[:, 1] * d2[:, 0] <= 0
 
+    progress = as_progress(progress)
     weight = np.ones(m)
     z, energy = solve(weight)
+    progress.update(1.0 / (flip_rounds + 1))
     uv = corner_values(z)
     flipped = flipped_faces(uv)
     initial = int(flipped.sum())
     best = (uv, flipped, energy)
-    for _ in range(flip_rounds):
+    for done in range(flip_rounds):
         if not flipped.any():
             break
         stiff = flipped.copy()
@@ -383,6 +388,7 @@ def integer_grid_map(V, F, u, v, cut: CutGraph, panel_size, flip_rounds=10,
         stiff[nb[nb >= 0]] = True
         weight[stiff] *= 10.0
         z, energy = solve(weight)
+        progress.update((done + 2.0) / (flip_rounds + 1))
         uv = corner_values(z)
         flipped = flipped_faces(uv)
         if flipped.sum() < best[1].sum():

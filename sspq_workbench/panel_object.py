@@ -20,8 +20,10 @@ Properties (lengths in mm):
   Outputs: Vertices (the planarised vertices), Deviation (mm per panel, after
   planarisation, before the corners are projected onto the planes), PanelNames, Status.
 
-The proxy keeps nothing but its type: everything is in the properties, so the document
-saves and reopens on FreeCAD 0.20 (__getstate__/__setstate__) and 0.21+ (dumps/loads).
+The proxy keeps no state (feature_proxy.RecomputedFeature): everything is in the
+properties, so the document saves and reopens on FreeCAD 0.20 (__getstate__/__setstate__)
+and 0.21+ (dumps/loads). A failed recompute keeps the previous panels and says why in Status
+and in one line of the Report view.
 
 Reports and files of a panel object (what the workbench's Planarity report and Export
 commands call):
@@ -31,76 +33,48 @@ commands call):
 """
 
 from .errors import SSPQError
+from .feature_proxy import RESULT, RecomputedFeature, add_property
 from .panels import DEFAULT_GAP, DEFAULT_THICKNESS
 from .planarize import DEFAULT_TOLERANCE
 from .remesh_object import is_remesh, remesh_quads, store_polygon_mesh, stored_polygon_mesh
 
 PROXY_TYPE = "SSPQ::PanelSet"
-PROXY_VERSION = 1
-_OUTPUT = 8  # App::PropertyType flag: changing it does not touch the recompute
-
-
-class PanelSet:
+class PanelSet(RecomputedFeature):
     """Proxy of the panel object (see the module docstring)."""
 
     Type = PROXY_TYPE
-
-    def __init__(self, obj):
-        obj.Proxy = self
-        self.add_properties(obj)
+    kept = "the previous panels"
 
     @staticmethod
     def add_properties(obj):
-        have = set(obj.PropertiesList)
-        specs = [
-            ("App::PropertyLink", "Source", "Panels",
-             "A remesh object (its panel mesh and its shell are the input), or the shell "
-             "(Mesh::Feature) the Quads are for: the shell is the reference surface of the "
-             "planarisation", 0),
-            ("App::PropertyLength", "Thickness", "Panels", "Glass thickness", 0),
-            ("App::PropertyLength", "JointGap", "Panels",
-             "Gap between neighbouring panels; each panel shrinks by half of it along its "
-             "edges, in its plane", 0),
-            ("App::PropertyLength", "Tolerance", "Panels",
-             "Largest allowed distance of a panel corner from the panel's best-fit plane", 0),
-            ("App::PropertyVectorList", "InputVertices", "Quads", "Vertices of the input PQ mesh", 0),
-            ("App::PropertyIntegerList", "FaceStart", "Quads",
-             "Offset of each face's first corner in FaceCorners (faces + 1 entries)", 0),
-            ("App::PropertyIntegerList", "FaceCorners", "Quads",
-             "Vertex index of every face corner, face after face", 0),
-            ("App::PropertyVectorList", "Vertices", "Result", "Planarised vertices", _OUTPUT),
-            ("App::PropertyFloatList", "Deviation", "Result",
-             "Per panel: largest corner distance from its best-fit plane (mm)", _OUTPUT),
-            ("App::PropertyStringList", "PanelNames", "Result", "Per panel: its name", _OUTPUT),
-            ("App::PropertyString", "Status", "Result", "What the last recompute did", _OUTPUT),
-        ]
-        for kind, name, group, doc, flags in specs:
-            if name not in have:
-                obj.addProperty(kind, name, group, doc, flags)
+        add_property(obj, "App::PropertyLink", "Source", "Panels",
+                     "A remesh object (its panel mesh and its shell are the input), or the "
+                     "shell (Mesh::Feature) the Quads are for: the shell is the reference "
+                     "surface of the planarisation")
+        add_property(obj, "App::PropertyLength", "Thickness", "Panels", "Glass thickness")
+        add_property(obj, "App::PropertyLength", "JointGap", "Panels",
+                     "Gap between neighbouring panels; each panel shrinks by half of it along "
+                     "its edges, in its plane")
+        add_property(obj, "App::PropertyLength", "Tolerance", "Panels",
+                     "Largest allowed distance of a panel corner from the panel's best-fit "
+                     "plane")
+        add_property(obj, "App::PropertyVectorList", "InputVertices", "Quads",
+                     "Vertices of the input PQ mesh")
+        add_property(obj, "App::PropertyIntegerList", "FaceStart", "Quads",
+                     "Offset of each face's first corner in FaceCorners (faces + 1 entries)")
+        add_property(obj, "App::PropertyIntegerList", "FaceCorners", "Quads",
+                     "Vertex index of every face corner, face after face")
+        add_property(obj, "App::PropertyVectorList", "Vertices", "Result",
+                     "Planarised vertices", RESULT)
+        add_property(obj, "App::PropertyFloatList", "Deviation", "Result",
+                     "Per panel: largest corner distance from its best-fit plane (mm)", RESULT)
+        add_property(obj, "App::PropertyStringList", "PanelNames", "Result",
+                     "Per panel: its name", RESULT)
+        add_property(obj, "App::PropertyString", "Status", "Result",
+                     "What the last recompute did", RESULT)
 
-    def execute(self, obj):
-        try:
-            rebuild_panels(obj)
-        except Exception as exc:
-            # FreeCAD marks the object invalid and prints the trace; Status says why in a line.
-            obj.Status = f"error: {exc}"
-            raise
-
-    def onDocumentRestored(self, obj):
-        self.add_properties(obj)
-
-    # Saving: 0.20 on Python 3.11 calls __getstate__/__setstate__, 0.21+ dumps/loads.
-    def __getstate__(self):
-        return {"type": PROXY_TYPE, "version": PROXY_VERSION}
-
-    def __setstate__(self, state):
-        return None
-
-    def dumps(self):
-        return self.__getstate__()
-
-    def loads(self, state):
-        return self.__setstate__(state)
+    def update(self, obj, progress):
+        rebuild_panels(obj, progress)
 
 
 PANEL_STAGES = ("planarize", "solids")

@@ -72,7 +72,7 @@ def make_panels(doc, quads, source=None, thickness=DEFAULT_THICKNESS, gap=DEFAUL
     obj.JointGap = float(gap)
     obj.Tolerance = DEFAULT_TOLERANCE if tolerance is None else float(tolerance)
     doc.recompute()
-    if "Invalid" in obj.State:
+    if "Invalid" in obj.State or obj.Status.startswith("error:"):
         raise InvalidMeshError(f"{obj.Label}: {obj.Status}")
     return obj
 

@@ -17,15 +17,17 @@ surface, boundary kept on the input's boundary) to edges of panel_size / 3, or f
 shaped but fine input to its own resolution (the edge of an equilateral triangle of its mean
 area, at least panel_size / 10); the measures say so (input_remeshed, input_remesh_edge,
 input_remesh_reason). Parameterisation: integer_grid_map with DIRECTION_WEIGHT; when its
-remaining folds make the panels non-manifold (coarse panels, cones about a panel apart),
-again with weight 1 (plain MIQ); measures["direction_weight"] says which. Distances are
+remaining folds make the panels non-manifold or cover more than 0.1% of the triangles
+(coarse panels, cones about a panel apart, a fast-turning field), again with weight 1 (plain
+MIQ), keeping the map with fewer folds; measures["direction_weight"] says which. Distances are
 measured against the original input, not the remeshed one.
 Measures: gamma (paper Eq. 9, over the quads, dimensionless), phi (Eq. 8, radians, over
 interior valence-4 vertices), quads, other_faces, valence histogram, max_distance and
 mean_distance of the vertices to the input surface (model units), per-panel planarity
 deviation (largest vertex distance to the best-fit plane, model units) and its ratio to the
 panel's longest diagonal (max over panels), area_ratio (panel area / input area),
-flipped_faces (triangles with non-positive (s, t) area left after the repair), singularities.
+flipped_faces (triangles with non-positive (s, t) area left after the repair), singularities,
+slivers_removed and slivers_left (boundary_cleanup: trimmed panels narrower than h / 3).
 Errors: ParameterisationError for a panel size the shell cannot hold (larger than half its
 extent, or no interior quad comes out), a degenerate field, or a map whose remaining
 fold-overs make the panel mesh non-manifold; InvalidMeshError for a bad mesh;
@@ -54,6 +56,7 @@ SLIVER_ANGLE_DEG = 10.0     # a triangle with a smaller angle is a sliver
 MAX_SLIVER_SHARE = 0.01     # an input with more slivers than this share is badly shaped
 REMESH_EDGE_RATIO = 3.0     # remeshed inputs get edges of panel_size / this ...
 MAX_REMESH_EDGE_RATIO = 10.0  # ... or of their own resolution, but not below panel_size / this
+MAX_FOLDED_SHARE = 1e-3     # more triangles left folded than this share: try plain MIQ
 
 
 @dataclass(frozen=True)
@@ -240,25 +243,38 @@ def remesh(V, F=None, panel_size=None, field="conjugate", eps=DEFAULT_EPS,
         timings["cut_graph"] = time.perf_counter() - t
 
         # A strong direction weight can leave folds that plain MIQ does not (coarse panels,
-        # cones about a panel apart): then the map is made again with weight 1.
+        # cones about a panel apart, a fast-turning field): when they make the panels
+        # non-manifold, or cover more than MAX_FOLDED_SHARE of the triangles, the map is made
+        # again with weight 1 and the one with fewer folds kept.
+        best = None
+        timings["parameterisation"] = timings["extraction"] = 0.0  # over both attempts
         for direction_weight in (DIRECTION_WEIGHT, 1.0):
             progress.stage("parameterisation")
             t = time.perf_counter()
             grid = integer_grid_map(V1, F1, u, v, cut, float(panel_size),
-                                    direction_weight=direction_weight)
-            timings["parameterisation"] = time.perf_counter() - t
+                                    direction_weight=direction_weight, progress=progress)
+            timings["parameterisation"] += time.perf_counter() - t
             progress.stage("extraction")
             t = time.perf_counter()
             try:
-                quads, extracted = _extract(V1, F1, across, cut, grid, panel_size)
-                break
+                attempt = (int(grid.flipped.sum()), direction_weight, grid,
+                           *_extract(V1, F1, across, cut, grid, panel_size))
             except ParameterisationError:
-                if direction_weight == 1.0:
+                if direction_weight == 1.0 and best is None:
                     raise
+                continue
+            finally:
+                timings["extraction"] += time.perf_counter() - t
+            if best is None or attempt[0] < best[0]:
+                best = attempt
+            if best[0] <= MAX_FOLDED_SHARE * len(F1):
+                break
+        _, direction_weight, grid, quads, extracted = best
+        t = time.perf_counter()
         cleanup = remove_boundary_slivers(quads, float(panel_size), extracted.face,
                                           extracted.barycentric)
         quads = cleanup.mesh
-        timings["extraction"] = time.perf_counter() - t
+        timings["extraction"] += time.perf_counter() - t
 
         progress.stage("measures")
         t = time.perf_counter()

@@ -34,7 +34,8 @@
 // grows). Anderson acceleration combines the last `history` steps into the one whose fixed-
 // point residual is smallest, and falls back to the plain step whenever that would raise the
 // energy.
-// Weights (defaults): planarity starts 100 times stronger than closeness, so that the first
+// Weights (defaults, the same as sspq_workbench.planarize.PlanarizeWeights, which says how
+// they were chosen): planarity starts 200 times stronger than closeness, so that the first
 // steps already aim at the constrained solution (starting weak and growing slowly takes many
 // more iterations and moves the mesh farther). Planarity is the fabrication requirement:
 // when the largest deviation has fallen by less than 10% in 10 iterations, w_p is multiplied
@@ -73,11 +74,11 @@ namespace sspq {
 struct PlanarizeParameters {
   double tolerance = 0.5;           // mesh units, > 0
   int max_iterations = 1000;        // >= 0
-  double planarity_weight = 100.0;  // w_p at the start, > 0
-  double closeness_weight = 1.0;    // w_c, > 0
-  double boundary_weight = 1000.0;  // w_b at the start, > 0
-  double fairness_weight = 0.01;    // w_f, >= 0
-  double position_weight = 0.1;     // w_x, >= 0
+  double planarity_weight = 1000.0;  // w_p at the start, > 0
+  double closeness_weight = 5.0;     // w_c, > 0
+  double boundary_weight = 3000.0;   // w_b at the start, > 0
+  double fairness_weight = 0.01;     // w_f, >= 0
+  double position_weight = 0.3;      // w_x, >= 0
   int history = 5;                  // Anderson acceleration depth; 0: plain local-global
 };
 

@@ -88,9 +88,7 @@ def test_panel_object_recomputes_and_survives_save(freecad, doc, dome_case, tmp_
     planarised = output_quads(obj)
     assert np.abs(planarised.V - quads.V).max() > 0  # it did move the vertices
 
-    state = obj.Proxy.__getstate__()
-    assert json.loads(json.dumps(state)) == state == obj.Proxy.dumps()
-    assert state["type"] == PROXY_TYPE
+    assert obj.Proxy.__getstate__() is None and obj.Proxy.dumps() is None  # stateless
     path = tmp_path / "panels.FCStd"
     doc.saveAs(str(path))
     copy = tmp_path / "copy.FCStd"  # the saved file opened as a second document
@@ -98,7 +96,7 @@ def test_panel_object_recomputes_and_survives_save(freecad, doc, dome_case, tmp_
     reopened = freecad.openDocument(str(copy))
     try:
         again = reopened.getObject(obj.Name)
-        assert again.Proxy.__getstate__()["type"] == PROXY_TYPE
+        assert again.Proxy.Type == PROXY_TYPE and again.Proxy.__getstate__() is None
         assert len(again.Shape.Solids) == quads.face_count
         again.JointGap = 6.0
         reopened.recompute()
@@ -124,6 +122,16 @@ def test_bad_parameters_of_the_panel_object(freecad, doc):
     from sspq_workbench.errors import InvalidMeshError
     with pytest.raises(InvalidMeshError, match="joint gap of 300 mm is too large"):
         make_panels(doc, quads, gap=300.0)
+
+
+def test_a_bad_value_typed_in_keeps_the_panels_and_says_why_in_one_line(freecad, doc):
+    obj = make_panels(doc, quad_grid(2, 2, 400, 400))
+    volume = obj.Shape.Volume
+    obj.JointGap = 300.0   # as if typed into the property editor
+    doc.recompute()        # no exception: FreeCAD would print a traceback
+    assert obj.Status.startswith("error: ") and "joint gap of 300 mm is too large" in obj.Status
+    assert "\n" not in obj.Status and "Invalid" not in obj.State
+    assert obj.Shape.Volume == pytest.approx(volume)
 
 
 def test_face_colors_match_the_compound(freecad, doc):

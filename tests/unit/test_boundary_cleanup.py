@@ -101,6 +101,19 @@ def test_slivers_along_an_arc_leave_two_corners_per_panel_on_it():
     assert area(out) == pytest.approx(area(mesh), rel=1e-12)
 
 
+def test_a_vertex_with_two_edges_is_dropped_from_its_panels():
+    # Two unit quads whose shared edge has a kinked vertex in its middle: it would force
+    # both panels into one plane, so it goes, as in the extraction; the quads stay.
+    V = np.array([[0, 0, 0], [1, 0, 0], [2, 0, 0], [0, 1, 0], [1, 1, 0], [2, 1, 0],
+                  [1, 0.5, 0.1]], dtype=float)
+    mesh = PolygonMesh.from_faces(V, [[0, 1, 6, 4, 3], [1, 2, 5, 4, 6]])
+    result = remove_boundary_slivers(mesh, 1.0)
+    assert result.dissolved_vertices == 1 and result.collapsed_vertices == 0
+    assert result.mesh.faces() == [[0, 1, 4, 3], [1, 2, 5, 4]]
+    assert np.array_equal(result.kept_vertices, np.arange(6))
+    check_valid(result.mesh)
+
+
 def test_bad_input():
     mesh, _ = clipped_grid(offset=0.05)
     with pytest.raises(ValueError, match="panel_size"):

@@ -47,3 +47,27 @@ def test_panel_count_follows_the_panel_size(monkeypatch, dome, weight):
     # area / h^2 = 600 panels. Measured 588 (plain) and 564 (weighted); without the scaling
     # of the relaxed map the spacing drifted: 20% too few panels on the 20k-face dome.
     assert 540 < m["quads"] + m["other_faces"] < 630
+
+
+def test_the_map_reports_every_solve_and_can_be_cancelled_between_them():
+    from sspq_workbench.errors import Cancelled
+    from sspq_workbench.progress import CallbackProgress
+
+    V, F = sspq.sample("lshape", faces=8000)
+    h = math.sqrt(shell_area(V, F) / 600)
+    seen = []
+    progress = CallbackProgress(report=lambda stage, fraction: seen.append((stage, fraction)))
+    result = sspq.remesh(V, F, panel_size=h, progress=progress)
+    solves = [f for stage, f in seen if stage == "parameterisation"]
+    # the stage's start, then one report per solve: the first and each repair round
+    assert len(solves) >= 2 + (result.measures["flipped_faces_initial"] > 0)
+    assert solves == sorted(solves)
+
+    calls = []
+
+    def cancel_at_first_solve(stage, fraction):
+        calls.append(stage)
+        return not (stage == "parameterisation" and calls.count(stage) == 2)
+
+    with pytest.raises(Cancelled, match="during parameterisation"):
+        sspq.remesh(V, F, panel_size=h, progress=CallbackProgress(report=cancel_at_first_solve))
