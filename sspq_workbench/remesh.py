@@ -29,8 +29,9 @@ panel's longest diagonal (max over panels), area_ratio (panel area / input area)
 flipped_faces (triangles with non-positive (s, t) area left after the repair), singularities,
 slivers_removed and slivers_left (boundary_cleanup: trimmed panels narrower than h / 3).
 Errors: ParameterisationError for a panel size the shell cannot hold (larger than half its
-extent, or no interior quad comes out), a degenerate field, or a map whose remaining
-fold-overs make the panel mesh non-manifold; InvalidMeshError for a bad mesh;
+extent, so small that the input would have to be remeshed to more than MAX_REMESHED_FACES
+triangles, or no interior quad comes out), a degenerate field, or a map whose remaining
+fold-overs make the panel mesh non-manifold even with plain MIQ; InvalidMeshError for a bad mesh;
 ValueError for a bad parameter. Nothing partial is returned.
 """
 
@@ -57,6 +58,7 @@ MAX_SLIVER_SHARE = 0.01     # an input with more slivers than this share is badl
 REMESH_EDGE_RATIO = 3.0     # remeshed inputs get edges of panel_size / this ...
 MAX_REMESH_EDGE_RATIO = 10.0  # ... or of their own resolution, but not below panel_size / this
 MAX_FOLDED_SHARE = 1e-3     # more triangles left folded than this share: try plain MIQ
+MAX_REMESHED_FACES = 2_000_000  # a larger remeshed input would take minutes and gigabytes
 
 
 @dataclass(frozen=True)
@@ -212,7 +214,16 @@ def remesh(V, F=None, panel_size=None, field="conjugate", eps=DEFAULT_EPS,
         V1, F1, origin = V0, F0, None
         target_edge, reason = input_remeshing(V0, F0, float(panel_size))
         if target_edge is not None:
-            V1, F1, origin = helper.isotropic_remesh(V0, F0, target_edge)
+            # Equilateral triangles of edge e have area sqrt(3) / 4 e^2.
+            triangles = PolygonMesh.from_faces(V0, F0).areas().sum() / (
+                math.sqrt(3.0) / 4.0 * target_edge ** 2)
+            if triangles > MAX_REMESHED_FACES:
+                raise ParameterisationError(
+                    f"panel size {panel_size:g} is too small for this input ({reason}): it "
+                    f"would have to be remeshed to about {triangles:.3g} triangles, more than "
+                    f"{MAX_REMESHED_FACES:,}; choose a larger panel size or give a finer mesh")
+            V1, F1, origin = helper.isotropic_remesh(V0, F0, target_edge,
+                                                     max_faces=MAX_REMESHED_FACES)
             across = helper.validate_mesh(V1, F1)["face_across"]
         timings["refine"] = time.perf_counter() - t0
 
