@@ -32,7 +32,6 @@ a support (sharing a joint with a supported vertex) against the others.
 
 import argparse
 import datetime
-import math
 import os
 import sys
 import time
@@ -214,9 +213,7 @@ def report(faces, repeat, log=print):
     rows = []
     for name in SHELLS:
         V, F = samples.sample(name, faces=faces)
-        area = 0.5 * np.linalg.norm(np.cross(V[F[:, 1]] - V[F[:, 0]], V[F[:, 2]] - V[F[:, 0]]),
-                                    axis=1).sum()
-        rows += shell_rows(name, V, F, math.sqrt(area / PANELS), repeat, log)
+        rows += shell_rows(name, V, F, default_panel_size(V, F, PANELS), repeat, log)
     V, F = read_mesh(str(BUNDLED_DOME))
     bundled = shell_rows("dome.obj (convert)", V, F, default_panel_size(V, F), repeat, log)
     log("controls")

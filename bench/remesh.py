@@ -19,7 +19,6 @@ RSS of a fresh process per run: each run is a subprocess).
 import argparse
 import datetime
 import json
-import math
 import resource
 import subprocess
 import sys
@@ -45,9 +44,8 @@ VARIANTS = {
 
 
 def one_run(name, faces, variant):
-    import numpy as np
-
     from sspq_workbench import sample
+    from sspq_workbench.convert import default_panel_size
     from sspq_workbench.remesh import remesh
 
     field, alignment, weight = VARIANTS[variant]
@@ -55,9 +53,7 @@ def one_run(name, faces, variant):
         sys.modules["sspq_workbench.remesh"].DIRECTION_WEIGHT = weight
     options = {} if alignment is None else {"alignment": alignment}
     V, F = sample(name, faces=faces)
-    area = 0.5 * np.linalg.norm(np.cross(V[F[:, 1]] - V[F[:, 0]], V[F[:, 2]] - V[F[:, 0]]),
-                                axis=1).sum()
-    result = remesh(V, F, panel_size=math.sqrt(area / PANELS), field=field, **options)
+    result = remesh(V, F, panel_size=default_panel_size(V, F, PANELS), field=field, **options)
     out = dict(result.measures)
     out["timings"] = result.timings
     out["faces"] = int(len(F))

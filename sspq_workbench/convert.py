@@ -19,13 +19,12 @@ import os
 import time
 from dataclasses import dataclass
 
-import numpy as np
-
 from .fabrication import MM_PER_UNIT, fabricate
 from .mesh_arrays import as_triangle_mesh
 from .panel_report import GLASS_DENSITY, write_report_json
 from .panels import DEFAULT_GAP, DEFAULT_THICKNESS
 from .planarize import DEFAULT_TOLERANCE
+from .polygon_mesh import PolygonMesh
 from .progress import as_progress
 from .remesh import remesh
 from .self_support import check_self_supporting
@@ -48,9 +47,7 @@ class ConvertResult:
 
 def default_panel_size(V, F, panel_count=DEFAULT_PANEL_COUNT):
     """Panel edge length (V's unit) for about `panel_count` square panels on (V, F)."""
-    area = 0.5 * np.linalg.norm(np.cross(V[F[:, 1]] - V[F[:, 0]], V[F[:, 2]] - V[F[:, 0]]),
-                                axis=1).sum()
-    return math.sqrt(area / panel_count)
+    return math.sqrt(PolygonMesh.from_faces(V, F).areas().sum() / panel_count)
 
 
 def _read_shell(source):

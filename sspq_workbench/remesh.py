@@ -31,8 +31,8 @@ slivers_removed and slivers_left (boundary_cleanup: trimmed panels narrower than
 Errors: ParameterisationError for a panel size the shell cannot hold (larger than half its
 extent, so small that the input would have to be remeshed to more than MAX_REMESHED_FACES
 triangles, or no interior quad comes out), a degenerate field, or a map whose remaining
-fold-overs make the panel mesh non-manifold even with plain MIQ; InvalidMeshError for a bad mesh;
-ValueError for a bad parameter. Nothing partial is returned.
+fold-overs make the panel mesh non-manifold even with plain MIQ; InvalidMeshError for a bad
+mesh; ValueError for a bad parameter. Nothing partial is returned.
 """
 
 import math
@@ -41,6 +41,7 @@ from dataclasses import dataclass, field as dataclass_field
 
 import numpy as np
 
+from .boundary_cleanup import remove_boundary_slivers
 from .conjugate_field import DEFAULT_ALIGNMENT, DEFAULT_EPS, MODES, conjugate_field
 from .cut_graph import cut_graph, frame_matching
 from .errors import InvalidMeshError, ParameterisationError
@@ -48,7 +49,6 @@ from .integer_grid_map import DIRECTION_WEIGHT, integer_grid_map
 from .mesh_arrays import as_triangle_mesh
 from .polygon_mesh import PolygonMesh
 from .progress import as_progress
-from .boundary_cleanup import remove_boundary_slivers
 from .quad_extraction import extract_quads
 
 STAGES = ("refine", "field", "cut_graph", "parameterisation", "extraction", "measures")
@@ -214,16 +214,13 @@ def remesh(V, F=None, panel_size=None, field="conjugate", eps=DEFAULT_EPS,
         V1, F1, origin = V0, F0, None
         target_edge, reason = input_remeshing(V0, F0, float(panel_size))
         if target_edge is not None:
-            # Equilateral triangles of edge e have area sqrt(3) / 4 e^2.
-            triangles = PolygonMesh.from_faces(V0, F0).areas().sum() / (
-                math.sqrt(3.0) / 4.0 * target_edge ** 2)
-            if triangles > MAX_REMESHED_FACES:
+            try:  # the mesh is valid: what can fail is the face limit
+                V1, F1, origin = helper.isotropic_remesh(V0, F0, target_edge,
+                                                         max_faces=MAX_REMESHED_FACES)
+            except InvalidMeshError as exc:
                 raise ParameterisationError(
-                    f"panel size {panel_size:g} is too small for this input ({reason}): it "
-                    f"would have to be remeshed to about {triangles:.3g} triangles, more than "
-                    f"{MAX_REMESHED_FACES:,}; choose a larger panel size or give a finer mesh")
-            V1, F1, origin = helper.isotropic_remesh(V0, F0, target_edge,
-                                                     max_faces=MAX_REMESHED_FACES)
+                    f"panel size {panel_size:g} is too small for this input ({reason}): "
+                    f"{exc}; choose a larger panel size or give a finer mesh") from None
             across = helper.validate_mesh(V1, F1)["face_across"]
         timings["refine"] = time.perf_counter() - t0
 
@@ -246,9 +243,7 @@ def remesh(V, F=None, panel_size=None, field="conjugate", eps=DEFAULT_EPS,
 
         progress.stage("cut_graph")
         t = time.perf_counter()
-        area = 0.5 * np.linalg.norm(np.cross(V1[F1[:, 1]] - V1[F1[:, 0]],
-                                             V1[F1[:, 2]] - V1[F1[:, 0]]), axis=1)
-        cut = cut_graph(V1, F1, across, matching, area)
+        cut = cut_graph(V1, F1, across, matching, PolygonMesh.from_faces(V1, F1).areas())
         if directions is not None:
             singularities = int(cut.singular.sum())
         timings["cut_graph"] = time.perf_counter() - t

@@ -5,12 +5,12 @@
 #include <CGAL/Polygon_mesh_processing/remesh.h>
 #include <CGAL/Surface_mesh.h>
 
-#include <Eigen/Geometry>
 #include <boost/iterator/function_output_iterator.hpp>
 #include <cmath>
 #include <string>
 #include <vector>
 
+#include "face_geometry.h"
 #include "mesh_error.h"
 #include "reference_surface.h"
 #include "validate_mesh.h"
@@ -23,15 +23,6 @@ using Kernel = CGAL::Exact_predicates_inexact_constructions_kernel;
 using Mesh = CGAL::Surface_mesh<Kernel::Point_3>;
 namespace PMP = CGAL::Polygon_mesh_processing;
 
-double total_area(const Vertices& V, const Faces& F) {
-  double area = 0.0;
-  for (Eigen::Index f = 0; f < F.rows(); ++f)
-    area += 0.5 * (V.row(F(f, 1)) - V.row(F(f, 0)))
-                      .cross(V.row(F(f, 2)) - V.row(F(f, 0)))
-                      .norm();
-  return area;
-}
-
 }  // namespace
 
 IsotropicRemesh isotropic_remesh(const Vertices& V, const Faces& F, double target_edge_length,
@@ -43,8 +34,8 @@ IsotropicRemesh isotropic_remesh(const Vertices& V, const Faces& F, double targe
   if (iterations < 1)
     throw InvalidMeshError("isotropic remeshing: at least one iteration is needed");
   // Equilateral triangles of edge e have area sqrt(3)/4 e^2.
-  const double expected = total_area(V, F) / (std::sqrt(3.0) / 4.0 * target_edge_length *
-                                              target_edge_length);
+  const double expected = face_geometry(V, F).area.sum() /
+                          (std::sqrt(3.0) / 4.0 * target_edge_length * target_edge_length);
   if (expected > static_cast<double>(max_faces))
     throw InvalidMeshError("isotropic remeshing: an edge length of " +
                            std::to_string(target_edge_length) + " would make about " +

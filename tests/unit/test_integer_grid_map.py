@@ -4,18 +4,17 @@ the relaxed map scaled to the panel size (integer_grid_map module docstring)."""
 import math
 import sys
 
-import numpy as np
 import pytest
 
 import sspq_workbench as sspq
 from sspq_workbench.integer_grid_map import DIRECTION_WEIGHT
+from sspq_workbench.polygon_mesh import PolygonMesh
 
 remesh_module = sys.modules["sspq_workbench.remesh"]
 
 
 def shell_area(V, F):
-    return 0.5 * np.linalg.norm(np.cross(V[F[:, 1]] - V[F[:, 0]], V[F[:, 2]] - V[F[:, 0]]),
-                                axis=1).sum()
+    return PolygonMesh.from_faces(V, F).areas().sum()
 
 
 @pytest.fixture(scope="module")

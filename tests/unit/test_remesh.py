@@ -35,9 +35,7 @@ def constant_directions(F, u):
 
 
 def panel_size_for(V, F, panels):
-    area = 0.5 * np.linalg.norm(np.cross(V[F[:, 1]] - V[F[:, 0]], V[F[:, 2]] - V[F[:, 0]]),
-                                axis=1).sum()
-    return math.sqrt(area / panels)
+    return math.sqrt(sspq.PolygonMesh.from_faces(V, F).areas().sum() / panels)
 
 
 @pytest.mark.parametrize("h, n", [(1.0, 10), (2.5, 4), (0.5, 20)])
