@@ -19,7 +19,9 @@ Shells: sspq_workbench.sample(name, faces=20000), every default shell (10 m span
   lifted     a plan grid laid over the shell and lifted onto it (tests/lifted_quad_grids.py),
              plus 0.1 mm noise. Not a conjugate net except on the dome, so on the vaults it is
              far from any planar-quad mesh. Distances are to the shell.
-SSPQ: sspq_workbench.planarize (tolerance 0.5 mm, then 0.1 mm) and the FreeCAD panel solids
+SSPQ: sspq_workbench.planarize (tolerance 0.5 mm, then 0.1 mm; on the remesh input with its
+default distance limit, span / 500, beyond which panels are split into triangles, "split" in
+the table; the synthetic inputs without a limit) and the FreeCAD panel solids
 (sspq_workbench.panels.panel_solids, 10 mm glass) timed separately (median of --repeats
 runs; the solids once, without FreeCAD's import), and the STEP file of those solids
 (sspq_workbench.panel_export.export_step, one named product per panel) once. libigl:
@@ -32,6 +34,7 @@ distance from the least-squares plane, over the quads). Raw results: out/bench/f
 
 import argparse
 import json
+import math
 import os
 import subprocess
 import sys
@@ -85,7 +88,9 @@ def gamma(mesh):
 
 
 def inputs(name):
-    """{family: (quads, reference_V, reference_F, note)} for the shell `name`."""
+    """{family: (quads, reference_V, reference_F, note, split_distance)} for the shell `name`:
+    the remesh family with planarize's default distance limit (what convert does), the
+    synthetic ones without (they measure the planariser)."""
     V, F = sspq.sample(name, faces=20000)
     remeshed = remesh(V, F, panel_size=REMESH_SIZE[name])
     lifted = lifted_quad_grid(V, F, GRID_SPACING[name])
@@ -96,12 +101,12 @@ def inputs(name):
     sigma = NEAR_PQ_GAMMA / unit
     near = perturb(planar, sigma, seed=11)
     lifted = perturb(lifted, LIFTED_NOISE, seed=12)
-    return {"near-PQ": (near, ref_V, ref_F, f"sigma {sigma:.3g} mm"),
+    return {"near-PQ": (near, ref_V, ref_F, f"sigma {sigma:.3g} mm", math.inf),
             "remesh": (remeshed.quads, V, F,
                        f"panel size {REMESH_SIZE[name]} mm, slivers collapsed "
                        f"{remeshed.measures['slivers_removed']}, left "
-                       f"{remeshed.measures['slivers_left']}"),
-            "lifted": (lifted, V, F, f"spacing {GRID_SPACING[name]:.0f} mm")}
+                       f"{remeshed.measures['slivers_left']}", None),
+            "lifted": (lifted, V, F, f"spacing {GRID_SPACING[name]:.0f} mm", math.inf)}
 
 
 def flat_outlines(mesh, planes):
@@ -142,11 +147,11 @@ def run_libigl(V, Q, tolerance, repeats):
 
 
 def measure(case, tolerance, repeats, with_solids, with_libigl):
-    quads, ref_V, ref_F, note = case
+    quads, ref_V, ref_F, note, split_distance = case
     times = []
     for _ in range(repeats):
         t0 = time.perf_counter()
-        result = planarize(quads, ref_V, ref_F, tolerance=tolerance)
+        result = planarize(quads, ref_V, ref_F, tolerance=tolerance, split_distance=split_distance)
         times.append(time.perf_counter() - t0)
     after = result.mesh
     _, _, dev_before = helper.polygon_planes(quads.V, quads.start, quads.index)
@@ -167,6 +172,7 @@ def measure(case, tolerance, repeats, with_solids, with_libigl):
         "max_boundary_distance_mm": float(to_boundary[held].max()) if held.any() else 0.0,
         "max_displacement_mm": float(np.linalg.norm(after.V - quads.V, axis=1).max()),
         "iterations": result.iterations, "stop": result.stop_reason,
+        "split_panels": int(len(result.split_faces)),
         "time_helper_s": float(np.median(times)), "times_helper_s": times,
     }
     row["crossed_panels"] = int(sum(not is_simple_polygon(o) for o in flat_outlines(after, planes)))
@@ -228,7 +234,7 @@ def write_markdown(path, results, info):
                f"0.5 mm, max distance below {100 * TARGET['distance_of_span']:.1f}% of the span, "
                f"helper + solids under {TARGET['seconds']:g} s.")
     lines += ["## Tolerance 0.5 mm", "", targets, "",
-              "| shell | input | panels (quads) | gamma before / after | max deviation before / "
+              "| shell | input | panels (quads; split) | gamma before / after | max deviation before / "
               "after (mm) | within 0.5 / 0.1 mm | distance max / mean (mm) | max / span | "
               "boundary (mm) | crossed panels | iterations | helper + solids (s) | STEP (s) | "
               "targets |",
@@ -241,7 +247,8 @@ def write_markdown(path, results, info):
         solids = f"{r['time_solids_s']:.2f}" if "time_solids_s" in r else "n/a"
         step = f"{r['time_step_s']:.2f}" if "time_step_s" in r else "n/a"
         lines.append(
-            f"| {shell} | {family} | {r['panels']} ({r['quads']}) | {r['gamma_before']:.2e} / "
+            f"| {shell} | {family} | {r['panels']} ({r['quads']}; {r['split_panels']}) | "
+            f"{r['gamma_before']:.2e} / "
             f"{r['gamma_after']:.2e} | {fmt(r['max_deviation_before_mm'])} / "
             f"{fmt(r['max_deviation_after_mm'])} | {share(r['share_within_0.5'])} / "
             f"{share(r['share_within_0.1'])} | {fmt(r['max_distance_mm'])} / "

@@ -16,7 +16,8 @@ for the bundled dome (resources/samples/dome.obj, about DEFAULT_PANEL_COUNT pane
   field="conjugate"), h = sqrt(area / 2000) for about 2000 panels (bench/remesh.py);
 - the PQ mesh after planarisation: sspq_workbench.planarize.planarize(before, V, F,
   tolerance=0.5 mm) with fabricate's defaults (max_iterations, weights);
-- the PQ mesh of the principal field (field="principal", plain MIQ), not planarised.
+- the PQ mesh of the principal field with the plain MIQ energy (field="principal",
+  direction_weight=1: the paper's MIQ), not planarised.
 
 Each PQ mesh is checked as glass panels (material "glass": 2500 kg/m^3, 10 mm, as convert
 does) in two readings of its thrust network: the joints only (the polygon sides: the
@@ -47,6 +48,7 @@ from machine import machine_info, machine_summary  # noqa: E402
 from sspq_workbench import read_mesh, samples  # noqa: E402
 from sspq_workbench._native import helper  # noqa: E402
 from sspq_workbench.convert import default_panel_size  # noqa: E402
+from sspq_workbench.integer_grid_map import DIRECTION_WEIGHT  # noqa: E402
 from sspq_workbench.planarize import DEFAULT_MAX_ITERATIONS, planarize  # noqa: E402
 from sspq_workbench.remesh import remesh  # noqa: E402
 from sspq_workbench.self_support import check_self_supporting  # noqa: E402
@@ -84,10 +86,10 @@ def mesh_measures(mesh):
 
 def pq_meshes(V, F, panel_size):
     """The three PQ meshes of the shell (V, F) at `panel_size` (mm): conjugate field before
-    and after planarisation, principal field (plain MIQ)."""
+    and after planarisation, principal field with the plain MIQ energy (the paper's MIQ)."""
     meshes = []
-    for field in ("conjugate", "principal"):
-        made = remesh(V, F, panel_size=panel_size, field=field)
+    for field, weight in (("conjugate", DIRECTION_WEIGHT), ("principal", 1.0)):
+        made = remesh(V, F, panel_size=panel_size, field=field, direction_weight=weight)
         t_cdf = made.timings["field"]
         t_p = sum(made.timings[stage] for stage in ("cut_graph", "parameterisation", "extraction"))
         title = ("PQ mesh, conjugate field, before planarisation" if field == "conjugate"

@@ -83,10 +83,11 @@ def _stage_printer():
 
 
 def _add_panel_options(parser, inputs):
-    """The glass options of `panels` and `convert`: thickness, gap, tolerance, units."""
+    """The glass options of `panels` and `convert`: thickness, gap, tolerance, max distance,
+    units."""
     from .fabrication import MM_PER_UNIT
     from .panels import DEFAULT_GAP, DEFAULT_THICKNESS
-    from .planarize import DEFAULT_TOLERANCE
+    from .planarize import DEFAULT_TOLERANCE, SPAN_PER_SPLIT_DISTANCE
 
     parser.add_argument("--thickness", type=float, default=DEFAULT_THICKNESS,
                         help=f"glass thickness in mm (default: {DEFAULT_THICKNESS:g})")
@@ -95,6 +96,10 @@ def _add_panel_options(parser, inputs):
     parser.add_argument("--tolerance", type=float, default=DEFAULT_TOLERANCE,
                         help="largest distance of a panel corner from its plane, mm "
                              f"(default: {DEFAULT_TOLERANCE:g})")
+    parser.add_argument("--split-distance", type=float,
+                        help="largest distance of a panel corner from the shell, mm; panels "
+                             "that cannot be planar that close are split into triangles "
+                             f"(default: the span / {SPAN_PER_SPLIT_DISTANCE:g}; inf: never)")
     parser.add_argument("--units", choices=sorted(MM_PER_UNIT), default="mm",
                         help=f"length unit of {inputs} (default: mm); outputs are in mm")
 
@@ -120,8 +125,8 @@ def run_convert(args):
 
     source = args.mesh or bundled_sample_path("dome")
     result = convert(source, args.output, panel_size=args.panel_size, thickness=args.thickness,
-                     gap=args.gap, tolerance=args.tolerance, units=args.units, field=args.field,
-                     progress=_stage_printer())
+                     gap=args.gap, tolerance=args.tolerance, split_distance=args.split_distance,
+                     units=args.units, field=args.field, progress=_stage_printer())
     s = result.summary
     checks = s["self_support"]
     print(f"{source}: {s['panels']} panels of about {s['panel_size_mm']:.0f} mm; "
@@ -129,6 +134,9 @@ def run_convert(args):
           f"{s['max_deviation_mm']:.3g} mm); gamma {s['gamma']:.3g}, phi {s['phi']:.3g}; "
           f"distance to the shell max {s['max_distance_mm']:.3g} mm; glass "
           f"{s['glass_area_m2']:.2f} m^2, {s['glass_mass_kg']:.0f} kg")
+    if s["split_panels"]:
+        print(f"{len(s['split_panels'])} panels split into triangles: planar, their corners "
+              f"would end farther than {s['split_distance_mm']:.3g} mm from the shell")
     print("self-supporting (max relative residual): " + ", ".join(
         f"{label} {checks[key]['self_supporting']} ({checks[key]['max_rel_residual']:.2g})"
         for key, label in (("input", "input"), ("panels", "panels on their joints"),
@@ -260,6 +268,7 @@ def run_field(args):
 
 def configure_remesh(parser):
     from .conjugate_field import DEFAULT_EPS, DEFAULT_MODE, MODES
+    from .integer_grid_map import DIRECTION_WEIGHT
 
     parser.add_argument("mesh", help="triangle mesh (.obj, .ply, .off, .stl)")
     parser.add_argument("--panel-size", type=float, required=True,
@@ -267,7 +276,12 @@ def configure_remesh(parser):
     parser.add_argument("-o", "--output", required=True,
                         help="polygon mesh to write (.obj, .off, .ply)")
     parser.add_argument("--field", choices=MODES, default=DEFAULT_MODE,
-                        help=f"direction field (default: {DEFAULT_MODE}; principal = plain MIQ)")
+                        help=f"direction field (default: {DEFAULT_MODE}; principal: the smoothed "
+                             "principal cross)")
+    parser.add_argument("--direction-weight", type=float, default=DIRECTION_WEIGHT,
+                        help="weight of the field's directions against its spacing in the "
+                             f"parameterisation (default: {DIRECTION_WEIGHT:g}; 1: plain MIQ, "
+                             "with --field principal the paper's MIQ baseline)")
     parser.add_argument("--eps", type=float, default=DEFAULT_EPS,
                         help="largest max|k|/min|k| of a free face (default: sqrt(3))")
     parser.add_argument("--report", help="JSON file for the measures and timings")
@@ -279,11 +293,13 @@ def run_remesh(args):
     from .remesh import remesh
 
     V, F = read_mesh(args.mesh)
-    result = remesh(V, F, panel_size=args.panel_size, field=args.field, eps=args.eps)
+    result = remesh(V, F, panel_size=args.panel_size, field=args.field, eps=args.eps,
+                    direction_weight=args.direction_weight)
     write_polygon_mesh(args.output, result.quads)
     m, t = result.measures, result.timings
     print(f"{args.mesh}: {m['quads']} quads, {m['other_faces']} other faces, "
-          f"{m['singularities']} singularities, gamma {m['gamma']:.3e}, phi {m['phi']:.4f}, "
+          f"{m['singularities']} singularities, gamma {m['gamma']:.3e} (interior quads "
+          f"{m['gamma_interior']:.3e}), phi {m['phi']:.4f}, "
           f"max distance {m['max_distance']:.3g}, flipped {m['flipped_faces']}"
           + (f"; input remeshed to edges of {m['input_remesh_edge']:.3g} "
              f"({m['input_remesh_reason']})" if m["input_remeshed"] else "")
@@ -317,8 +333,8 @@ def run_panels(args):
     V, F = read_mesh(args.reference)
     print(f"{args.quads}: {quads.face_count} panels; reference {args.reference}: {len(F)} triangles")
     result = fabricate(quads, V, F, out_dir=args.output, thickness=args.thickness, gap=args.gap,
-                       tolerance=args.tolerance, units=args.units, step=not args.no_step,
-                       progress=_stage_printer())
+                       tolerance=args.tolerance, split_distance=args.split_distance,
+                       units=args.units, step=not args.no_step, progress=_stage_printer())
     s = result.summary
     print(result.planarization.report_line())
     print(f"{s['within_tolerance']} of {s['panels']} panels within {s['tolerance_mm']:g} mm; "

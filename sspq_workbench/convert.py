@@ -63,12 +63,14 @@ def _read_shell(source):
 
 
 def convert(source, out_dir, panel_size=None, thickness=DEFAULT_THICKNESS, gap=DEFAULT_GAP,
-            tolerance=DEFAULT_TOLERANCE, units="mm", field="conjugate", step=True,
-            progress=None):
+            tolerance=DEFAULT_TOLERANCE, split_distance=None, units="mm", field="conjugate",
+            step=True, progress=None):
     """Turn the shell `source` (see _read_shell) into glass panels written to `out_dir`:
     quads.obj, panels.step, report.json, report.csv, report.html, cutsheets.dxf and
     cutsheets.svg, all in mm. panel_size: target panel edge length in mm (default: about
-    DEFAULT_PANEL_COUNT panels); thickness, gap, tolerance in mm; units: the input's length
+    DEFAULT_PANEL_COUNT panels); thickness, gap, tolerance in mm; split_distance (mm): panels
+    that cannot be planar with their corners this close to the shell are split into
+    triangles (None: the span / 500; see planarize); units: the input's length
     unit ("mm" or "m"); field: "conjugate" or "principal". Returns a ConvertResult.
     Raises InvalidMeshError, ParameterisationError, ValueError or FreeCADMissingError with
     a message that says what to change; nothing is written before the panels exist."""
@@ -93,7 +95,8 @@ def convert(source, out_dir, panel_size=None, thickness=DEFAULT_THICKNESS, gap=D
         progress.stage("fabricate")
         clock = time.perf_counter()
         fabricated = fabricate(remeshed.quads, V, F, out_dir=out_dir, thickness=thickness,
-                               gap=gap, tolerance=tolerance, step=step)
+                               gap=gap, tolerance=tolerance, split_distance=split_distance,
+                               step=step)
         timings["fabricate"] = time.perf_counter() - clock
 
         progress.stage("self_support")

@@ -63,11 +63,14 @@ class FabricationResult:
 def fabricate(quads, reference_V, reference_F, out_dir=None, thickness=DEFAULT_THICKNESS,
               gap=DEFAULT_GAP, tolerance=DEFAULT_TOLERANCE, units="mm",
               density=GLASS_DENSITY, max_iterations=DEFAULT_MAX_ITERATIONS,
-              weights=PlanarizeWeights(), sheet_size=DEFAULT_SHEET, step=True, progress=None):
+              weights=PlanarizeWeights(), split_distance=None, sheet_size=DEFAULT_SHEET,
+              step=True, progress=None):
     """Planarise the PolygonMesh `quads` near the shell (reference_V, reference_F) to
     `tolerance` (mm), make its glass panels (thickness and joint gap in mm, density in
     kg/m^3) and, with out_dir, write the files of the module docstring (the STEP file only
     if `step`). `units`: the length unit of quads and reference ("mm" or "m").
+    split_distance (mm): panels that cannot be planar with their corners this close to the
+    shell are split into triangles (planarize; None: the span / 500).
     `progress`: a progress.Progress (stages STAGES). Returns a FabricationResult.
     Raises InvalidMeshError for unusable meshes or quads that are not on the reference,
     ValueError for a bad parameter (non-positive thickness, negative gap, a gap larger than
@@ -96,8 +99,9 @@ def fabricate(quads, reference_V, reference_F, out_dir=None, thickness=DEFAULT_T
         start_distance, _ = helper.reference_distances(before.V, reference_V, reference_F)
         _check_on_reference(start_distance, reference_V)
         planarization = planarize(before, reference_V, reference_F, tolerance, max_iterations,
-                                  weights, progress=progress)
+                                  weights, split_distance, progress=progress)
         after = planarization.mesh
+        before = PolygonMesh(before.V, after.start, after.index)  # the faces split, if any
         timings["planarize"] = time.perf_counter() - clock
 
         progress.stage("measures")

@@ -35,9 +35,13 @@ first, in batches: every variable within 0.1 of an integer plus at least the bes
 then done on that small dense system, exactly, and one last back-substitution gives the
 continuous part. Flips: faces with non-positive (s, t) area are stiffened (weight x 10 on
 them and their edge neighbours) and the whole mixed-integer solve repeated (the rounding is
-cheap once the factorisation is there), up to `flip_rounds` times; the map with the fewest
-flips is kept and that count reported (on the 200k-face `holes` shell 1 of 70 remains, in the
-one-ring of a cone, where stiffening does not reach it). Deterministic.
+cheap once the factorisation is there), up to `flip_rounds` times; if more than
+`acceptable_flips` remain, up to `flip_rounds` more rounds in which a face that folds again
+although stiffened also gets direction weight 1 (the field turns too fast there to be
+followed). The map with the fewest flips is kept and that count reported (the 200k-face
+L-shape: 3410 -> 844 after the first 10 rounds, too many, then -> 75, under remesh's 0.1%,
+where it used to fall back to plain MIQ; on the 200k-face `holes` shell 1 of 70 remains
+after 10, in the one-ring of a cone). Deterministic.
 Units: h and V in model units; (s, t) in panels (dimensionless).
 """
 
@@ -55,8 +59,8 @@ ROTATIONS = [np.linalg.matrix_power(np.array([[0, 1], [-1, 0]], dtype=np.int64),
              for p in range(4)]
 SNAP = 1e-6  # (s, t) closer than this to an integer are made that integer
 # Weight of the direction rows against the spacing rows. On the 20k-face sample shells at
-# ~2000 panels, 1 (plain MIQ) gives gamma 28e-5 (dome) and 143e-5 (square vault), 100 gives
-# 10.8e-5 and 28e-5 (docs/benchmarks/remesh.md); 1e4 lets the spacing collapse (hundreds of
+# ~2000 panels, 1 (plain MIQ) gives gamma 28e-5 (dome) and 151e-5 (square vault), 100 gives
+# 10.8e-5 and 30e-5 (docs/benchmarks/remesh.md); 1e4 lets the spacing collapse (hundreds of
 # flipped triangles on the dome). More weight also means more folds next to the cones for
 # the repair (lshape: 2 at 1, 89 at 100, all repaired).
 DIRECTION_WEIGHT = 100.0
@@ -242,7 +246,7 @@ def _direction_weights(V, F, cones, panel_size, direction_weight):
 
 
 def integer_grid_map(V, F, u, v, cut: CutGraph, panel_size, flip_rounds=10,
-                     direction_weight=DIRECTION_WEIGHT, progress=None):
+                     acceptable_flips=0, direction_weight=DIRECTION_WEIGHT, progress=None):
     """The seamless integer-grid map (see the module docstring). Returns IntegerGridMap.
     progress: a progress.Progress whose current stage this is; told after every solve (a few
     seconds at most at 200k faces), so cancelling raises Cancelled within one solve."""
@@ -313,15 +317,15 @@ def integer_grid_map(V, F, u, v, cut: CutGraph, panel_size, flip_rounds=10,
     D_grad = np.concatenate([along[fr, 2 * comp, dim] * grad[fr, corner, dim],
                              along[fr, 2 * comp + 1, dim] * grad[fr, corner, dim]])
     fr2 = np.concatenate([fr, fr])
-    row_weight = np.concatenate([np.ones(len(fr)), np.sqrt(direction)[fr]])
     size_rows = np.concatenate([4 * np.arange(m), 4 * np.arange(m) + 2])
     target = np.zeros((m, 4))
     target[:, 0] = np.einsum("ij,ij->i", U, a) / panel_size
     target[:, 2] = np.einsum("ij,ij->i", W, b) / panel_size
     target = target.reshape(-1)
 
-    def solve(weight):
+    def solve(weight, direction):
         sw = np.sqrt(weight * area)
+        row_weight = np.concatenate([np.ones(len(fr)), np.sqrt(direction)[fr]])
         D = sp.csr_matrix((D_grad * row_weight * sw[fr2], (D_rows, D_cols)),
                           shape=(4 * m, 2 * k))
         M = (D @ P).tocsc()
@@ -374,21 +378,26 @@ def integer_grid_map(V, F, u, v, cut: CutGraph, panel_size, flip_rounds=10,
 
     progress = as_progress(progress)
     weight = np.ones(m)
-    z, energy = solve(weight)
-    progress.update(1.0 / (flip_rounds + 1))
+    z, energy = solve(weight, direction)
+    progress.update(1.0 / (2 * flip_rounds + 1))
     uv = corner_values(z)
     flipped = flipped_faces(uv)
     initial = int(flipped.sum())
     best = (uv, flipped, energy)
-    for done in range(flip_rounds):
-        if not flipped.any():
+    for done in range(2 * flip_rounds):
+        if not flipped.any() or (done >= flip_rounds and best[1].sum() <= acceptable_flips):
             break
         stiff = flipped.copy()
         nb = cut.across[flipped]
         stiff[nb[nb >= 0]] = True
+        if done >= flip_rounds:
+            # Stiffening alone left too many folds: a face that folds again although
+            # stiffened is where the field turns too fast to be followed, so there the map
+            # may leave its direction (plain MIQ's weight 1).
+            direction[stiff & (weight > 1.0)] = 1.0
         weight[stiff] *= 10.0
-        z, energy = solve(weight)
-        progress.update((done + 2.0) / (flip_rounds + 1))
+        z, energy = solve(weight, direction)
+        progress.update((done + 2.0) / (2 * flip_rounds + 1))
         uv = corner_values(z)
         flipped = flipped_faces(uv)
         if flipped.sum() < best[1].sum():

@@ -15,9 +15,12 @@ Properties (lengths in mm):
              the shell's mesh. Empty: the panels are made from the Quads as they are.
   Thickness  glass thickness (default 10 mm); JointGap  gap between neighbouring panels
              (default 0; each panel shrinks by half of it along its edges);
-  Tolerance  largest allowed corner distance from a panel's plane (default 0.5 mm).
+  Tolerance  largest allowed corner distance from a panel's plane (default 0.5 mm);
+  SplitDistance  largest corner distance from the shell before a panel is split into triangles
+             (default 0: the shell's span / 500; planarize).
   InputVertices, FaceStart, FaceCorners  the input PQ mesh (PolygonMesh in CSR form).
-  Outputs: Vertices (the planarised vertices), Deviation (mm per panel, after
+  Outputs: Vertices, PanelStart, PanelCorners (the planarised mesh: the input's faces, some
+  maybe split into triangles, see SplitDistance), Deviation (mm per panel, after
   planarisation, before the corners are projected onto the planes), PanelNames, Status.
 
 The proxy keeps no state (feature_proxy.RecomputedFeature): everything is in the
@@ -39,6 +42,8 @@ from .planarize import DEFAULT_TOLERANCE
 from .remesh_object import is_remesh, remesh_quads, store_polygon_mesh, stored_polygon_mesh
 
 PROXY_TYPE = "SSPQ::PanelSet"
+INPUT_PROPERTIES = ("InputVertices", "FaceStart", "FaceCorners")
+PANEL_PROPERTIES = ("Vertices", "PanelStart", "PanelCorners")
 class PanelSet(RecomputedFeature):
     """Proxy of the panel object (see the module docstring)."""
 
@@ -58,6 +63,10 @@ class PanelSet(RecomputedFeature):
         add_property(obj, "App::PropertyLength", "Tolerance", "Panels",
                      "Largest allowed distance of a panel corner from the panel's best-fit "
                      "plane")
+        add_property(obj, "App::PropertyLength", "SplitDistance", "Panels",
+                     "Largest distance of a panel corner from the shell: panels that cannot "
+                     "be planar that close to it are split into triangles (0: the shell's "
+                     "span / 500)")
         add_property(obj, "App::PropertyVectorList", "InputVertices", "Quads",
                      "Vertices of the input PQ mesh")
         add_property(obj, "App::PropertyIntegerList", "FaceStart", "Quads",
@@ -66,6 +75,12 @@ class PanelSet(RecomputedFeature):
                      "Vertex index of every face corner, face after face")
         add_property(obj, "App::PropertyVectorList", "Vertices", "Result",
                      "Planarised vertices", RESULT)
+        add_property(obj, "App::PropertyIntegerList", "PanelStart", "Result",
+                     "Offset of each panel's first corner in PanelCorners (panels + 1 "
+                     "entries)", RESULT)
+        add_property(obj, "App::PropertyIntegerList", "PanelCorners", "Result",
+                     "Vertex index of every panel corner, panel after panel: the input faces, "
+                     "some split into triangles (SplitDistance)", RESULT)
         add_property(obj, "App::PropertyFloatList", "Deviation", "Result",
                      "Per panel: largest corner distance from its best-fit plane (mm)", RESULT)
         add_property(obj, "App::PropertyStringList", "PanelNames", "Result",
@@ -75,6 +90,11 @@ class PanelSet(RecomputedFeature):
 
     def update(self, obj, progress):
         rebuild_panels(obj, progress)
+
+    def onDocumentRestored(self, obj):
+        super().onDocumentRestored(obj)
+        if not obj.PanelStart and obj.Vertices:  # saved before panels could be split
+            obj.PanelStart, obj.PanelCorners = obj.FaceStart, obj.FaceCorners
 
 
 PANEL_STAGES = ("planarize", "solids")
@@ -108,7 +128,8 @@ def rebuild_panels(obj, progress=None):
         shell = reference_shell(obj)
         if shell is not None:
             reference_V, reference_F = mesh_to_arrays(shell)
-            planarization = planarize(quads, reference_V, reference_F, obj.Tolerance.Value)
+            planarization = planarize(quads, reference_V, reference_F, obj.Tolerance.Value,
+                                      split_distance=split_distance(obj))
             mesh, status = planarization.mesh, planarization.report_line()
         else:
             mesh, status = quads, "no Source shell: panels made from the input quads as they are"
@@ -117,25 +138,30 @@ def rebuild_panels(obj, progress=None):
         progress.check()
     obj.Status = status
     obj.Shape = shape
-    obj.Vertices = [FreeCAD.Vector(*p) for p in mesh.V.tolist()]
+    store_polygon_mesh(obj, mesh, PANEL_PROPERTIES)
     obj.Deviation = planes.deviation.tolist()
     obj.PanelNames = panel_names(mesh.face_count)
     color_panels_by_deviation(obj)
 
 
+def split_distance(obj):
+    """The object's SplitDistance for planarize: None (the default) when it is 0."""
+    return obj.SplitDistance.Value or None
+
+
 def set_quads(obj, quads):
     """Store the PolygonMesh `quads` (mm) as the object's input PQ mesh."""
-    store_polygon_mesh(obj, quads, "InputVertices")
+    store_polygon_mesh(obj, quads, INPUT_PROPERTIES)
 
 
 def input_quads(obj):
     """The object's input PQ mesh as a PolygonMesh."""
-    return stored_polygon_mesh(obj, "InputVertices")
+    return stored_polygon_mesh(obj, INPUT_PROPERTIES)
 
 
 def output_quads(obj):
     """The object's planarised PQ mesh as a PolygonMesh."""
-    return stored_polygon_mesh(obj, "Vertices")
+    return stored_polygon_mesh(obj, PANEL_PROPERTIES)
 
 
 def is_panels(obj):
@@ -143,9 +169,10 @@ def is_panels(obj):
 
 
 def make_panels(doc, remesh_obj, thickness=DEFAULT_THICKNESS, gap=DEFAULT_GAP,
-                tolerance=DEFAULT_TOLERANCE, name="Panels"):
+                tolerance=DEFAULT_TOLERANCE, split_distance=None, name="Panels"):
     """Add the glass panels of the remesh object `remesh_obj` (remesh_object.make_remesh)
-    to `doc`, linked to it, and recompute them; returns the panel object. Lengths in mm.
+    to `doc`, linked to it, and recompute them; returns the panel object. Lengths in mm;
+    split_distance None or 0: the shell's span / 500 (planarize).
     Raises SSPQError when remesh_obj is not a remesh object with a
     panel mesh, ValueError or InvalidMeshError for bad parameters (the object is removed
     again); the caller opens and commits the undo transaction."""
@@ -160,7 +187,7 @@ def make_panels(doc, remesh_obj, thickness=DEFAULT_THICKNESS, gap=DEFAULT_GAP,
     try:
         obj = panels.make_panels(
             doc, remesh_quads(remesh_obj), source=remesh_obj, thickness=thickness, gap=gap,
-            tolerance=tolerance, name=name)
+            tolerance=tolerance, split_distance=split_distance, name=name)
     except BaseException:
         for added in {o.Name for o in doc.Objects} - before:
             doc.removeObject(added)
@@ -189,7 +216,7 @@ def planarity_report(obj):
     reference_V, reference_F = mesh_to_arrays(shell)
     return fabricate(input_quads(obj), reference_V, reference_F,
                      thickness=obj.Thickness.Value, gap=obj.JointGap.Value,
-                     tolerance=obj.Tolerance.Value)
+                     tolerance=obj.Tolerance.Value, split_distance=split_distance(obj))
 
 
 def write_planarity_report(doc, obj, out_dir, progress=None):

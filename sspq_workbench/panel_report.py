@@ -21,7 +21,10 @@ that started on the input's boundary) from that boundary (mm), gamma (paper Eq. 
 V / A^(3/2), V the volume of the tetrahedron of the four corners, A the quad's area) and phi
 (Eq. 8, radians, over the regular vertices: interior vertices of valence 4, where each edge
 is continued by the edge two steps further round the vertex), before and after; the
-vertices' distance to the input surface and how far they moved (mm); glass area (m^2) and
+vertices' distance to the input surface and how far they moved (mm); the panels split into
+triangles because no planar panel could keep its corners within split_distance_mm of the
+surface (split_panels: the name of each split panel -> the names of its triangles, the
+first keeping the panel's name; planarize); glass area (m^2) and
 mass (kg, area x thickness x density); a histogram of the deviations after, in tenths of
 the tolerance with one bin for everything above it.
 """
@@ -166,6 +169,10 @@ def fabrication_summary(table, before, after, vertex_distance, boundary_distance
         "regular_vertices": int(measures_after["regular_vertex_count"]),
         "max_distance_mm": float(vertex_distance.max()),
         "mean_distance_mm": float(vertex_distance.mean()),
+        "split_distance_mm": float(planarization.split_distance_mm),
+        "split_panels": {table.names[f]: [table.names[g] for g in
+                                          np.flatnonzero(planarization.split_from == f)]
+                         for f in planarization.split_faces},
         "boundary_vertices": int(np.count_nonzero(held)),
         "max_boundary_distance_mm": float(boundary_distance[held].max()) if held.any() else 0.0,
         "max_displacement_mm": float(moved.max()),
@@ -278,6 +285,10 @@ def write_report_html(path, summary, table, mesh):
             ("phi before / after (Eq. 8, rad)", f'{_fmt(summary["phi_before"])} / {_fmt(summary["phi"])}'),
             ("distance to the input surface, mean / max",
              f'{summary["mean_distance_mm"]:.4g} / {summary["max_distance_mm"]:.4g} mm'),
+            ("panels split into triangles (corners would end farther than "
+             f'{summary["split_distance_mm"]:.4g} mm from the surface)',
+             ", ".join(f"{k} into {' '.join(v)}" for k, v in summary["split_panels"].items())
+             or "none"),
             ("boundary vertices: largest distance from the input's boundary",
              f'{summary["max_boundary_distance_mm"]:.4g} mm ({summary["boundary_vertices"]} '
              'vertices)'),

@@ -55,12 +55,13 @@ def panel_solids(planes, outlines, thickness=DEFAULT_THICKNESS):
 
 
 def make_panels(doc, quads, source=None, thickness=DEFAULT_THICKNESS, gap=DEFAULT_GAP,
-                tolerance=None, name="Panels"):
+                tolerance=None, split_distance=None, name="Panels"):
     """Add a panel object (panel_object.PanelSet) for the PolygonMesh `quads` (mm) to the
     document `doc` and recompute it. `source`: the shell (a Mesh::Feature) the panels are
     for; with it the object planarises `quads` against the shell's mesh to its Tolerance on
-    every recompute, without it the panels are made from `quads` as they are. Returns the
-    object; its Shape is the compound of the panel solids."""
+    every recompute, without it the panels are made from `quads` as they are. split_distance:
+    see planarize (None or 0: the shell's span / 500). Returns the object; its Shape is the
+    compound of the panel solids."""
     from .panel_object import PanelSet, set_quads
     from .planarize import DEFAULT_TOLERANCE
 
@@ -71,6 +72,7 @@ def make_panels(doc, quads, source=None, thickness=DEFAULT_THICKNESS, gap=DEFAUL
     obj.Thickness = check_thickness(thickness)
     obj.JointGap = float(gap)
     obj.Tolerance = DEFAULT_TOLERANCE if tolerance is None else float(tolerance)
+    obj.SplitDistance = float(split_distance or 0.0)
     doc.recompute()
     if "Invalid" in obj.State or obj.Status.startswith("error:"):
         raise InvalidMeshError(f"{obj.Label}: {obj.Status}")

@@ -2,7 +2,8 @@
 
     from sspq_workbench.planarize import planarize
     result = planarize(quads, V_ref, F_ref, tolerance=0.5)   # quads: a PolygonMesh, in mm
-    result.mesh                  # the planarised PolygonMesh (same faces, moved vertices)
+    result.mesh                  # the planarised PolygonMesh (moved vertices; the same faces
+                                 # unless some had to be split, see result.split_from)
     result.stop_reason           # "tolerance", "stalled", "folding" or "iteration limit"
     result.max_deviation_mm      # per iteration, [0] the input
 
@@ -19,6 +20,16 @@ input is far from any planar-quad mesh; the result reports that distance. Where 
 largest weight makes no progress it stops "stalled" (a boundary that forbids planar panels,
 a grid far from any conjugate net).
 
+Panels that cannot stay on the shell: where the shell curves too sharply for the panel size,
+planar panels end up far from it. When a vertex ends farther than `split_distance` from the
+reference (default: the span / 500, the span being the reference's largest bounding-box
+extent), the panel around it (of four or more corners) that deviates most from its plane in
+the input, the one that pulled it off, is cut into triangles (always planar;
+panel_splitting) and the mesh is planarised again from its input positions, up to
+SPLIT_ROUNDS times (a panel at a time per far vertex splits about half as many panels as all
+of its panels at once: 13 against 20 on the L-shape vault's 1949, 6 against 15 of 59 on a
+coarse dome). split_from says which input face each output face comes from.
+
 Planarity deviation of a panel: the largest distance of a corner from the panel's
 least-squares plane, in the mesh's length unit (mm).
 """
@@ -29,11 +40,16 @@ from typing import NamedTuple
 import numpy as np
 
 from .mesh_arrays import as_triangle_mesh
+from .panel_splitting import split_into_triangles
 from .polygon_mesh import PolygonMesh
 from .progress import reporting
 
 DEFAULT_TOLERANCE = 0.5        # mm: float glass panels of a shell of metres
 DEFAULT_MAX_ITERATIONS = 1000
+# A vertex farther from the shell than span / this (L/500, a usual limit for the deviation of
+# a built surface from its design) has its panels split into triangles.
+SPAN_PER_SPLIT_DISTANCE = 500.0
+SPLIT_ROUNDS = 8               # split and planarise again at most this many times
 
 
 @dataclass(frozen=True)
@@ -84,7 +100,10 @@ class Planarization(NamedTuple):
     [0] being the input: max_deviation_mm (largest panel deviation), mean_distance_mm and
     max_distance_mm (vertex distance to the reference surface), planarity_weight.
     held_boundary: the boundary vertices that started on the reference's boundary (closer
-    than a quarter of their shortest edge) and were kept near it."""
+    than a quarter of their shortest edge) and were kept near it. split_distance_mm: the
+    distance beyond which panels were split; split_from: per face of mesh, the input face it
+    comes from (the identity unless panels were split). The per-iteration arrays are those
+    of the last planarisation."""
 
     mesh: PolygonMesh
     stop_reason: str
@@ -94,6 +113,14 @@ class Planarization(NamedTuple):
     max_distance_mm: np.ndarray
     planarity_weight: np.ndarray
     held_boundary: np.ndarray  # (n,) bool: vertices kept on the reference's boundary
+    split_distance_mm: float
+    split_from: np.ndarray     # (faces of mesh,) int
+
+    @property
+    def split_faces(self):
+        """The input faces that were cut into triangles (sorted)."""
+        moved = self.split_from != np.arange(len(self.split_from))
+        return np.unique(self.split_from[moved])
 
     @property
     def iterations(self):
@@ -104,18 +131,24 @@ class Planarization(NamedTuple):
         return self.stop_reason == "tolerance"
 
     def report_line(self):
+        split = self.split_faces
+        split_text = (f"; {len(split)} panels split into triangles (corners farther than "
+                      f"{self.split_distance_mm:.3g} mm from the surface)" if len(split) else "")
         return (f"planarisation: {self.iterations} iterations, {STOP_REASONS[self.stop_reason]}; "
                 f"largest deviation {self.max_deviation_mm[0]:.3g} -> "
                 f"{self.max_deviation_mm[-1]:.3g} mm (tolerance {self.tolerance_mm:g} mm), "
                 f"distance to the surface mean {self.mean_distance_mm[-1]:.3g}, "
-                f"max {self.max_distance_mm[-1]:.3g} mm")
+                f"max {self.max_distance_mm[-1]:.3g} mm{split_text}")
 
 
 def planarize(mesh, reference_V, reference_F, tolerance=DEFAULT_TOLERANCE,
-              max_iterations=DEFAULT_MAX_ITERATIONS, weights=PlanarizeWeights(), progress=None):
+              max_iterations=DEFAULT_MAX_ITERATIONS, weights=PlanarizeWeights(),
+              split_distance=None, progress=None):
     """Planarise the PolygonMesh `mesh` near the triangle surface (reference_V, reference_F),
     all in the same length unit (mm), until every panel deviates at most `tolerance` from
-    its best-fit plane or max_iterations iterations have run. Returns a Planarization.
+    its best-fit plane or max_iterations iterations have run; panels with a corner ending
+    farther than split_distance from the surface are split into triangles (module docstring;
+    None: span / SPAN_PER_SPLIT_DISTANCE; math.inf: never). Returns a Planarization.
     progress: an optional sspq_workbench.progress.Progress, told per iteration the share done
     (the largest deviation's way down to the tolerance, on a log scale) as the fraction of
     its current stage.
@@ -128,16 +161,47 @@ def planarize(mesh, reference_V, reference_F, tolerance=DEFAULT_TOLERANCE,
     tolerance = check_positive_length(tolerance, "tolerance")
     if not isinstance(max_iterations, (int, np.integer)) or max_iterations < 0:
         raise ValueError(f"max_iterations must be an integer >= 0, got {max_iterations!r}")
+    if split_distance is None:
+        split_distance = float(np.ptp(reference_V, axis=0).max()) / SPAN_PER_SPLIT_DISTANCE
+    elif split_distance != np.inf:
+        split_distance = check_positive_length(split_distance, "split_distance")
     from ._native import helper
+    split_from = np.arange(mesh.face_count)
     with reporting(progress) as report:
-        out = helper.planarize_polygon_mesh(
-            mesh.V, mesh.start, mesh.index, reference_V, reference_F, tolerance,
-            int(max_iterations), weights.planarity, weights.closeness, weights.boundary,
-            weights.fairness, weights.position, weights.history, progress=report)
+        for split_round in range(SPLIT_ROUNDS + 1):
+            out = helper.planarize_polygon_mesh(
+                mesh.V, mesh.start, mesh.index, reference_V, reference_F, tolerance,
+                int(max_iterations), weights.planarity, weights.closeness, weights.boundary,
+                weights.fairness, weights.position, weights.history, progress=report)
+            if out["max_distance"][-1] <= split_distance or split_round == SPLIT_ROUNDS:
+                break
+            distance, _ = helper.reference_distances(out["V"], reference_V, reference_F)
+            far_faces = _faces_to_split(mesh, distance > split_distance)
+            if len(far_faces) == 0:
+                break
+            mesh, origin = split_into_triangles(mesh, far_faces, reference_V, reference_F)
+            split_from = split_from[origin]
     return Planarization(PolygonMesh(out["V"], mesh.start, mesh.index),
                          out["stop_reason"], tolerance, out["max_deviation"],
                          out["mean_distance"], out["max_distance"], out["planarity_weight"],
-                         out["held_boundary"])
+                         out["held_boundary"], float(split_distance), split_from)
+
+
+def _faces_to_split(mesh, far):
+    """Per vertex with far[v], the face around it of four or more corners that deviates most
+    from its plane in `mesh` (the one that pulled it off: e.g. a boundary panel with three
+    corners on a plane boundary curve lies in that plane)."""
+    from ._native import helper
+    _, _, deviation = helper.polygon_planes(mesh.V, mesh.start, mesh.index)
+    counts = mesh.corner_counts()
+    face_of_corner = np.repeat(np.arange(mesh.face_count), counts)
+    corners = np.flatnonzero(far[mesh.index] & (counts[face_of_corner] > 3))
+    worst = {}
+    for c in corners:
+        v, f = mesh.index[c], face_of_corner[c]
+        if v not in worst or deviation[f] > deviation[worst[v]]:
+            worst[v] = f
+    return np.unique(list(worst.values())).astype(int)
 
 
 def check_positive_length(value, name):

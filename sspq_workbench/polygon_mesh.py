@@ -94,6 +94,14 @@ class PolygonMesh:
         """The faces as a list of lists of vertex indices."""
         return [self.index[a:b].tolist() for a, b in zip(self.start[:-1], self.start[1:])]
 
+    def subset(self, keep):
+        """The mesh of the faces with keep[f] (an (m,) bool array), in their order, with only
+        the vertices they use (renumbered in their order). Raises InvalidMeshError if none."""
+        counts = self.corner_counts()[keep]
+        used, index = np.unique(self.index[np.repeat(keep, self.corner_counts())],
+                                return_inverse=True)
+        return PolygonMesh(self.V[used], np.r_[0, np.cumsum(counts)], index)
+
     def _next_corner(self):
         """Per corner, the position in `index` of the next corner of the same face."""
         following = np.arange(1, len(self.index) + 1)

@@ -7,22 +7,29 @@ direction field -> cut graph -> seamless integer-grid map -> quad extraction -> 
     result.quads                 # PolygonMesh: quads and trimmed boundary polygons
     result.measures["gamma"], result.measures["phi"], result.timings["total"]
 
-Stages: refine, field (sspq_workbench.conjugate_field, mode "conjugate" or "principal" =
-plain MIQ input), cut_graph, parameterisation (integer_grid_map), extraction
-(quad_extraction), measures. Refine: an input that is coarse (mean edge longer than
-panel_size / 1.5: it cannot carry a map with panels of that size) or badly shaped (more than
-1% of its triangles with an angle below 10 degrees: slivers spoil the curvature and the map)
-is remeshed by CGAL's isotropic remeshing (helper.isotropic_remesh: vertices on the input
-surface, boundary kept on the input's boundary) to edges of panel_size / 3, or for a badly
-shaped but fine input to its own resolution (the edge of an equilateral triangle of its mean
-area, at least panel_size / 10); the measures say so (input_remeshed, input_remesh_edge,
-input_remesh_reason). Parameterisation: integer_grid_map with DIRECTION_WEIGHT; when its
-remaining folds make the panels non-manifold or cover more than 0.1% of the triangles
-(coarse panels, cones about a panel apart, a fast-turning field), again with weight 1 (plain
-MIQ), keeping the map with fewer folds; measures["direction_weight"] says which. Distances are
-measured against the original input, not the remeshed one.
-Measures: gamma (paper Eq. 9, over the quads, dimensionless), phi (Eq. 8, radians, over
-interior valence-4 vertices), quads, other_faces, valence histogram, max_distance and
+Stages: refine, field (sspq_workbench.conjugate_field, mode "conjugate": the paper's field, or
+"principal": the smoothed principal cross), cut_graph, parameterisation (integer_grid_map),
+extraction (quad_extraction), measures. Refine: an input that is coarse (mean edge longer than
+panel_size / 1.5: it cannot carry a map with panels of that size) or badly shaped (more than 1%
+of its triangles with an angle below 10 degrees: slivers spoil the curvature and the map) is
+remeshed by CGAL's isotropic remeshing (helper.isotropic_remesh: vertices on the input surface,
+boundary kept on the input's boundary) to edges of panel_size / 3, or for a badly shaped but
+fine input to its own resolution (the edge of an equilateral triangle of its mean area, at
+least panel_size / 10); the measures say so (input_remeshed, input_remesh_edge,
+input_remesh_reason). Parameterisation: integer_grid_map with the direction rows of the MIQ
+energy weighted direction_weight (default DIRECTION_WEIGHT) times the spacing rows; when its
+remaining folds make the panels non-manifold or cover more than 0.1% of the triangles (coarse
+panels, cones about a panel apart, a fast-turning field), again with weight 1 (plain MIQ),
+keeping the map with fewer folds; measures["direction_weight"] says which. With
+direction_weight=1 the map is made once, with plain MIQ (Bommes et al.'s energy), and
+field="principal" with direction_weight=1 is the paper's MIQ baseline (its Table 2);
+field="principal" with the default weight is the principal cross with the weighted energy, not
+MIQ. Distances are measured against the original input, not the remeshed one.
+Measures: gamma (paper Eq. 9, over the quads, dimensionless), gamma_interior (the same over
+the interior quads, those with no corner on the boundary: the grid's own cells, as in the
+paper; a quad with a corner on the boundary is a cell trimmed by it, and along a straight
+support, which is an asymptotic line of the shell, such a panel is twisted whatever the
+field), interior_quads, phi (Eq. 8, radians, over interior valence-4 vertices), quads, other_faces, valence histogram, max_distance and
 mean_distance of the vertices to the input surface (model units), per-panel planarity
 deviation (largest vertex distance to the best-fit plane, model units) and its ratio to the
 panel's longest diagonal (max over panels), area_ratio (panel area / input area),
@@ -136,16 +143,20 @@ def _extract(V, F, across, cut, grid, panel_size):
     return quads, extracted
 
 
-def _check(panel_size, field, eps):
+def _check(panel_size, field, eps, direction_weight):
     if field not in MODES:
         raise ValueError(f"unknown field {field!r}: use one of {', '.join(MODES)}")
-    for name, value in (("panel_size", panel_size), ("eps", eps)):
+    for name, value in (("panel_size", panel_size), ("eps", eps),
+                        ("direction_weight", direction_weight)):
         if isinstance(value, bool) or not isinstance(value, (int, float, np.floating, np.integer)):
             raise ValueError(f"{name} must be a number, got {value!r}")
         if not math.isfinite(value) or value <= 0:
             raise ValueError(f"{name} must be a positive finite number, got {value!r}")
     if eps < 1:
         raise ValueError(f"eps must be >= 1, got {eps!r}")
+    if direction_weight < 1:
+        raise ValueError(
+            f"direction_weight must be >= 1 (1 = plain MIQ), got {direction_weight!r}")
 
 
 def quad_mesh_report(quads, reference_V, reference_F):
@@ -162,8 +173,15 @@ def quad_mesh_report(quads, reference_V, reference_F):
     ref_area = PolygonMesh.from_faces(reference_V, reference_F).areas().sum()
     interior_valence = np.bincount(valence[~on_boundary])
     quad = corners == 4
+    touches_boundary = np.logical_or.reduceat(on_boundary[quads.index], quads.start[:-1])
+    interior = quad & ~touches_boundary
+    gamma_interior = math.nan
+    if interior.any():
+        cells = quads.subset(interior)
+        gamma_interior = helper.quad_mesh_measures(cells.V, cells.start, cells.index)["gamma"]
     return {
-        "gamma": float(m["gamma"]), "phi": float(m["phi"]),
+        "gamma": float(m["gamma"]), "gamma_interior": float(gamma_interior),
+        "interior_quads": int(interior.sum()), "phi": float(m["phi"]),
         "quads": int(quad.sum()), "other_faces": int((~quad).sum()),
         "corner_histogram": {int(k): int(c) for k, c in enumerate(np.bincount(corners)) if c},
         "interior_valence_histogram": {int(k): int(c) for k, c in enumerate(interior_valence) if c},
@@ -177,15 +195,20 @@ def quad_mesh_report(quads, reference_V, reference_F):
 
 
 def remesh(V, F=None, panel_size=None, field="conjugate", eps=DEFAULT_EPS,
-           alignment=DEFAULT_ALIGNMENT, directions=None, progress=None):
+           alignment=DEFAULT_ALIGNMENT, direction_weight=DIRECTION_WEIGHT, directions=None,
+           progress=None):
     """Quad-dominant panel mesh of a triangle mesh (see the module docstring).
 
     V, F: vertex positions (n, 3) and triangles (m, 3); or, with F omitted, a FreeCAD mesh.
     panel_size: target panel edge length h (model units).
-    field: "conjugate" (the paper's field) or "principal" (plain MIQ).
+    field: "conjugate" (the paper's field) or "principal" (the smoothed principal cross).
     eps: free-face threshold of the conjugate field (>= 1).
     alignment: the field's pull towards the principal directions against its smoothness
     (conjugate_field's `alignment`, >= 0; lower is smoother).
+    direction_weight: weight of the direction rows of the MIQ energy against the spacing
+    rows (>= 1); 1 is plain MIQ (Bommes et al.'s energy, made once, no fallback), and
+    field="principal" with direction_weight=1 is the paper's MIQ baseline. A larger weight
+    falls back to 1 when its map folds too much (module docstring).
     directions: optional (u, v), two (m, 3) arrays of directions per input face in the face
     planes (e.g. an exact field), used instead of computing the field (on a remeshed input
     each new face takes those of the input face nearest it); their matchings are found by
@@ -196,7 +219,7 @@ def remesh(V, F=None, panel_size=None, field="conjugate", eps=DEFAULT_EPS,
     if F is None:
         from .freecad_mesh import mesh_to_arrays
         V, F = mesh_to_arrays(V)
-    _check(panel_size, field, eps)
+    _check(panel_size, field, eps, direction_weight)
     progress = as_progress(progress)
     with progress.run(STAGES):
         progress.stage("refine")
@@ -252,21 +275,23 @@ def remesh(V, F=None, panel_size=None, field="conjugate", eps=DEFAULT_EPS,
         # cones about a panel apart, a fast-turning field): when they make the panels
         # non-manifold, or cover more than MAX_FOLDED_SHARE of the triangles, the map is made
         # again with weight 1 and the one with fewer folds kept.
+        weights = (1.0,) if direction_weight == 1 else (float(direction_weight), 1.0)
         best = None
-        timings["parameterisation"] = timings["extraction"] = 0.0  # over both attempts
-        for direction_weight in (DIRECTION_WEIGHT, 1.0):
+        timings["parameterisation"] = timings["extraction"] = 0.0  # over all attempts
+        for weight in weights:
             progress.stage("parameterisation")
             t = time.perf_counter()
             grid = integer_grid_map(V1, F1, u, v, cut, float(panel_size),
-                                    direction_weight=direction_weight, progress=progress)
+                                    acceptable_flips=int(MAX_FOLDED_SHARE * len(F1)),
+                                    direction_weight=weight, progress=progress)
             timings["parameterisation"] += time.perf_counter() - t
             progress.stage("extraction")
             t = time.perf_counter()
             try:
-                attempt = (int(grid.flipped.sum()), direction_weight, grid,
+                attempt = (int(grid.flipped.sum()), weight, grid,
                            *_extract(V1, F1, across, cut, grid, panel_size))
             except ParameterisationError:
-                if direction_weight == 1.0 and best is None:
+                if weight == weights[-1] and best is None:
                     raise
                 continue
             finally:
@@ -275,7 +300,7 @@ def remesh(V, F=None, panel_size=None, field="conjugate", eps=DEFAULT_EPS,
                 best = attempt
             if best[0] <= MAX_FOLDED_SHARE * len(F1):
                 break
-        _, direction_weight, grid, quads, extracted = best
+        _, weight, grid, quads, extracted = best
         t = time.perf_counter()
         cleanup = remove_boundary_slivers(quads, float(panel_size), extracted.face,
                                           extracted.barycentric)
@@ -287,7 +312,7 @@ def remesh(V, F=None, panel_size=None, field="conjugate", eps=DEFAULT_EPS,
         measures = quad_mesh_report(quads, V0, F0)
         measures.update({
             "panel_size": float(panel_size), "field": field, "eps": float(eps),
-            "alignment": float(alignment), "direction_weight": direction_weight,
+            "alignment": float(alignment), "direction_weight": weight,
             "input_faces": int(len(F0)), "map_faces": int(len(F1)),
             "input_remeshed": target_edge is not None,
             "input_remesh_edge": float(target_edge or 0.0), "input_remesh_reason": reason or "",

@@ -17,7 +17,7 @@ smoothing strength: its pull towards the principal directions, conjugate_field's
 (remesh_document.pq_shell: each panel's corners projected onto its best-fit plane). Outputs
 (read-only): the panel mesh as a PolygonMesh in CSR form
 (Vertices, FaceStart, FaceCorners; remesh_quads(obj) reads it back), Gamma (paper Eq. 9),
-Phi (Eq. 8, rad), Quads, OtherFaces, Singularities, MaxDistance (mm, of the vertices from
+GammaInterior (the same over the quads with no corner on the boundary), Phi (Eq. 8, rad), Quads, OtherFaces, Singularities, MaxDistance (mm, of the vertices from
 the shell), MaxProjection (mm, the largest corner move onto a panel's plane) and Status (one
 line). Changing an input, or the shell's mesh, recomputes it, and with it the panel objects
 made from it (panel_object.make_panels).
@@ -69,21 +69,27 @@ def default_panel_size(area, panels=DEFAULT_PANEL_COUNT):
                                                         / PANEL_SIZE_STEP))
 
 
-def store_polygon_mesh(obj, mesh, vertices_property):
-    """Store the PolygonMesh `mesh` on `obj`: its vertices in the App::PropertyVectorList
-    `vertices_property`, its faces in FaceStart and FaceCorners (CSR)."""
+# The properties holding a PolygonMesh (vertices, CSR face offsets, corners) on an object.
+MESH_PROPERTIES = ("Vertices", "FaceStart", "FaceCorners")
+
+
+def store_polygon_mesh(obj, mesh, properties=MESH_PROPERTIES):
+    """Store the PolygonMesh `mesh` on `obj` in `properties`: an App::PropertyVectorList of
+    its vertices and two App::PropertyIntegerLists of its faces (CSR offsets, corners)."""
     import FreeCAD
 
-    setattr(obj, vertices_property, [FreeCAD.Vector(*p) for p in mesh.V.tolist()])
-    obj.FaceStart = mesh.start.tolist()
-    obj.FaceCorners = mesh.index.tolist()
+    vertices, start, corners = properties
+    setattr(obj, vertices, [FreeCAD.Vector(*p) for p in mesh.V.tolist()])
+    setattr(obj, start, mesh.start.tolist())
+    setattr(obj, corners, mesh.index.tolist())
 
 
-def stored_polygon_mesh(obj, vertices_property):
+def stored_polygon_mesh(obj, properties=MESH_PROPERTIES):
     """The PolygonMesh stored on `obj` by store_polygon_mesh."""
-    V = np.array([(p.x, p.y, p.z) for p in getattr(obj, vertices_property)],
+    vertices, start, corners = properties
+    V = np.array([(p.x, p.y, p.z) for p in getattr(obj, vertices)],
                  dtype=np.float64).reshape(-1, 3)
-    return PolygonMesh(V, obj.FaceStart, obj.FaceCorners)
+    return PolygonMesh(V, getattr(obj, start), getattr(obj, corners))
 
 
 class RemeshFeature(RecomputedFeature):
@@ -100,7 +106,7 @@ class RemeshFeature(RecomputedFeature):
                      "Target panel edge length h (the shell gets about area / h^2 panels)")
         add_property(obj, "App::PropertyEnumeration", "Field", "Remesh",
                      "conjugate: the paper's conjugate field (planar quads); principal: the "
-                     "smoothed principal directions (plain MIQ)", value=list(MODES),
+                     "smoothed principal directions", value=list(MODES),
                      default=DEFAULT_FIELD)
         add_property(obj, "App::PropertyFloat", "Eps", "Remesh",
                      "Largest max|k| / min|k| of a free face of the conjugate field (>= 1)",
@@ -117,6 +123,8 @@ class RemeshFeature(RecomputedFeature):
                      "Vertex index of every panel corner, panel after panel", RESULT)
         add_property(obj, "App::PropertyFloat", "Gamma", "Result",
                      "Mean planarity measure of the quads (paper Eq. 9; 0 is planar)", RESULT)
+        add_property(obj, "App::PropertyFloat", "GammaInterior", "Result",
+                     "Gamma of the quads with no corner on the boundary", RESULT)
         add_property(obj, "App::PropertyFloat", "Phi", "Result",
                      "Mean deviation from straight grid lines at regular vertices (paper Eq. 8, "
                      "rad)", RESULT)
@@ -154,8 +162,9 @@ def update_remesh(obj, progress=None):
     progress.check()
     measures = result.measures
     obj.Shape = shell
-    store_polygon_mesh(obj, result.quads, "Vertices")
+    store_polygon_mesh(obj, result.quads)
     obj.Gamma = measures["gamma"]
+    obj.GammaInterior = measures["gamma_interior"]
     obj.Phi = measures["phi"]
     obj.Quads = measures["quads"]
     obj.OtherFaces = measures["other_faces"]
@@ -185,7 +194,7 @@ def remesh_quads(obj):
     when it has none (its first recompute failed)."""
     if len(obj.FaceStart) < 2:
         raise SSPQError(f"{obj.Label} has no panel mesh ({obj.Status or 'not computed'})")
-    return stored_polygon_mesh(obj, "Vertices")
+    return stored_polygon_mesh(obj)
 
 
 def make_remesh(doc, mesh_obj, panel_size=None, field=DEFAULT_FIELD, eps=DEFAULT_EPS,

@@ -9,7 +9,7 @@ Each panel makes a stage's parametric object from its input, or edits an existin
   count, shell area / h^2; field mode; eps; smoothing strength = alignment;
   remesh_object.make_remesh);
 - PanelsTaskPanel: the glass panels of a PQ mesh (thickness, joint gap, planarity
-  tolerance; panel_object.make_panels).
+  tolerance, split distance (0: the span / 500); panel_object.make_panels).
 Lengths are shown and stored in mm, FreeCAD's internal unit.
 
 The panel opens an undo transaction when it is shown; OK runs the stage with FreeCAD's
@@ -262,11 +262,12 @@ class PanelsTaskPanel(ParametricStagePanel):
     title = "Build panels"
     window_title = "SSPQ glass panels"
     properties = {"thickness": ("thicknessBox", "Thickness"), "gap": ("gapBox", "JointGap"),
-                  "tolerance": ("toleranceBox", "Tolerance")}
+                  "tolerance": ("toleranceBox", "Tolerance"),
+                  "split_distance": ("splitDistanceBox", "SplitDistance")}
 
     def defaults(self):
         return {"thickness": panel_object.DEFAULT_THICKNESS, "gap": panel_object.DEFAULT_GAP,
-                "tolerance": panel_object.DEFAULT_TOLERANCE}
+                "tolerance": panel_object.DEFAULT_TOLERANCE, "split_distance": 0.0}
 
     def describe(self):
         source = self.input_obj if self.edited_obj is None else self.edited_obj.Source

@@ -14,6 +14,7 @@ from sspq_workbench.panel_export import ASSEMBLY_NAME, export_step, step_product
 from sspq_workbench.panel_geometry import panel_names, panel_outlines, panel_planes
 from sspq_workbench.panel_object import PROXY_TYPE, input_quads, output_quads
 from sspq_workbench.panels import face_colors, make_panels, make_report_spreadsheet, panel_solids
+from sspq_workbench.planarize import planarize
 
 
 @pytest.fixture(scope="module")
@@ -71,13 +72,26 @@ def test_panel_solids_lie_on_the_panel_planes(freecad, dome_case):
 def test_panel_object_recomputes_and_survives_save(freecad, doc, dome_case, tmp_path):
     quads, V, F = dome_case
     shell = add_mesh_object(doc, V, F, "shell")
-    obj = make_panels(doc, quads, source=shell, thickness=10.0, gap=0.0, tolerance=0.5)
+    obj = make_panels(doc, quads, source=shell, thickness=10.0, gap=0.0, tolerance=0.5,
+                      split_distance=1e6)
     assert obj.TypeId == "Part::FeaturePython"
     assert len(obj.Shape.Solids) == quads.face_count
     assert max(obj.Deviation) <= 0.5
     assert "reached the tolerance" in obj.Status
     assert obj.PanelNames == panel_names(quads.face_count)
     np.testing.assert_array_equal(input_quads(obj).V, quads.V)
+    # The default limit (span / 500 = 20 mm) splits the panels whose planar corners would
+    # end farther from the shell; raising it again brings the quads back.
+    obj.SplitDistance = 0.0
+    doc.recompute()
+    split = planarize(quads, V, F, tolerance=0.5)
+    assert 0 < len(split.split_faces) and "split into triangles" in obj.Status
+    assert len(obj.Shape.Solids) == len(obj.PanelNames) == split.mesh.face_count
+    assert output_quads(obj).faces() == split.mesh.faces()
+    assert input_quads(obj).faces() == quads.faces()
+    obj.SplitDistance = 1e6
+    doc.recompute()
+    assert output_quads(obj).faces() == quads.faces()
     volume = obj.Shape.Volume
     obj.Thickness = 20.0
     doc.recompute()

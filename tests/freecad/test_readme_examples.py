@@ -26,9 +26,14 @@ def test_console_example(freecad, tmp_path, monkeypatch):
     assert len(namespace["k1"]) == len(namespace["shell"].Mesh.Topology[1])
     quads, panels = namespace["quads"], namespace["panels"]
     assert quads.PanelSize.Value == 1200 and len(panels.Shape.Solids) == len(panels.PanelNames)
-    # area / h^2 panels, give or take the trimmed ones along the boundary
+    # area / h^2 remesh faces, give or take the trimmed ones along the boundary; planar
+    # 1.2 m panels cannot follow this vault (up to 270 mm off it), so some of them are split
+    # into triangles (two per quad, more for a trimmed polygon).
     expected = namespace["shell"].Mesh.Area / 1200 ** 2
-    assert 0.8 * expected < len(panels.PanelNames) < 1.3 * expected
+    faces = quads.Quads + quads.OtherFaces
+    assert 0.8 * expected < faces < 1.3 * expected
+    assert faces < len(panels.PanelNames) < 3 * faces
+    assert "split into triangles" in panels.Status
     for folder, name in (("readme_report", "report.json"), ("readme_export", "panels.step")):
         assert (tmp_path / "out" / folder / name).stat().st_size > 0
     freecad.closeDocument(namespace["doc"].Name)

@@ -39,6 +39,7 @@ def test_remesh_object_holds_the_remesh_of_its_shell(doc, dome):
     assert obj.Gamma == pytest.approx(m["gamma"]) and 0 < obj.Gamma < 0.01
     assert obj.Phi == pytest.approx(m["phi"])
     assert obj.MaxDistance.Value == pytest.approx(m["max_distance"], abs=1e-9)
+    assert obj.GammaInterior == pytest.approx(m["gamma_interior"], rel=1e-12)
     assert len(obj.Shape.Faces) == quads.face_count
     assert obj.Shape.isValid()
     assert obj.Status.startswith(f"dome: {obj.Quads} quads and {obj.OtherFaces} other panels "
@@ -48,7 +49,8 @@ def test_remesh_object_holds_the_remesh_of_its_shell(doc, dome):
 
 def test_panel_size_and_input_changes_recompute_the_chain(doc, dome):
     obj = make_remesh(doc, dome, panel_size=800.0)
-    panels = make_panels(doc, obj, thickness=10.0, gap=0.0, tolerance=0.5)
+    # No splitting into triangles (test_panels checks that): one panel per remesh face.
+    panels = make_panels(doc, obj, thickness=10.0, gap=0.0, tolerance=0.5, split_distance=1e6)
     count = len(panels.Shape.Solids)
     assert count == obj.Quads + obj.OtherFaces
     # Planarised from deviations of about 25 mm to about the tolerance (the planariser
@@ -81,7 +83,7 @@ def test_panel_size_and_input_changes_recompute_the_chain(doc, dome):
 def test_remesh_and_panels_survive_save_and_reopen(freecad, doc, dome, tmp_path):
     obj = make_remesh(doc, dome, panel_size=1000.0, field="principal", eps=1.5,
                       alignment=2000.0)
-    panels = make_panels(doc, obj, thickness=12.0, gap=4.0, tolerance=0.4)
+    panels = make_panels(doc, obj, thickness=12.0, gap=4.0, tolerance=0.4, split_distance=1e6)
     state = (list(obj.FaceStart), list(obj.FaceCorners), obj.Status,
              len(panels.Shape.Solids))
     assert obj.Proxy.__getstate__() is None and obj.Proxy.dumps() is None

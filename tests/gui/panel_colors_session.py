@@ -44,7 +44,7 @@ def session():
             FreeCADGui.updateGui()
         colors = obj.ViewObject.DiffuseColor
         expected = face_colors(np.array(obj.Deviation), obj.Tolerance.Value,
-                               np.diff(obj.FaceStart) + 2)
+                               np.diff(obj.PanelStart) + 2)
         check(len(colors) == len(obj.Shape.Faces), f"{label}: one colour per face "
               f"({len(colors)} for {len(obj.Shape.Faces)})")
         check(all(close(c, e) for c, e in zip(colors, expected)),

@@ -48,6 +48,15 @@ def state_of(doc):
     return sorted(o.Name for o in doc.Objects), list(doc.UndoNames)
 
 
+def follows(panels, remesh_obj):
+    """The panel object is built on the remesh's current faces, one solid per panel (more
+    panels than faces where planarize split some into triangles)."""
+    faces = remesh_obj.Quads + remesh_obj.OtherFaces
+    return (len(panels.FaceStart) - 1 == faces and
+            len(panels.Shape.Solids) == len(panels.PanelNames) == len(panels.PanelStart) - 1
+            >= faces)
+
+
 def check_activation(shell):
     select()
     check(active(PIPELINE) == [], f"no pipeline command is active with nothing selected "
@@ -197,7 +206,7 @@ def check_commands_with_defaults(doc, shell):
         FreeCADGui.runCommand("SSPQ_Panels")
         panels = [o for o in objects_of(doc, is_panels) if o.Source == added[0]]
         check(len(panels) == 1 and panels[0].Thickness.Value == DEFAULT_THICKNESS
-              and len(panels[0].Shape.Solids) == added[0].Quads + added[0].OtherFaces,
+              and follows(panels[0], added[0]),
               "Build panels without its panel: default glass, one solid per panel")
         check(doc.UndoNames[:2] == ["Build panels", "PQ remesh"],
               f"each is one undo step ({doc.UndoNames[:2]})")
@@ -222,8 +231,11 @@ def check_panels(doc, remesh_obj, work_dir):
     panel = task_panels.current_panel
     check(isinstance(panel, task_panels.PanelsTaskPanel), "Build panels opens its task panel")
     check([b.suffix().strip() for b in (panel.form.thicknessBox, panel.form.gapBox,
-                                        panel.form.toleranceBox)] == ["mm"] * 3,
-          "thickness, gap and tolerance are shown in mm")
+                                        panel.form.toleranceBox,
+                                        panel.form.splitDistanceBox)] == ["mm"] * 4
+          and panel.form.splitDistanceBox.text() == "span / 500",
+          "thickness, gap, tolerance and split distance are shown in mm (by default the "
+          "split distance is the span / 500)")
     panel.form.thicknessBox.setValue(12.0)
     panel.form.gapBox.setValue(4.0)
     panel.form.toleranceBox.setValue(0.5)
@@ -234,7 +246,7 @@ def check_panels(doc, remesh_obj, work_dir):
         return None
     panels = found[0]
     count = remesh_obj.Quads + remesh_obj.OtherFaces
-    check(panels.Source == remesh_obj and len(panels.Shape.Solids) == count
+    check(panels.Source == remesh_obj and follows(panels, remesh_obj)
           and (panels.Thickness.Value, panels.JointGap.Value) == (12.0, 4.0),
           f"one glass solid per panel of the PQ mesh ({len(panels.Shape.Solids)})")
     check(not remesh_obj.ViewObject.Visibility, "the PQ mesh is hidden once the panels appear")
@@ -247,7 +259,8 @@ def check_panels(doc, remesh_obj, work_dir):
                   for c, e in zip(colors, expected))
           and len({tuple(round(v, 2) for v in c[:3]) for c in colors}) > 3,
           f"the panels are coloured by their deviation ({len(colors)} face colours)")
-    check(len(report_lines(f"Build panels: dome glass panels: {count} panels, ")) == 1,
+    solids = len(panels.Shape.Solids)
+    check(len(report_lines(f"Build panels: dome glass panels: {solids} panels, ")) == 1,
           "Build panels printed its summary")
     check_legend(panels, work_dir, "new panels")
     panels.ViewObject.Visibility = False
@@ -258,7 +271,7 @@ def check_panels(doc, remesh_obj, work_dir):
     remesh_obj.PanelSize = 1200.0
     doc.recompute()
     new_count = remesh_obj.Quads + remesh_obj.OtherFaces
-    check(55 <= new_count <= 85 and len(panels.Shape.Solids) == new_count < count,
+    check(55 <= new_count <= 85 and new_count < count and follows(panels, remesh_obj),
           f"PanelSize 800 -> 1200 mm: {count} -> {new_count} panels, the panel object "
           f"follows ({len(panels.Shape.Solids)})")
     check(len(panels.ViewObject.DiffuseColor) == len(panels.Shape.Faces),
@@ -279,8 +292,8 @@ def check_edit_and_undo(doc, remesh_obj, panels):
     panel.form.panelSizeBox.setValue(1000.0)
     click_task_button(OK)
     edited = remesh_obj.Quads + remesh_obj.OtherFaces
-    check(remesh_obj.PanelSize.Value == 1000.0 and len(panels.Shape.Solids) == edited != count
-          and doc.UndoNames[0] == "PQ remesh",
+    check(remesh_obj.PanelSize.Value == 1000.0 and follows(panels, remesh_obj)
+          and len(panels.Shape.Solids) != count and doc.UndoNames[0] == "PQ remesh",
           f"OK remeshes at 1000 mm and rebuilds the panels ({count} -> {edited}), one undo step")
     doc.undo()
     doc.recompute()
@@ -404,7 +417,7 @@ def check_save_and_reopen(doc, work_dir):
     remesh_again.PanelSize = 800.0
     reopened.recompute()
     count = remesh_again.Quads + remesh_again.OtherFaces
-    check(len(panels_again.Shape.Solids) == count > state[5],
+    check(follows(panels_again, remesh_again) and len(panels_again.Shape.Solids) > state[5],
           f"the reopened chain still follows PanelSize ({state[5]} -> {count} panels)")
     return reopened
 

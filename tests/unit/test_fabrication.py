@@ -6,6 +6,7 @@ parsed here, planes by SVD, rings from the faces), not against the code that wro
 
 import csv
 import json
+import math
 import re
 
 import numpy as np
@@ -205,11 +206,64 @@ def test_asymptotic_grid_leaves_the_surface_rather_than_shrinking(tolerance):
     grid = quad_grid(10, 10, 1600, 1600, lambda x, y: hypar(x + 200, y + 200))
     grid = sspq.PolygonMesh(grid.V + [200.0, 200.0, 0.0], grid.start, grid.index)
     V, F = grid_triangles(80, 2000, 2000, hypar)
-    result = planarize(grid, V, F, tolerance=tolerance)
+    result = planarize(grid, V, F, tolerance=tolerance, split_distance=math.inf)
     assert result.stop_reason == "tolerance"
+    assert len(result.split_faces) == 0
     needed = (160.0 ** 2 / c - 2 * tolerance) * 25
     assert 0.5 * needed < result.max_distance_mm[-1] < 1.5 * needed   # 0.85 to 0.93 measured
     assert np.abs(result.mesh.V[:, :2] - grid.V[:, :2]).max() < 0.25 * needed   # 0.1 to 0.12
+
+
+def test_panels_that_cannot_stay_on_the_surface_are_split_into_triangles():
+    # The asymptotic grid above (the worst case: no planar quad fits it), whose planar panels
+    # would end up to 150 mm off the 2 m hypar: with the default limit (span / 500 = 4 mm)
+    # the panels with corners beyond it are cut into triangles, the rest planarised again.
+    c = 2000.0 ** 2 / 600.0
+    hypar = lambda x, y: (x - 1000) * (y - 1000) / c  # noqa: E731
+    grid = quad_grid(10, 10, 1600, 1600, lambda x, y: hypar(x + 200, y + 200))
+    grid = sspq.PolygonMesh(grid.V + [200.0, 200.0, 0.0], grid.start, grid.index)
+    V, F = grid_triangles(80, 2000, 2000, hypar)
+    result = planarize(grid, V, F, tolerance=0.5)
+    assert result.split_distance_mm == pytest.approx(4.0)
+    assert result.stop_reason == "tolerance"
+    assert result.max_distance_mm[-1] <= 4.0
+    split = result.split_faces
+    # The needed move grows like (i - 5) (j - 5): only the four quads at the saddle point, whose
+    # corners need at most tau - 2 t = 2.8 mm, stay quads.
+    np.testing.assert_array_equal(np.setdiff1d(np.arange(100), split), [44, 45, 54, 55])
+    faces = result.mesh.faces()
+    assert len(faces) == 100 + len(split)           # a quad becomes two triangles
+    assert all(len(faces[f]) == 3 for f in split)   # the first keeps the panel's index
+    for f in split:
+        pieces = np.flatnonzero(result.split_from == f)
+        assert len(pieces) == 2 and pieces[0] == f and pieces[1] >= 100
+        assert set(faces[pieces[0]] + faces[pieces[1]]) == set(grid.faces()[f])
+    # Unsplit quads keep their index and corners; the areas add up to the grid's.
+    kept = np.setdiff1d(np.arange(100), split)
+    np.testing.assert_array_equal(result.split_from[kept], kept)
+    assert [faces[f] for f in kept] == [grid.faces()[f] for f in kept]
+    assert result.mesh.areas().sum() == pytest.approx(
+        sspq.PolygonMesh(result.mesh.V, grid.start, grid.index).areas().sum(), rel=1e-3)
+
+
+def test_a_quad_is_split_along_the_diagonal_on_the_surface():
+    # The reference is the quad folded along its diagonal 0-2: that diagonal lies on it, the
+    # other one 50 mm off; likewise for a non-convex hexagon, ear clipping keeps every
+    # triangle inside the polygon.
+    from sspq_workbench.panel_splitting import split_into_triangles
+    V = np.array([[0.0, 0, 0], [1000, 0, 100], [1000, 1000, 0], [0, 1000, 100]])
+    quad = sspq.PolygonMesh.from_faces(V, [[0, 1, 2, 3]])
+    mesh, split_from = split_into_triangles(quad, [0], V, np.array([[0, 1, 2], [0, 2, 3]]))
+    assert mesh.faces() == [[0, 1, 2], [0, 2, 3]]
+    np.testing.assert_array_equal(split_from, [0, 0])
+    mesh, _ = split_into_triangles(quad, [0], V, np.array([[0, 1, 3], [1, 2, 3]]))
+    assert sorted(map(sorted, mesh.faces())) == [[0, 1, 3], [1, 2, 3]]
+    L = np.array([[0.0, 0, 0], [2, 0, 0], [2, 1, 0], [1, 1, 0], [1, 2, 0], [0, 2, 0]]) * 1000
+    hexagon = sspq.PolygonMesh.from_faces(L, [[0, 1, 2, 3, 4, 5]])
+    mesh, split_from = split_into_triangles(hexagon, [0], L, np.array([[0, 1, 2], [0, 2, 5]]))
+    assert len(mesh.faces()) == 4 and list(split_from) == [0, 0, 0, 0]
+    assert mesh.areas().sum() == pytest.approx(3e6)       # the L's area: no triangle outside
+    assert np.all(mesh.vector_areas()[:, 2] > 0)         # all oriented like the polygon
 
 
 def test_planar_mesh_is_left_unchanged():

@@ -2,15 +2,12 @@
 the relaxed map scaled to the panel size (integer_grid_map module docstring)."""
 
 import math
-import sys
 
 import pytest
 
 import sspq_workbench as sspq
 from sspq_workbench.integer_grid_map import DIRECTION_WEIGHT
 from sspq_workbench.polygon_mesh import PolygonMesh
-
-remesh_module = sys.modules["sspq_workbench.remesh"]
 
 
 def shell_area(V, F):
@@ -23,26 +20,25 @@ def dome():
     return V, F, math.sqrt(shell_area(V, F) / 600)
 
 
-def remesh_with_weight(monkeypatch, V, F, h, weight):
-    monkeypatch.setattr(remesh_module, "DIRECTION_WEIGHT", weight)
-    result = sspq.remesh(V, F, panel_size=h)
+def remesh_with_weight(V, F, h, weight):
+    result = sspq.remesh(V, F, panel_size=h, direction_weight=weight)
     assert result.measures["direction_weight"] == weight  # no fallback to plain MIQ
     return result
 
 
-def test_direction_weight_makes_the_panels_flatter_than_plain_miq(monkeypatch, dome):
+def test_direction_weight_makes_the_panels_flatter_than_plain_miq(dome):
     V, F, h = dome
-    plain = remesh_with_weight(monkeypatch, V, F, h, 1.0).measures
-    weighted = remesh_with_weight(monkeypatch, V, F, h, DIRECTION_WEIGHT).measures
+    plain = remesh_with_weight(V, F, h, 1.0).measures
+    weighted = remesh_with_weight(V, F, h, DIRECTION_WEIGHT).measures
     # Measured: gamma 68e-5 (plain) against 17.6e-5 (weighted) on this dome.
     assert weighted["gamma"] < 0.5 * plain["gamma"]
     assert weighted["flipped_faces"] == 0
 
 
 @pytest.mark.parametrize("weight", [1.0, DIRECTION_WEIGHT])
-def test_panel_count_follows_the_panel_size(monkeypatch, dome, weight):
+def test_panel_count_follows_the_panel_size(dome, weight):
     V, F, h = dome
-    m = remesh_with_weight(monkeypatch, V, F, h, weight).measures
+    m = remesh_with_weight(V, F, h, weight).measures
     # area / h^2 = 600 panels. Measured 588 (plain) and 564 (weighted); without the scaling
     # of the relaxed map the spacing drifted: 20% too few panels on the 20k-face dome.
     assert 540 < m["quads"] + m["other_faces"] < 630

@@ -44,3 +44,11 @@ def test_longest_diagonals_skip_neighbouring_corners():
     V = np.array([(0, 0, 0), (10, 0, 0), (5.1, 1, 0), (4.9, 1, 0)], dtype=float)
     trapezoid = PolygonMesh.from_faces(V, [[0, 1, 2, 3]])
     assert trapezoid.longest_diagonals() == pytest.approx([math.hypot(5.1, 1.0)], abs=1e-12)
+
+
+def test_subset_keeps_the_faces_and_only_their_vertices():
+    mesh = mixed_mesh()
+    part = mesh.subset(np.array([False, True, False, True]))
+    assert part.faces() == [[0, 1, 2], [3, 4, 5, 6, 7, 8]]
+    np.testing.assert_array_equal(part.V, mesh.V[[4, 5, 6] + list(range(13, 19))])
+    assert part.areas() == pytest.approx([6.0, 4.0], abs=1e-12)

@@ -13,7 +13,8 @@ from sspq_workbench._native import helper
 from sspq_workbench.boundary_cleanup import panel_width
 from sspq_workbench.cut_graph import cut_graph, frame_matching
 from sspq_workbench.errors import InvalidMeshError, ParameterisationError
-from sspq_workbench.remesh import remesh
+from sspq_workbench.integer_grid_map import DIRECTION_WEIGHT
+from sspq_workbench.remesh import quad_mesh_report, remesh
 
 SHELLS = ("dome", "square", "rect", "lshape", "holes", "anisotropic")
 
@@ -84,6 +85,25 @@ def test_cylinder_quads_follow_the_rulings_and_are_planar():
         assert same.sum() == 2
 
 
+def test_gamma_interior_leaves_out_the_quads_on_the_boundary():
+    # A 3 x 3 grid of unit quads, its vertex (1, 1) raised by t: the four quads around it
+    # are twisted alike, only the centre one has no corner on the boundary. Eq. 9 for one
+    # of them: V = t / 6, A = |(1, 1, -t) x (-1, 1, 0)| / 2 = sqrt(2 t^2 + 4) / 2.
+    t = 0.1
+    V = np.array([(x, y, 0.0) for y in range(4) for x in range(4)])
+    V[5, 2] = t
+    cells = [[4 * y + x, 4 * y + x + 1, 4 * y + x + 5, 4 * y + x + 4]
+             for y in range(3) for x in range(3)]
+    one = (t / 6) / (math.sqrt(2 * t ** 2 + 4) / 2) ** 1.5
+    flat_V, flat_F = V.copy(), np.array([[a, b, c] for a, b, c, d in cells] +
+                                        [[a, c, d] for a, b, c, d in cells])
+    flat_V[5, 2] = 0.0
+    m = quad_mesh_report(sspq.PolygonMesh.from_faces(V, cells), flat_V, flat_F)
+    assert m["interior_quads"] == 1 and m["quads"] == 9
+    assert m["gamma_interior"] == pytest.approx(one, rel=1e-12)
+    assert m["gamma"] == pytest.approx(4 * one / 9, rel=1e-12)
+
+
 def test_frame_matching_agrees_with_the_field():
     V, F = sspq.sample("lshape", faces=4000)
     field = sspq.conjugate_field(V, F)
@@ -122,9 +142,22 @@ def test_sample_shells(name):
         assert m["max_distance"] < 1e-6 * h
         assert 400 < m["quads"] < 800
         assert m["quads"] > 2 * m["other_faces"]
-    # Honest bound (docs/benchmarks/remesh.md): on these shells the conjugate field is
-    # within a degree of the principal one, so gamma differs by about 1%.
+    # Both with the weighted energy (docs/benchmarks/remesh.md): on these shells the
+    # conjugate field is within a degree of the principal one, so gamma differs by about 1%.
     assert results["conjugate"].measures["gamma"] < 1.05 * results["principal"].measures["gamma"]
+
+
+def test_conjugate_beats_the_papers_miq_baseline():
+    # The paper's Table 2: MIQ (principal field, plain energy) against its method. Measured on
+    # this shell: gamma 377e-5 against 123e-5, ratio 3.05; with the weighting lost both
+    # would be plain MIQ and the ratio about 1.
+    V, F = sspq.sample("anisotropic", faces=4000)
+    h = panel_size_for(V, F, 300)
+    miq = remesh(V, F, panel_size=h, field="principal", direction_weight=1).measures
+    conjugate = remesh(V, F, panel_size=h).measures
+    assert miq["direction_weight"] == 1.0
+    assert conjugate["direction_weight"] == DIRECTION_WEIGHT
+    assert miq["gamma"] > 2.0 * conjugate["gamma"]
 
 
 def test_closed_and_several_component_surfaces():
@@ -209,6 +242,9 @@ def test_errors():
         remesh(V, F, panel_size=-1.0)
     with pytest.raises(ValueError, match="unknown field"):
         remesh(V, F, panel_size=500.0, field="smooth")
+    for weight in (0.5, 0.0, math.nan, math.inf):
+        with pytest.raises(ValueError, match="direction_weight"):
+            remesh(V, F, panel_size=500.0, direction_weight=weight)
     u = np.tile([1.0, 0.0, 0.0], (len(F), 1))
     with pytest.raises(ParameterisationError, match="degenerate"):
         remesh(V, F, panel_size=500.0, directions=(u, u))
