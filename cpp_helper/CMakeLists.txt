@@ -40,6 +40,7 @@ add_library(sspq_core STATIC
   src/principal_cross_field.cpp
   src/free_faces.cpp
   src/conjugate_directions.cpp
+  src/quad_extraction.cpp
   src/polygon_vertex_rings.cpp
   src/polygon_planes.cpp
   src/quad_mesh_measures.cpp
@@ -80,6 +81,7 @@ add_executable(sspq_cpp_tests
   tests/test_planarize.cpp
   tests/test_sparse_cholesky.cpp
   tests/test_conjugate_directions.cpp
+  tests/test_quad_extraction.cpp
   tests/test_progress_callback.cpp
 )
 target_link_libraries(sspq_cpp_tests PRIVATE sspq_core GTest::gtest_main)

@@ -29,6 +29,7 @@
 #include "polygon_planes.h"
 #include "polygon_vertex_rings.h"
 #include "progress_callback.h"
+#include "quad_extraction.h"
 #include "quad_mesh_measures.h"
 #include "reference_surface.h"
 #include "sparse_cholesky.h"
@@ -362,6 +363,76 @@ py::tuple conjugate_field_directions(const py::array& k1_in, const py::array& k2
 }
 
 
+// --- Quad extraction ---
+
+// An (m, 3) integer table per face (adjacency, twins, matchings; -1 allowed), its values
+// checked by the stage.
+Faces face_table_from(const py::array& array, Eigen::Index m, const char* name) {
+  if (array.ndim() != 2 || array.shape(0) != m || array.shape(1) != 3) {
+    std::ostringstream s;
+    s << name << " must have shape (" << m << ", 3) (one row per face), got " << shape_of(array);
+    throw InvalidMeshError(s.str());
+  }
+  const char kind = array.dtype().kind();
+  if (kind != 'i' && kind != 'u')
+    throw InvalidMeshError(std::string(name) + " must be integers, got dtype " +
+                           std::string(py::str(array.dtype())));
+  const auto wide = py::array_t<long long, py::array::c_style | py::array::forcecast>(array);
+  Faces table(m, 3);
+  for (Eigen::Index k = 0; k < table.size(); ++k) {
+    const long long value = wide.data()[k];
+    if (value < std::numeric_limits<int>::min() || value > std::numeric_limits<int>::max()) {
+      std::ostringstream s;
+      s << name << " of face " << k / 3 << " is " << value << ", which is out of range";
+      throw InvalidMeshError(s.str());
+    }
+    table.data()[k] = static_cast<int>(value);
+  }
+  return table;
+}
+
+// uv (m, 3, 2): (s, t) per face corner, as one row of six per face (checked by the stage).
+CornerParameters corner_parameters_from(const py::array& array, Eigen::Index m) {
+  if (array.ndim() != 3 || array.shape(0) != m || array.shape(1) != 3 || array.shape(2) != 2) {
+    std::ostringstream s;
+    s << "uv must have shape (" << m << ", 3, 2) ((s, t) per face corner), got "
+      << shape_of(array);
+    throw InvalidMeshError(s.str());
+  }
+  const char kind = array.dtype().kind();
+  if (kind != 'f' && kind != 'i' && kind != 'u')
+    throw InvalidMeshError("uv must be numbers, got dtype " + std::string(py::str(array.dtype())));
+  const auto values = py::array_t<double, py::array::c_style | py::array::forcecast>(array);
+  return Eigen::Map<const CornerParameters>(values.data(), m, 6);
+}
+
+py::dict extract_quad_mesh(const py::array& V_in, const py::array& F_in,
+                           const py::array& across_in, const py::array& twin_in,
+                           const py::array& matching_in, const py::array& uv_in,
+                           double boundary_corner_deg) {
+  const TriangleArrays mesh = triangles_from(V_in, F_in);
+  const Eigen::Index m = mesh.F.rows();
+  const Faces across = face_table_from(across_in, m, "across");
+  const Faces twin = face_table_from(twin_in, m, "twin");
+  const Faces matching = face_table_from(matching_in, m, "matching");
+  const CornerParameters uv = corner_parameters_from(uv_in, m);
+  ExtractedQuads out;
+  {
+    py::gil_scoped_release release;
+    out = extract_quads(mesh.V, mesh.F, across, twin, matching, uv, boundary_corner_deg);
+  }
+  py::dict d;
+  d["V"] = out.mesh.V;
+  d["start"] = array_of(out.mesh.start);
+  d["index"] = array_of(out.mesh.index);
+  d["face"] = out.face;
+  d["barycentric"] = out.barycentric;
+  d["on_boundary"] = bool_array_of(out.on_boundary);
+  d["dropped_faces"] = out.dropped_faces;
+  return d;
+}
+
+
 // --- Planarisation and panel measures (issue 5) ---
 
 py::dict planarize(const py::array& V_in, const IndexArray& start, const IndexArray& index,
@@ -464,6 +535,7 @@ py::tuple reference_distances(const py::array& points_in, const py::array& refer
   return py::make_tuple(to_surface, to_boundary);
 }
 
+
 // The functions of a polygon mesh alone take the same three arguments.
 template <class Function>
 void def_on_polygon_mesh(py::module_& m, const char* name, Function function, const char* doc) {
@@ -563,6 +635,15 @@ PYBIND11_MODULE(_sspq, m) {
         py::arg("stretch"),
         "Free faces and field directions: (u, v, free); with stretch, u, v = S c1, S c2 "
         "(normalised) on free faces, else c1, c2.");
+  m.def("extract_quads", &extract_quad_mesh, py::arg("V"), py::arg("F"), py::arg("across"),
+        py::arg("twin"), py::arg("matching"), py::arg("uv"), py::arg("boundary_corner_deg"),
+        "The polygon mesh of the integer iso-lines of a seamless integer-grid map and the "
+        "boundary. across, twin, matching (m, 3): adjacency, the edge's index in the face "
+        "across, transition R^p x + T into that face's chart; uv (m, 3, 2): (s, t) per "
+        "corner in panels. Boundary vertices turning less than boundary_corner_deg are "
+        "dropped from the faces. Returns a dict: V (k, 3), faces as start (faces + 1) and "
+        "index (CSR, counter-clockwise), per vertex face (k,) and barycentric (k, 3) on the "
+        "input triangles and on_boundary (k,) bool, dropped_faces (fold-overs).");
   m.def("planarize_polygon_mesh", &planarize, py::arg("V"), py::arg("start"), py::arg("index"),
         py::arg("reference_V"), py::arg("reference_F"), py::arg("tolerance"),
         py::arg("max_iterations"), py::arg("planarity_weight"), py::arg("closeness_weight"),

@@ -110,3 +110,56 @@ def test_every_sample_shell_and_bundled_mesh_passes_the_checks():
     assert len(paths) >= 5
     for path in paths:
         helper.validate_mesh(*sspq.read_mesh(path))
+
+
+def extraction_arrays():
+    """The two triangles above with the map 2.5 (x, y): panels of 0.4, the last row and
+    column trimmed to 0.2; the arrays helper.extract_quads takes."""
+    across = np.array([[-1, 1, -1], [0, -1, -1]])
+    twin = np.array([[-1, 0, -1], [1, -1, -1]])
+    matching = np.array([[-1, 0, -1], [0, -1, -1]])
+    return [V, F, across, twin, matching, 2.5 * V[F][:, :, :2]]
+
+
+def replaced(arrays, k, value):
+    out = list(arrays)
+    out[k] = value
+    return out
+
+
+def test_extract_quads_rejects_bad_arrays():
+    good = extraction_arrays()
+    assert len(helper.extract_quads(*good, 15.0)["start"]) == 10   # 3 x 3 panels
+    uv_nan = good[5].copy()
+    uv_nan[0, 1, 0] = np.nan
+    twin_wrong = good[3].copy()
+    twin_wrong[0, 1] = 2
+    matching_wrong = good[4].copy()
+    matching_wrong[0, 1] = 5
+    bad = {
+        r"uv must have shape \(2, 3, 2\)": replaced(good, 5, good[5][:, :, 0]),
+        r"across must have shape \(2, 3\)": replaced(good, 2, good[2][:1]),
+        "twin must be integers": replaced(good, 3, good[3].astype(float)),
+        "uv of face 0 corner 1 is nan": replaced(good, 5, uv_nan),
+        "the adjacency is inconsistent": replaced(good, 3, twin_wrong),
+        r"matching\(0, 1\) = 5": replaced(good, 4, matching_wrong),
+    }
+    for message, arrays in bad.items():
+        with pytest.raises(sspq.InvalidMeshError, match=message):
+            helper.extract_quads(*arrays, 15.0)
+    with pytest.raises(ValueError, match="boundary_corner_deg"):
+        helper.extract_quads(*good, 200.0)
+
+
+def test_random_garbage_never_crashes_quad_extraction():
+    rng = np.random.default_rng(11)
+    good = extraction_arrays()
+    for _ in range(300):
+        arrays = list(good)
+        k = int(rng.integers(2, 6))
+        arrays[k] = (rng.normal(scale=4.0, size=good[k].shape) if k == 5 else
+                     rng.integers(-2, 5, size=good[k].shape))
+        try:
+            helper.extract_quads(*arrays, 15.0)
+        except sspq.InvalidMeshError as exc:
+            assert str(exc)
