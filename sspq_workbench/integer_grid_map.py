@@ -40,7 +40,7 @@ cheap once the factorisation is there), up to `flip_rounds` times; if more than
 although stiffened also gets direction weight 1 (the field turns too fast there to be
 followed). The map with the fewest flips is kept and that count reported (the 200k-face
 L-shape: 3410 -> 844 after the first 10 rounds, too many, then -> 75, under remesh's 0.1%,
-where it used to fall back to plain MIQ; on the 200k-face `holes` shell 1 of 70 remains
+where it used to fall back to plain MIQ, and where 20 rounds of stiffening alone leave 313; on the 200k-face `holes` shell 1 of 70 remains
 after 10, in the one-ring of a cone). Deterministic.
 Units: h and V in model units; (s, t) in panels (dimensionless).
 """
