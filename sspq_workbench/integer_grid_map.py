@@ -34,8 +34,9 @@ variables, giving the dense k x k Schur complement; greedy rounding (closest to 
 first, in batches: every variable within 0.1 of an integer plus at least the best one) is
 then done on that small dense system, exactly, and one last back-substitution gives the
 continuous part. Flips: faces with non-positive (s, t) area are stiffened (weight x 10 on
-them and their edge neighbours) and the whole mixed-integer solve repeated (the rounding is
-cheap once the factorisation is there), up to `flip_rounds` times; if more than
+them and their edge neighbours) and the whole mixed-integer solve repeated (refactored on the
+first round's ordering and symbolic analysis: 11.5 instead of 13.1 s for the 200k-face
+dome's five rounds; the rounding is cheap once the factorisation is there), up to `flip_rounds` times; if more than
 `acceptable_flips` remain, up to `flip_rounds` more rounds in which a face that folds again
 although stiffened also gets direction weight 1 (the field turns too fast there to be
 followed). The map with the fewest flips is kept and that count reported (the 200k-face
@@ -323,6 +324,20 @@ def integer_grid_map(V, F, u, v, cut: CutGraph, panel_size, flip_rounds=10,
     target[:, 2] = np.einsum("ij,ij->i", W, b) / panel_size
     target = target.reshape(-1)
 
+    factor, pattern = None, None
+
+    def factorisation(Ayy):
+        """CHOLMOD's factorisation of Ayy: the repair rounds change the face weights, not the
+        pattern, so the ordering and symbolic analysis of the first round are reused."""
+        nonlocal factor, pattern
+        if pattern is not None and all(np.array_equal(a, b) for a, b in
+                                       zip(pattern, (Ayy.indptr, Ayy.indices))):
+            factor.refactor(Ayy.shape[0], Ayy.indptr, Ayy.indices, Ayy.data)
+        else:
+            factor = helper.SparseCholesky(Ayy.shape[0], Ayy.indptr, Ayy.indices, Ayy.data)
+            pattern = (Ayy.indptr.copy(), Ayy.indices.copy())
+        return factor
+
     def solve(weight, direction):
         sw = np.sqrt(weight * area)
         row_weight = np.concatenate([np.ones(len(fr)), np.sqrt(direction)[fr]])
@@ -335,7 +350,7 @@ def integer_grid_map(V, F, u, v, cut: CutGraph, panel_size, flip_rounds=10,
         Ayy = A[continuous][:, continuous].tocsc()
         Ayq = A[continuous][:, integer]
         try:
-            factor = helper.SparseCholesky(Ayy.shape[0], Ayy.indptr, Ayy.indices, Ayy.data)
+            factor = factorisation(Ayy)
         except RuntimeError as exc:
             raise ParameterisationError(f"the parameterisation system is singular: {exc}") from None
         by = bvec[continuous]

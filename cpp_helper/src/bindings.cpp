@@ -542,21 +542,37 @@ void def_on_polygon_mesh(py::module_& m, const char* name, Function function, co
   m.def(name, function, py::arg("V"), py::arg("start"), py::arg("index"), doc);
 }
 
-// A SparseCholesky of the CSC arrays of an n x n scipy.sparse matrix (indptr, indices, data).
+// The CSC arrays of an n x n scipy.sparse matrix (indptr, indices, data), checked for size.
+struct CscArrays {
+  py::array_t<int, py::array::c_style | py::array::forcecast> start, row;
+  py::array_t<double, py::array::c_style | py::array::forcecast> value;
+};
+
+CscArrays csc_arrays(int n, const py::array& indptr, const py::array& indices,
+                     const py::array& data) {
+  CscArrays csc{indptr, indices, data};
+  if (n <= 0 || csc.start.ndim() != 1 || csc.start.shape(0) != n + 1)
+    throw std::invalid_argument("sparse Cholesky: indptr must have n + 1 entries");
+  const int entries = csc.start.data()[n];
+  if (entries < 0 || csc.row.ndim() != 1 || csc.value.ndim() != 1 ||
+      csc.row.shape(0) < entries || csc.value.shape(0) < entries)
+    throw std::invalid_argument("sparse Cholesky: indices and data must have indptr[n] entries");
+  return csc;
+}
+
 std::unique_ptr<SparseCholesky> sparse_cholesky_of(int n, const py::array& indptr,
                                                    const py::array& indices,
                                                    const py::array& data) {
-  const auto start = py::array_t<int, py::array::c_style | py::array::forcecast>(indptr);
-  const auto row = py::array_t<int, py::array::c_style | py::array::forcecast>(indices);
-  const auto value = py::array_t<double, py::array::c_style | py::array::forcecast>(data);
-  if (n <= 0 || start.ndim() != 1 || start.shape(0) != n + 1)
-    throw std::invalid_argument("sparse Cholesky: indptr must have n + 1 entries");
-  const int entries = start.data()[n];
-  if (entries < 0 || row.ndim() != 1 || value.ndim() != 1 || row.shape(0) < entries ||
-      value.shape(0) < entries)
-    throw std::invalid_argument("sparse Cholesky: indices and data must have indptr[n] entries");
+  const CscArrays csc = csc_arrays(n, indptr, indices, data);
   py::gil_scoped_release release;
-  return std::make_unique<SparseCholesky>(n, start.data(), row.data(), value.data());
+  return std::make_unique<SparseCholesky>(n, csc.start.data(), csc.row.data(), csc.value.data());
+}
+
+void refactor_with(SparseCholesky& factor, int n, const py::array& indptr,
+                   const py::array& indices, const py::array& data) {
+  const CscArrays csc = csc_arrays(n, indptr, indices, data);
+  py::gil_scoped_release release;
+  factor.refactor(n, csc.start.data(), csc.row.data(), csc.value.data());
 }
 
 Eigen::MatrixXd solve_with(const SparseCholesky& factor, const Eigen::MatrixXd& B) {
@@ -680,6 +696,10 @@ PYBIND11_MODULE(_sspq, m) {
            py::arg("data"),
            "From the CSC arrays of an n x n matrix (scipy.sparse.csc_matrix's indptr, "
            "indices, data); only the lower triangle is read.")
+      .def("refactor", &refactor_with, py::arg("n"), py::arg("indptr"), py::arg("indices"),
+           py::arg("data"),
+           "Factor again for new values on the same pattern (the same indptr and indices), "
+           "reusing the ordering and symbolic analysis; ValueError for another pattern.")
       .def_property_readonly("size", &SparseCholesky::size)
       .def("solve", &solve_vector_with, py::arg("b"), "x with A x = b, b of shape (n,).")
       .def("solve", &solve_with, py::arg("B"), "X with A X = B, B of shape (n, k).");

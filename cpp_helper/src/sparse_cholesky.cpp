@@ -1,5 +1,6 @@
 #include "sparse_cholesky.h"
 
+#include <algorithm>
 #include <cmath>
 #include <string>
 
@@ -11,24 +12,45 @@ SparseCholesky::SparseCholesky(int n, const int* col_start, const int* row, cons
               Eigen::CholmodSupernodalLLT<Eigen::SparseMatrix<double>, Eigen::Lower>>()) {
   if (n <= 0) throw std::invalid_argument("sparse Cholesky: the matrix is empty");
   if (col_start[0] != 0) throw std::invalid_argument("sparse Cholesky: column offsets must start at 0");
-  std::vector<Eigen::Triplet<double>> lower;
-  lower.reserve(static_cast<size_t>(col_start[n]));
   for (int c = 0; c < n; ++c) {
     if (col_start[c + 1] < col_start[c])
       throw std::invalid_argument("sparse Cholesky: column offsets must not decrease");
-    for (int k = col_start[c]; k < col_start[c + 1]; ++k) {
+    for (int k = col_start[c]; k < col_start[c + 1]; ++k)
       if (row[k] < 0 || row[k] >= n)
         throw std::invalid_argument("sparse Cholesky: row index " + std::to_string(row[k]) +
                                     " out of range 0.." + std::to_string(n - 1));
+  }
+  col_start_.assign(col_start, col_start + n + 1);
+  row_.assign(row, row + col_start[n]);
+  const Eigen::SparseMatrix<double> A = lower_triangle(value);
+  solver_->cholmod().print = 0;  // failures are reported by exception, not on stderr
+  solver_->analyzePattern(A);
+  factorize(A);
+}
+
+void SparseCholesky::refactor(int n, const int* col_start, const int* row, const double* value) {
+  if (n != n_ || !std::equal(col_start_.begin(), col_start_.end(), col_start) ||
+      !std::equal(row_.begin(), row_.end(), row))
+    throw std::invalid_argument("sparse Cholesky: refactor needs the matrix's own pattern");
+  factorize(lower_triangle(value));
+}
+
+Eigen::SparseMatrix<double> SparseCholesky::lower_triangle(const double* value) const {
+  std::vector<Eigen::Triplet<double>> lower;
+  lower.reserve(row_.size());
+  for (int c = 0; c < n_; ++c)
+    for (int k = col_start_[c]; k < col_start_[c + 1]; ++k) {
       if (!std::isfinite(value[k]))
         throw std::invalid_argument("sparse Cholesky: the matrix has a NaN or infinite entry");
-      if (row[k] >= c) lower.emplace_back(row[k], c, value[k]);
+      if (row_[k] >= c) lower.emplace_back(row_[k], c, value[k]);
     }
-  }
-  Eigen::SparseMatrix<double> A(n, n);
+  Eigen::SparseMatrix<double> A(n_, n_);
   A.setFromTriplets(lower.begin(), lower.end());
-  solver_->cholmod().print = 0;  // failures are reported by exception, not on stderr
-  solver_->compute(A);
+  return A;
+}
+
+void SparseCholesky::factorize(const Eigen::SparseMatrix<double>& A) {
+  solver_->factorize(A);
   if (solver_->info() != Eigen::Success)
     throw NotPositiveDefiniteError(
         "sparse Cholesky: the matrix is not positive definite (a singular system)");

@@ -1,5 +1,5 @@
 // SparseCholesky against known answers: the 1D Laplacian with Dirichlet ends (exact inverse),
-// a lower-triangle-only input, many right-hand sides, and the errors.
+// a lower-triangle-only input, many right-hand sides, refactoring, and the errors.
 #include <gtest/gtest.h>
 
 #include <vector>
@@ -58,4 +58,28 @@ TEST(SparseCholesky, RejectsIndefiniteAndMalformedMatrices) {
   const Csc C = laplacian_1d(4, true);
   const SparseCholesky factor(4, C.start.data(), C.row.data(), C.value.data());
   EXPECT_THROW(factor.solve(Eigen::MatrixXd::Ones(3, 1)), std::invalid_argument);
+}
+
+TEST(SparseCholesky, RefactorsNewValuesOnTheSamePattern) {
+  // tridiag(-1, 2, -1) scaled by 3: the inverse is a third of the Laplacian's; a matrix of
+  // another pattern (the lower triangle instead of all entries) and an indefinite one on the
+  // same pattern are refused.
+  const int n = 20;
+  const Csc A = laplacian_1d(n, false);
+  SparseCholesky factor(n, A.start.data(), A.row.data(), A.value.data());
+  std::vector<double> tripled = A.value;
+  for (double& v : tripled) v *= 3.0;
+  factor.refactor(n, A.start.data(), A.row.data(), tripled.data());
+  const Eigen::MatrixXd X = factor.solve(Eigen::MatrixXd::Identity(n, n));
+  for (int i = 1; i <= n; ++i)
+    for (int j = 1; j <= n; ++j)
+      EXPECT_NEAR(X(i - 1, j - 1),
+                  std::min(i, j) * (n + 1.0 - std::max(i, j)) / (n + 1.0) / 3.0, 1e-10);
+  const Csc lower = laplacian_1d(n, true);
+  EXPECT_THROW(factor.refactor(n, lower.start.data(), lower.row.data(), lower.value.data()),
+               std::invalid_argument);
+  std::vector<double> indefinite = A.value;
+  indefinite[0] = -2.0;
+  EXPECT_THROW(factor.refactor(n, A.start.data(), A.row.data(), indefinite.data()),
+               NotPositiveDefiniteError);
 }
