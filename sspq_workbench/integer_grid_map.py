@@ -35,8 +35,8 @@ first, in batches: every variable within 0.1 of an integer plus at least the bes
 then done on that small dense system, exactly, and one last back-substitution gives the
 continuous part. Flips: faces with non-positive (s, t) area are stiffened (weight x 10 on
 them and their edge neighbours) and the whole mixed-integer solve repeated (refactored on the
-first round's ordering and symbolic analysis: 11.5 instead of 13.1 s for the 200k-face
-dome's five rounds; the rounding is cheap once the factorisation is there), up to `flip_rounds` times; if more than
+first round's ordering and symbolic analysis: 1.4 to 1.65 s instead of 1.75 to 1.85 s per
+round for the 200k-face dome; the rounding is cheap once the factorisation is there), up to `flip_rounds` times; if more than
 `acceptable_flips` remain, up to `flip_rounds` more rounds in which a face that folds again
 although stiffened also gets direction weight 1 (the field turns too fast there to be
 followed). The map with the fewest flips is kept and that count reported (the 200k-face
