@@ -135,8 +135,8 @@ def run_convert(args):
           f"distance to the shell max {s['max_distance_mm']:.3g} mm; glass "
           f"{s['glass_area_m2']:.2f} m^2, {s['glass_mass_kg']:.0f} kg")
     if s["split_panels"]:
-        print(f"{len(s['split_panels'])} panels split into triangles: planar, their corners "
-              f"would end farther than {s['split_distance_mm']:.3g} mm from the shell")
+        print(f"{len(s['split_panels'])} panels split into triangles: no planar panel there "
+              f"keeps within the tolerance and {s['split_distance_mm']:.3g} mm of the shell")
     print("self-supporting (max relative residual): " + ", ".join(
         f"{label} {checks[key]['self_supporting']} ({checks[key]['max_rel_residual']:.2g})"
         for key, label in (("input", "input"), ("panels", "panels on their joints"),

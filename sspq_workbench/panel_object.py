@@ -65,8 +65,8 @@ class PanelSet(RecomputedFeature):
                      "plane")
         add_property(obj, "App::PropertyLength", "SplitDistance", "Panels",
                      "Largest distance of a panel corner from the shell: panels that cannot "
-                     "be planar that close to it are split into triangles (0: the shell's "
-                     "span / 500)")
+                     "be planar that close to it, or not within the tolerance at all, are split "
+                     "into triangles (0: the shell's span / 500)")
         add_property(obj, "App::PropertyVectorList", "InputVertices", "Quads",
                      "Vertices of the input PQ mesh")
         add_property(obj, "App::PropertyIntegerList", "FaceStart", "Quads",

@@ -23,10 +23,10 @@ V / A^(3/2), V the volume of the tetrahedron of the four corners, A the quad's a
 is continued by the edge two steps further round the vertex), before and after; the
 vertices' distance to the input surface and how far they moved (mm); the panels split into
 triangles because no planar panel could keep its corners within split_distance_mm of the
-surface (split_panels: the name of each split panel -> the names of its triangles, the
-first keeping the panel's name; planarize); glass area (m^2) and
-mass (kg, area x thickness x density); a histogram of the deviations after, in tenths of
-the tolerance with one bin for everything above it.
+surface, or within the tolerance at all (split_panels: the name of each split panel -> the
+names of its triangles, the first keeping the panel's name; planarize); glass area (m^2)
+and mass (kg, area x thickness x density); a histogram of the deviations after, in tenths
+of the tolerance with one bin for everything above it.
 """
 
 import base64
@@ -285,8 +285,8 @@ def write_report_html(path, summary, table, mesh):
             ("phi before / after (Eq. 8, rad)", f'{_fmt(summary["phi_before"])} / {_fmt(summary["phi"])}'),
             ("distance to the input surface, mean / max",
              f'{summary["mean_distance_mm"]:.4g} / {summary["max_distance_mm"]:.4g} mm'),
-            ("panels split into triangles (corners would end farther than "
-             f'{summary["split_distance_mm"]:.4g} mm from the surface)',
+            ("panels split into triangles (no planar panel there within the tolerance and "
+             f'{summary["split_distance_mm"]:.4g} mm of the surface)',
              ", ".join(f"{k} into {' '.join(v)}" for k, v in summary["split_panels"].items())
              or "none"),
             ("boundary vertices: largest distance from the input's boundary",

@@ -25,7 +25,8 @@ planar panels end up far from it. When a vertex ends farther than `split_distanc
 reference (default: the span / 500, the span being the reference's largest bounding-box
 extent), the panel around it (of four or more corners) that deviates most from its plane in
 the input, the one that pulled it off, is cut into triangles (always planar;
-panel_splitting) and the mesh is planarised again from its input positions, up to
+panel_splitting); so is every panel still above the tolerance when the planariser stalls or
+stops before a fold. Then the mesh is planarised again from its input positions, up to
 SPLIT_ROUNDS times (a panel at a time per far vertex splits about half as many panels as all
 of its panels at once: 13 against 20 on the L-shape vault's 1949, 6 against 15 of 59 on a
 coarse dome). split_from says which input face each output face comes from.
@@ -132,8 +133,9 @@ class Planarization(NamedTuple):
 
     def report_line(self):
         split = self.split_faces
-        split_text = (f"; {len(split)} panels split into triangles (corners farther than "
-                      f"{self.split_distance_mm:.3g} mm from the surface)" if len(split) else "")
+        split_text = (f"; {len(split)} panels split into triangles (no planar panel there "
+                      f"within the tolerance and {self.split_distance_mm:.3g} mm of the surface)"
+                      if len(split) else "")
         return (f"planarisation: {self.iterations} iterations, {STOP_REASONS[self.stop_reason]}; "
                 f"largest deviation {self.max_deviation_mm[0]:.3g} -> "
                 f"{self.max_deviation_mm[-1]:.3g} mm (tolerance {self.tolerance_mm:g} mm), "
@@ -147,8 +149,9 @@ def planarize(mesh, reference_V, reference_F, tolerance=DEFAULT_TOLERANCE,
     """Planarise the PolygonMesh `mesh` near the triangle surface (reference_V, reference_F),
     all in the same length unit (mm), until every panel deviates at most `tolerance` from
     its best-fit plane or max_iterations iterations have run; panels with a corner ending
-    farther than split_distance from the surface are split into triangles (module docstring;
-    None: span / SPAN_PER_SPLIT_DISTANCE; math.inf: never). Returns a Planarization.
+    farther than split_distance from the surface, or that stay above the tolerance where the
+    planariser stalls, are split into triangles (module docstring; None: span /
+    SPAN_PER_SPLIT_DISTANCE; math.inf: no panel is ever split). Returns a Planarization.
     progress: an optional sspq_workbench.progress.Progress, told per iteration the share done
     (the largest deviation's way down to the tolerance, on a log scale) as the fraction of
     its current stage.
@@ -173,13 +176,18 @@ def planarize(mesh, reference_V, reference_F, tolerance=DEFAULT_TOLERANCE,
                 mesh.V, mesh.start, mesh.index, reference_V, reference_F, tolerance,
                 int(max_iterations), weights.planarity, weights.closeness, weights.boundary,
                 weights.fairness, weights.position, weights.history, progress=report)
-            if out["max_distance"][-1] <= split_distance or split_round == SPLIT_ROUNDS:
+            unreachable = (np.zeros(mesh.face_count, dtype=bool)
+                           if out["stop_reason"] not in ("stalled", "folding") else
+                           helper.polygon_planes(out["V"], mesh.start, mesh.index)[2] > tolerance)
+            if split_distance == np.inf or split_round == SPLIT_ROUNDS or (
+                    out["max_distance"][-1] <= split_distance and not unreachable.any()):
                 break
             distance, _ = helper.reference_distances(out["V"], reference_V, reference_F)
-            far_faces = _faces_to_split(mesh, distance > split_distance)
-            if len(far_faces) == 0:
+            to_split = np.union1d(_faces_to_split(mesh, distance > split_distance),
+                                  np.flatnonzero(unreachable))
+            if len(to_split) == 0:
                 break
-            mesh, origin = split_into_triangles(mesh, far_faces, reference_V, reference_F)
+            mesh, origin = split_into_triangles(mesh, to_split, reference_V, reference_F)
             split_from = split_from[origin]
     return Planarization(PolygonMesh(out["V"], mesh.start, mesh.index),
                          out["stop_reason"], tolerance, out["max_deviation"],

@@ -246,6 +246,24 @@ def test_panels_that_cannot_stay_on_the_surface_are_split_into_triangles():
         sspq.PolygonMesh(result.mesh.V, grid.start, grid.index).areas().sum(), rel=1e-3)
 
 
+def test_panels_that_stall_above_the_tolerance_are_split_into_triangles():
+    # 580 mm panels on the 8000-face L-shape: unsplit, the planariser stalls 1.1 mm from
+    # planar with corners 47 mm off the shell; split where it stalls or strays, every panel
+    # ends within the tolerance and the span / 500 of the shell.
+    V, F = sspq.sample("lshape", faces=8000)
+    quads = sspq.remesh(V, F, panel_size=580.0).quads
+    unsplit = planarize(quads, V, F, tolerance=0.5, split_distance=math.inf)
+    assert unsplit.stop_reason == "stalled" and unsplit.max_deviation_mm[-1] > 0.5
+    assert len(unsplit.split_faces) == 0
+    result = planarize(quads, V, F, tolerance=0.5)
+    assert result.stop_reason == "tolerance"
+    assert max(plane_deviation(result.mesh.V[f])[0] for f in result.mesh.faces()) <= 0.5
+    distance, _ = helper.reference_distances(result.mesh.V, V, F)
+    assert distance.max() <= 10000.0 / 500
+    assert 0 < len(result.split_faces) < 0.2 * quads.face_count
+    assert all(len(f) == 3 for f in (result.mesh.faces()[g] for g in result.split_faces))
+
+
 def test_a_quad_is_split_along_the_diagonal_on_the_surface():
     # The reference is the quad folded along its diagonal 0-2: that diagonal lies on it, the
     # other one 50 mm off; likewise for a non-convex hexagon, ear clipping keeps every
