@@ -21,7 +21,8 @@ import re
 
 from .freecad_import import freecad_modules
 
-# OCCT's switch for the pcurves, and FreeCAD's preference that sets it at start-up.
+# OCCT's switch for the pcurves, and FreeCAD's preference that sets it at start-up (whose
+# default, for a user who never set it, is 1 on FreeCAD 0.20 and 0 from 0.21 on).
 SURFACE_CURVE_MODE = "write.surfacecurve.mode"
 SURFACE_CURVE_PREFERENCE = ("User parameter:BaseApp/Preferences/Mod/Part/General",
                             "WriteSurfaceCurveMode")
@@ -49,7 +50,8 @@ def export_step(path, solids, names):
             Import.export(objects, str(path))
         finally:  # OCCT's setting is global: give FreeCAD back the user's choice
             group, key = SURFACE_CURVE_PREFERENCE
-            Part.setStaticValue(SURFACE_CURVE_MODE, FreeCAD.ParamGet(group).GetInt(key, 1))
+            default = 1 if FreeCAD.Version()[:2] == ["0", "20"] else 0
+            Part.setStaticValue(SURFACE_CURVE_MODE, FreeCAD.ParamGet(group).GetInt(key, default))
     finally:
         FreeCAD.closeDocument(doc.Name)
 

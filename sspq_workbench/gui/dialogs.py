@@ -68,4 +68,5 @@ def _run_with_buttons(dialog, form):
     buttons.accepted.connect(dialog.accept)
     buttons.rejected.connect(dialog.reject)
     form.addRow(buttons)
-    return dialog.exec_() == QtGui.QDialog.Accepted
+    run = getattr(dialog, "exec", None) or dialog.exec_  # exec_ is deprecated in PySide6
+    return bool(run())  # QDialog.Accepted is 1 (a Python enum, not an int, in PySide6)

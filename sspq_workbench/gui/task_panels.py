@@ -57,7 +57,11 @@ class StagePanel:
     def getStandardButtons(self):
         from PySide import QtGui
 
-        return int(QtGui.QDialogButtonBox.Ok | QtGui.QDialogButtonBox.Cancel)
+        buttons = QtGui.QDialogButtonBox.Ok | QtGui.QDialogButtonBox.Cancel
+        try:
+            return int(buttons)
+        except TypeError:  # PySide6 (FreeCAD 1.x on Qt6): flags are enums, not ints
+            return buttons.value
 
     def accept(self):
         progress = FreeCADProgress(f"SSPQ {self.title.lower()}")
