@@ -119,10 +119,9 @@ def flat_outlines(mesh, planes):
 
 
 def quads_only(mesh):
-    """(V, Q) of the mesh's quads, unreferenced vertices dropped, and the kept vertex ids."""
-    Q = np.array([f for f in mesh.faces() if len(f) == 4])
-    used, inverse = np.unique(Q, return_inverse=True)
-    return mesh.V[used], inverse.reshape(Q.shape), used
+    """(V, Q) of the mesh's quads, unreferenced vertices dropped."""
+    quads = mesh.subset(mesh.corner_counts() == 4)
+    return quads.V, quads.index.reshape(-1, 4)
 
 
 def deviations(V, Q):
@@ -192,7 +191,7 @@ def measure(case, tolerance, repeats, with_solids, with_libigl):
             export_step(os.path.join(tmp, "panels.step"), solids, panel_names(len(solids)))
             row["time_step_s"] = time.perf_counter() - t0
     if with_libigl:
-        V, Q, used = quads_only(quads)
+        V, Q = quads_only(quads)
         W, seconds, version = run_libigl(V, Q, tolerance, 1)  # a single run: it can take 30 s
         dev = deviations(W, Q)
         d, _ = helper.reference_distances(W, ref_V, ref_F)

@@ -111,8 +111,6 @@ def rebuild_panels(obj, progress=None):
     """Rebuild the panel object `obj` from its inputs (the module docstring): planarise,
     make the solids, store the outputs, colour the panels by deviation (in the GUI). Raises
     SSPQError (Cancelled among them) or ValueError; `progress` sees PANEL_STAGES."""
-    import FreeCAD
-
     from .freecad_mesh import mesh_to_arrays
     from .panel_geometry import panel_names
     from .panels import build_panel_shape, color_panels_by_deviation

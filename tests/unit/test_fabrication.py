@@ -195,21 +195,30 @@ def test_remesh_output_of_the_square_vault_reaches_the_tolerance():
     assert to_boundary[result.held_boundary].max() < 3.0   # 2.1 mm measured
 
 
+HYPAR_C = 2000.0 ** 2 / 600.0  # z = (x - 1000) (y - 1000) / c over a 2 m square, mm
+
+
+def asymptotic_hypar_grid():
+    """(grid, V, F): a 10 x 10 grid of 160 mm quads along the asymptotic lines of the
+    hyperbolic paraboloid HYPAR_C, and the paraboloid as 80 x 80 squares in triangles."""
+    hypar = lambda x, y: (x - 1000) * (y - 1000) / HYPAR_C  # noqa: E731
+    grid = quad_grid(10, 10, 1600, 1600, lambda x, y: hypar(x + 200, y + 200))
+    grid = sspq.PolygonMesh(grid.V + [200.0, 200.0, 0.0], grid.start, grid.index)
+    V, F = grid_triangles(80, 2000, 2000, hypar)
+    return grid, V, F
+
+
 @pytest.mark.parametrize("tolerance", [0.5, 0.2])
 def test_asymptotic_grid_leaves_the_surface_rather_than_shrinking(tolerance):
     # z = (x - 1000) (y - 1000) / c: a 10 x 10 grid of 160 mm quads along the asymptotic
     # lines, twist tau = h^2 / c each. Planar within t needs the vertices to move along the
     # normal by (tau - 2 t) (i - 5) (j - 5), 25 (tau - 2 t) at the corners; shrinking the
     # grid in plan would flatten it too, at the cost of the panel layout.
-    c = 2000.0 ** 2 / 600.0
-    hypar = lambda x, y: (x - 1000) * (y - 1000) / c  # noqa: E731
-    grid = quad_grid(10, 10, 1600, 1600, lambda x, y: hypar(x + 200, y + 200))
-    grid = sspq.PolygonMesh(grid.V + [200.0, 200.0, 0.0], grid.start, grid.index)
-    V, F = grid_triangles(80, 2000, 2000, hypar)
+    grid, V, F = asymptotic_hypar_grid()
     result = planarize(grid, V, F, tolerance=tolerance, split_distance=math.inf)
     assert result.stop_reason == "tolerance"
     assert len(result.split_faces) == 0
-    needed = (160.0 ** 2 / c - 2 * tolerance) * 25
+    needed = (160.0 ** 2 / HYPAR_C - 2 * tolerance) * 25
     assert 0.5 * needed < result.max_distance_mm[-1] < 1.5 * needed   # 0.85 to 0.93 measured
     assert np.abs(result.mesh.V[:, :2] - grid.V[:, :2]).max() < 0.25 * needed   # 0.1 to 0.12
 
@@ -218,11 +227,7 @@ def test_panels_that_cannot_stay_on_the_surface_are_split_into_triangles():
     # The asymptotic grid above (the worst case: no planar quad fits it), whose planar panels
     # would end up to 150 mm off the 2 m hypar: with the default limit (span / 500 = 4 mm)
     # the panels with corners beyond it are cut into triangles, the rest planarised again.
-    c = 2000.0 ** 2 / 600.0
-    hypar = lambda x, y: (x - 1000) * (y - 1000) / c  # noqa: E731
-    grid = quad_grid(10, 10, 1600, 1600, lambda x, y: hypar(x + 200, y + 200))
-    grid = sspq.PolygonMesh(grid.V + [200.0, 200.0, 0.0], grid.start, grid.index)
-    V, F = grid_triangles(80, 2000, 2000, hypar)
+    grid, V, F = asymptotic_hypar_grid()
     result = planarize(grid, V, F, tolerance=0.5)
     assert result.split_distance_mm == pytest.approx(4.0)
     assert result.stop_reason == "tolerance"
