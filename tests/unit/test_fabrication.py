@@ -489,6 +489,9 @@ def test_bad_meshes_raise_clear_errors(change, error, message):
     ({"gap": -1}, "joint gap must be a length in mm >= 0"),
     ({"gap": 250}, "joint gap of 250 mm is too large for panel P0"),
     ({"tolerance": 0}, "tolerance must be a length in mm > 0"),
+    ({"split_distance": 0}, "split_distance must be a length in mm > 0"),
+    ({"split_distance": -20}, "split_distance must be a length in mm > 0"),
+    ({"split_distance": float("nan")}, "split_distance must be a length in mm > 0"),
     ({"units": "inch"}, "units must be one of mm, m"),
 ])
 def test_bad_parameters_raise_clear_errors(options, message):
