@@ -104,6 +104,15 @@ def _add_panel_options(parser, inputs):
                         help=f"length unit of {inputs} (default: mm); outputs are in mm")
 
 
+def _add_surface_option(parser):
+    from .reference_surface import SURFACES
+
+    parser.add_argument("--surface", choices=SURFACES, default=SURFACES[0],
+                        help="reference surface: smooth (the interpolating Loop surface "
+                             "through the mesh's vertices; default) or facets (its triangles "
+                             "themselves, e.g. a faceted gridshell)")
+
+
 def configure_convert(parser):
     from .convert import DEFAULT_PANEL_COUNT
 
@@ -117,6 +126,7 @@ def configure_convert(parser):
     _add_panel_options(parser, "the input mesh")
     parser.add_argument("--field", choices=("conjugate", "principal"), default="conjugate",
                         help="direction field of the panels (default: conjugate)")
+    _add_surface_option(parser)
 
 
 def run_convert(args):
@@ -126,13 +136,16 @@ def run_convert(args):
     source = args.mesh or bundled_sample_path("dome")
     result = convert(source, args.output, panel_size=args.panel_size, thickness=args.thickness,
                      gap=args.gap, tolerance=args.tolerance, split_distance=args.split_distance,
-                     units=args.units, field=args.field, progress=_stage_printer())
+                     units=args.units, field=args.field, surface=args.surface,
+                     progress=_stage_printer())
     s = result.summary
     checks = s["self_support"]
-    print(f"{source}: {s['panels']} panels of about {s['panel_size_mm']:.0f} mm; "
+    print(f"{source}: {s['panels']} panels of about {s['panel_size_mm']:.0f} mm "
+          f"({s['quads']} quads, {s['panels'] - s['quads']} other); "
           f"{s['within_tolerance']} within {s['tolerance_mm']:g} mm (largest deviation "
           f"{s['max_deviation_mm']:.3g} mm); gamma {s['gamma']:.3g}, phi {s['phi']:.3g}; "
-          f"distance to the shell max {s['max_distance_mm']:.3g} mm; glass "
+          f"distance to the {s['surface']} surface max {s['max_distance_mm']:.3g} mm "
+          f"(to the input's facets {s['max_facet_distance_mm']:.3g} mm); glass "
           f"{s['glass_area_m2']:.2f} m^2, {s['glass_mass_kg']:.0f} kg")
     if s["split_panels"]:
         print(f"{len(s['split_panels'])} panels split into triangles: no planar panel there "
@@ -284,6 +297,7 @@ def configure_remesh(parser):
                              "with --field principal the paper's MIQ baseline)")
     parser.add_argument("--eps", type=float, default=DEFAULT_EPS,
                         help="largest max|k|/min|k| of a free face (default: sqrt(3))")
+    _add_surface_option(parser)
     parser.add_argument("--report", help="JSON file for the measures and timings")
 
 
@@ -294,13 +308,14 @@ def run_remesh(args):
 
     V, F = read_mesh(args.mesh)
     result = remesh(V, F, panel_size=args.panel_size, field=args.field, eps=args.eps,
-                    direction_weight=args.direction_weight)
+                    direction_weight=args.direction_weight, surface=args.surface)
     write_polygon_mesh(args.output, result.quads)
     m, t = result.measures, result.timings
     print(f"{args.mesh}: {m['quads']} quads, {m['other_faces']} other faces, "
           f"{m['singularities']} singularities, gamma {m['gamma']:.3e} (interior quads "
           f"{m['gamma_interior']:.3e}), phi {m['phi']:.4f}, "
-          f"max distance {m['max_distance']:.3g}, flipped {m['flipped_faces']}"
+          f"max distance {m['max_distance']:.3g} (to the input's facets "
+          f"{m['max_facet_distance']:.3g}), flipped {m['flipped_faces']}"
           + (f"; input remeshed to edges of {m['input_remesh_edge']:.3g} "
              f"({m['input_remesh_reason']})" if m["input_remeshed"] else "")
           + f"; {t['total']:.2f} s -> {args.output}")
@@ -322,6 +337,7 @@ def configure_panels(parser):
     _add_panel_options(parser, "both input meshes")
     parser.add_argument("--no-step", action="store_true",
                         help="do not write panels.step (which needs FreeCAD)")
+    _add_surface_option(parser)
 
 
 def run_panels(args):
@@ -334,7 +350,8 @@ def run_panels(args):
     print(f"{args.quads}: {quads.face_count} panels; reference {args.reference}: {len(F)} triangles")
     result = fabricate(quads, V, F, out_dir=args.output, thickness=args.thickness, gap=args.gap,
                        tolerance=args.tolerance, split_distance=args.split_distance,
-                       units=args.units, step=not args.no_step, progress=_stage_printer())
+                       units=args.units, step=not args.no_step, surface=args.surface,
+                       progress=_stage_printer())
     s = result.summary
     print(result.planarization.report_line())
     print(f"{s['within_tolerance']} of {s['panels']} panels within {s['tolerance_mm']:g} mm; "

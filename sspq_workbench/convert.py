@@ -11,7 +11,9 @@ check of the input shell and of the panels, side by side in report.json (paper T
 "input", "panels" (bars on the joints only) and "panels_as_plates" (each panel's diagonals
 are bars too: rigid glass plates carry in-plane shear; docs/self_support.md says why a PQ
 mesh rarely stands on its joints alone).
-Every output is in millimetres; `units` names the input's length unit.
+Every output is in millimetres; `units` names the input's length unit. The reference surface
+(surface="smooth": the interpolating Loop surface through the input's vertices; "facets":
+the input's triangles) is made once by the remesh stage and used by the planariser too.
 """
 
 import math
@@ -64,14 +66,15 @@ def _read_shell(source):
 
 def convert(source, out_dir, panel_size=None, thickness=DEFAULT_THICKNESS, gap=DEFAULT_GAP,
             tolerance=DEFAULT_TOLERANCE, split_distance=None, units="mm", field="conjugate",
-            step=True, progress=None):
+            surface="smooth", step=True, progress=None):
     """Turn the shell `source` (see _read_shell) into glass panels written to `out_dir`:
     quads.obj, panels.step, report.json, report.csv, report.html, cutsheets.dxf and
     cutsheets.svg, all in mm. panel_size: target panel edge length in mm (default: about
     DEFAULT_PANEL_COUNT panels); thickness, gap, tolerance in mm; split_distance (mm): panels
     that cannot be planar with their corners this close to the shell are split into
     triangles (None: the span / 500; see planarize); units: the input's length
-    unit ("mm" or "m"); field: "conjugate" or "principal". Returns a ConvertResult.
+    unit ("mm" or "m"); field: "conjugate" or "principal"; surface: "smooth" or "facets"
+    (the reference surface, see sspq_workbench.remesh). Returns a ConvertResult.
     Raises InvalidMeshError, ParameterisationError, ValueError or FreeCADMissingError with
     a message that says what to change; nothing is written before the panels exist."""
     if units not in MM_PER_UNIT:
@@ -89,14 +92,14 @@ def convert(source, out_dir, panel_size=None, thickness=DEFAULT_THICKNESS, gap=D
 
         progress.stage("remesh")
         clock = time.perf_counter()
-        remeshed = remesh(V, F, panel_size=panel_size, field=field)
+        remeshed = remesh(V, F, panel_size=panel_size, field=field, surface=surface)
         timings["remesh"] = time.perf_counter() - clock
 
         progress.stage("fabricate")
         clock = time.perf_counter()
         fabricated = fabricate(remeshed.quads, V, F, out_dir=out_dir, thickness=thickness,
                                gap=gap, tolerance=tolerance, split_distance=split_distance,
-                               step=step)
+                               step=step, surface=remeshed.reference)
         timings["fabricate"] = time.perf_counter() - clock
 
         progress.stage("self_support")

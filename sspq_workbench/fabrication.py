@@ -13,6 +13,13 @@ With out_dir, it writes there: quads.obj (the planarised mesh), panels.step (one
 per panel, needs FreeCAD), report.json, report.csv, report.html, cutsheets.dxf,
 cutsheets.svg. Without out_dir nothing is written and FreeCAD is not needed. Every output
 is in mm whatever `units` the input is given in ("mm" or "m": both quads and reference).
+
+The planariser keeps the panels near the reference surface: with surface="smooth" (the
+default) the interpolating Loop surface through the vertices of (V, F)
+(sspq_workbench.reference_surface, refined for the quads' median edge as panel size), with
+"facets" the triangles of (V, F) themselves; or the ReferenceSurface the remesh stage used
+(RemeshResult.reference, built from the same V, F). Distances are reported to both the
+reference surface and the input's facets.
 """
 
 import os
@@ -33,6 +40,7 @@ from .planarize import (DEFAULT_MAX_ITERATIONS, DEFAULT_TOLERANCE, PlanarizeWeig
                         check_positive_length, planarize)
 from .polygon_mesh import PolygonMesh, write_polygon_mesh
 from .progress import as_progress
+from .reference_surface import ReferenceSurface, reference_surface
 
 MM_PER_UNIT = {"mm": 1.0, "m": 1000.0}
 # The quads must lie on the reference: a vertex farther than this share of the reference's
@@ -64,13 +72,15 @@ def fabricate(quads, reference_V, reference_F, out_dir=None, thickness=DEFAULT_T
               gap=DEFAULT_GAP, tolerance=DEFAULT_TOLERANCE, units="mm",
               density=GLASS_DENSITY, max_iterations=DEFAULT_MAX_ITERATIONS,
               weights=PlanarizeWeights(), split_distance=None, sheet_size=DEFAULT_SHEET,
-              step=True, progress=None):
+              step=True, surface="smooth", progress=None):
     """Planarise the PolygonMesh `quads` near the shell (reference_V, reference_F) to
     `tolerance` (mm), make its glass panels (thickness and joint gap in mm, density in
     kg/m^3) and, with out_dir, write the files of the module docstring (the STEP file only
     if `step`). `units`: the length unit of quads and reference ("mm" or "m").
     split_distance (mm): panels that cannot be planar with their corners this close to the
     shell are split into triangles (planarize; None: the span / 500).
+    surface: "smooth", "facets" or a ReferenceSurface of (reference_V, reference_F) in the
+    same units (module docstring).
     `progress`: a progress.Progress (stages STAGES). Returns a FabricationResult.
     Raises InvalidMeshError for unusable meshes or quads that are not on the reference,
     ValueError for a bad parameter (non-positive thickness, negative gap, a gap larger than
@@ -84,8 +94,9 @@ def fabricate(quads, reference_V, reference_F, out_dir=None, thickness=DEFAULT_T
     tolerance = check_positive_length(tolerance, "tolerance")
     scale = MM_PER_UNIT[units]
     reference_V, reference_F = as_triangle_mesh(reference_V, reference_F)
-    reference_V = reference_V * scale
     before = PolygonMesh(quads.V * scale, quads.start, quads.index)
+    reference = _reference(surface, reference_V, reference_F, quads)
+    reference, reference_V = reference.scaled(scale), reference_V * scale
     if out_dir is not None and step:
         freecad_modules("FreeCAD", "Part", "Import")  # before the work, not after it
     progress = as_progress(progress)
@@ -96,9 +107,9 @@ def fabricate(quads, reference_V, reference_F, out_dir=None, thickness=DEFAULT_T
     with progress.run(STAGES):
         progress.stage("planarize")
         clock = time.perf_counter()
-        start_distance, _ = helper.reference_distances(before.V, reference_V, reference_F)
-        _check_on_reference(start_distance, reference_V)
-        planarization = planarize(before, reference_V, reference_F, tolerance, max_iterations,
+        start_distance, _ = helper.reference_distances(before.V, reference.V, reference.F)
+        _check_on_reference(start_distance, reference.V)
+        planarization = planarize(before, reference.V, reference.F, tolerance, max_iterations,
                                   weights, split_distance, progress=progress)
         after = planarization.mesh
         before = PolygonMesh(before.V, after.start, after.index)  # the faces split, if any
@@ -108,11 +119,15 @@ def fabricate(quads, reference_V, reference_F, out_dir=None, thickness=DEFAULT_T
         clock = time.perf_counter()
         planes = panel_planes(after)
         outlines = panel_outlines(after, planes, gap)
-        distance, boundary_distance = helper.reference_distances(after.V, reference_V,
-                                                                 reference_F)
+        distance, boundary_distance = helper.reference_distances(after.V, reference.V,
+                                                                 reference.F)
+        facet_distance, _ = helper.reference_distances(after.V, reference_V, reference_F)
         table = panel_table(before, after, planes, outlines, distance, tolerance)
         summary = fabrication_summary(table, before, after, distance, boundary_distance,
-                                      planarization, tolerance, thickness, gap, density)
+                                      facet_distance, planarization, tolerance, thickness,
+                                      gap, density)
+        summary["surface"] = reference.surface
+        summary["reference_levels"] = reference.levels
         timings["measures"] = time.perf_counter() - clock
 
         if out_dir is not None:
@@ -150,6 +165,16 @@ def fabricate(quads, reference_V, reference_F, out_dir=None, thickness=DEFAULT_T
             timings["report"] = time.perf_counter() - clock
         summary["timings_s"] = timings
     return FabricationResult(after, table, summary, planarization, planes, outlines, files)
+
+
+def _reference(surface, V, F, quads):
+    """The ReferenceSurface of (V, F) that `surface` asks for (see fabricate)."""
+    if isinstance(surface, ReferenceSurface):
+        if surface.input_V.shape != V.shape or surface.input_F.shape != F.shape or not (
+                np.array_equal(surface.input_F, F) and np.allclose(surface.input_V, V)):
+            raise ValueError("the reference surface was not made from this shell (V, F)")
+        return surface
+    return reference_surface(V, F, float(np.median(quads.edge_lengths())), surface)
 
 
 def _check_on_reference(distance, reference_V):

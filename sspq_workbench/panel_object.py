@@ -12,7 +12,8 @@ Properties (lengths in mm):
              (copied into the Quads properties) and planarises it against the remesh's shell
              to Tolerance, so a change of the remesh rebuilds the panels. A shell (a
              Mesh::Feature): the Quads properties are the input PQ mesh, planarised against
-             the shell's mesh. Empty: the panels are made from the Quads as they are.
+             the shell. The reference surface is the remesh's (its Surface property, for its
+             PanelSize), or for a shell the smooth one (reference_surface). Empty: the panels are made from the Quads as they are.
   Thickness  glass thickness (default 10 mm); JointGap  gap between neighbouring panels
              (default 0; each panel shrinks by half of it along its edges);
   Tolerance  largest allowed corner distance from a panel's plane (default 0.5 mm);
@@ -34,6 +35,8 @@ commands call):
         # report.json, report.csv, report.html and a spreadsheet; result.summary, ...
     paths = export_panels(panels, "out/export")   # panels.step, cutsheets.dxf, .svg
 """
+
+import numpy as np
 
 from .errors import SSPQError
 from .feature_proxy import RESULT, RecomputedFeature, add_property
@@ -107,11 +110,26 @@ def reference_shell(obj):
     return source.Source if is_remesh(source) else source
 
 
+def reference_of(obj, quads):
+    """The ReferenceSurface the panel object `obj` with input `quads` is planarised
+    against (the module docstring), or None when it has no shell."""
+    from .freecad_mesh import mesh_to_arrays
+    from .reference_surface import reference_surface
+
+    shell = reference_shell(obj)
+    if shell is None:
+        return None
+    V, F = mesh_to_arrays(shell)
+    if is_remesh(obj.Source):
+        return reference_surface(V, F, obj.Source.PanelSize.Value,
+                                 str(getattr(obj.Source, "Surface", "smooth")))
+    return reference_surface(V, F, float(np.median(quads.edge_lengths())))
+
+
 def rebuild_panels(obj, progress=None):
     """Rebuild the panel object `obj` from its inputs (the module docstring): planarise,
     make the solids, store the outputs, colour the panels by deviation (in the GUI). Raises
     SSPQError (Cancelled among them) or ValueError; `progress` sees PANEL_STAGES."""
-    from .freecad_mesh import mesh_to_arrays
     from .panel_geometry import panel_names
     from .panels import build_panel_shape, color_panels_by_deviation
     from .planarize import planarize
@@ -123,10 +141,9 @@ def rebuild_panels(obj, progress=None):
         if is_remesh(obj.Source):
             set_quads(obj, remesh_quads(obj.Source))
         quads = input_quads(obj)
-        shell = reference_shell(obj)
-        if shell is not None:
-            reference_V, reference_F = mesh_to_arrays(shell)
-            planarization = planarize(quads, reference_V, reference_F, obj.Tolerance.Value,
+        reference = reference_of(obj, quads)
+        if reference is not None:
+            planarization = planarize(quads, reference.V, reference.F, obj.Tolerance.Value,
                                       split_distance=split_distance(obj))
             mesh, status = planarization.mesh, planarization.report_line()
         else:
@@ -206,15 +223,15 @@ def planarity_report(obj):
     PQ mesh, its shell and its parameters, writing nothing): a FabricationResult whose
     planarised mesh is the object's. Raises SSPQError when the panels have no shell."""
     from .fabrication import fabricate
-    from .freecad_mesh import mesh_to_arrays
 
-    shell = reference_shell(obj)
-    if shell is None:
+    quads = input_quads(obj)
+    reference = reference_of(obj, quads)
+    if reference is None:
         raise SSPQError(f"{obj.Label} has no shell to report against: set its Source")
-    reference_V, reference_F = mesh_to_arrays(shell)
-    return fabricate(input_quads(obj), reference_V, reference_F,
+    return fabricate(quads, reference.input_V, reference.input_F,
                      thickness=obj.Thickness.Value, gap=obj.JointGap.Value,
-                     tolerance=obj.Tolerance.Value, split_distance=split_distance(obj))
+                     tolerance=obj.Tolerance.Value, split_distance=split_distance(obj),
+                     surface=reference)
 
 
 def write_planarity_report(doc, obj, out_dir, progress=None):

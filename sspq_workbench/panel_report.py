@@ -13,7 +13,7 @@ corner count, glass area (m^2, of the outline as cut, so after the joint gap), l
 diagonal (mm: the largest distance between two corners that are not neighbours; a triangle's
 longest edge), planarity deviation before and after planarisation (mm: the largest distance
 of a corner from the panel's least-squares plane) and as a ratio to the longest diagonal,
-distance to the input surface (mm: the largest over the panel's corners), and whether the
+distance to the reference surface (mm: the largest over the panel's corners), and whether the
 deviation after is within the tolerance.
 
 Summary: counts, the largest deviations, the largest distance of a boundary vertex (one
@@ -21,7 +21,9 @@ that started on the input's boundary) from that boundary (mm), gamma (paper Eq. 
 V / A^(3/2), V the volume of the tetrahedron of the four corners, A the quad's area) and phi
 (Eq. 8, radians, over the regular vertices: interior vertices of valence 4, where each edge
 is continued by the edge two steps further round the vertex), before and after; the
-vertices' distance to the input surface and how far they moved (mm); the panels split into
+vertices' distance to the reference surface (max_distance_mm, mean_distance_mm) and to the
+input's facets (max_facet_distance_mm, mean_facet_distance_mm) and how far they moved (mm);
+the panels split into
 triangles because no planar panel could keep its corners within split_distance_mm of the
 surface, or within the tolerance at all (split_panels: the name of each split panel -> the
 names of its triangles, the first keeping the panel's name; planarize); glass area (m^2)
@@ -139,10 +141,12 @@ def deviation_histogram(deviation, tolerance):
 
 
 def fabrication_summary(table, before, after, vertex_distance, boundary_distance,
-                        planarization, tolerance, thickness, gap, density=GLASS_DENSITY):
+                        facet_distance, planarization, tolerance, thickness, gap,
+                        density=GLASS_DENSITY):
     """The summary of a panelling as a JSON-safe dict (see the module docstring); lengths in
-    mm, areas in m^2, masses in kg, phi in radians. vertex_distance, boundary_distance: per
-    vertex of `after`, its distance to the input surface and to the input's boundary."""
+    mm, areas in m^2, masses in kg, phi in radians. vertex_distance, boundary_distance,
+    facet_distance: per vertex of `after`, its distance to the reference surface, to the
+    reference's boundary and to the input's facets."""
     from ._native import helper
     measures_before = helper.quad_mesh_measures(before.V, before.start, before.index)
     measures_after = helper.quad_mesh_measures(after.V, after.start, after.index)
@@ -169,6 +173,8 @@ def fabrication_summary(table, before, after, vertex_distance, boundary_distance
         "regular_vertices": int(measures_after["regular_vertex_count"]),
         "max_distance_mm": float(vertex_distance.max()),
         "mean_distance_mm": float(vertex_distance.mean()),
+        "max_facet_distance_mm": float(facet_distance.max()),
+        "mean_facet_distance_mm": float(facet_distance.mean()),
         "split_distance_mm": float(planarization.split_distance_mm),
         "split_panels": {table.names[f]: [table.names[g] for g in
                                           np.flatnonzero(planarization.split_from == f)]
@@ -283,8 +289,10 @@ def write_report_html(path, summary, table, mesh):
              f'{summary["max_deviation_before_mm"]:.4g} / {summary["max_deviation_mm"]:.4g} mm'),
             ("gamma before / after (Eq. 9)", f'{_fmt(summary["gamma_before"])} / {_fmt(summary["gamma"])}'),
             ("phi before / after (Eq. 8, rad)", f'{_fmt(summary["phi_before"])} / {_fmt(summary["phi"])}'),
-            ("distance to the input surface, mean / max",
+            ("distance to the reference surface, mean / max",
              f'{summary["mean_distance_mm"]:.4g} / {summary["max_distance_mm"]:.4g} mm'),
+            ("distance to the input's facets, mean / max",
+             f'{summary["mean_facet_distance_mm"]:.4g} / {summary["max_facet_distance_mm"]:.4g} mm'),
             ("panels split into triangles (no planar panel there within the tolerance and "
              f'{summary["split_distance_mm"]:.4g} mm of the surface)',
              ", ".join(f"{k} into {' '.join(v)}" for k, v in summary["split_panels"].items())

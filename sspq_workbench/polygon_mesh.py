@@ -119,6 +119,12 @@ class PolygonMesh:
         """(m,) face areas (the norms of vector_areas), in the mesh's unit squared."""
         return np.linalg.norm(self.vector_areas(), axis=1)
 
+    def edge_lengths(self):
+        """(len(index),) per corner, the length of the edge to the next corner of its face
+        (interior edges appear once per side), in the mesh's unit."""
+        return np.linalg.norm(self.V[self.index[self._next_corner()]] - self.V[self.index],
+                              axis=1)
+
     def longest_diagonals(self):
         """(m,) largest distance between two corners of a face that are not neighbours (a
         triangle's longest edge), in the mesh's unit."""

@@ -7,13 +7,20 @@ direction field -> cut graph -> seamless integer-grid map -> quad extraction -> 
     result.quads                 # PolygonMesh: quads and trimmed boundary polygons
     result.measures["gamma"], result.measures["phi"], result.timings["total"]
 
-Stages: refine, field (sspq_workbench.conjugate_field, mode "conjugate": the paper's field, or
+Stages: refine (the reference surface, and remeshing where needed), field (sspq_workbench.conjugate_field, mode "conjugate": the paper's field, or
 "principal": the smoothed principal cross), cut_graph, parameterisation (integer_grid_map),
-extraction (quad_extraction), measures. Refine: an input that is coarse (mean edge longer than
-panel_size / 1.5: it cannot carry a map with panels of that size) or badly shaped (more than 1%
-of its triangles with an angle below 10 degrees: slivers spoil the curvature and the map) is
-remeshed by CGAL's isotropic remeshing (helper.isotropic_remesh: vertices on the input surface,
-boundary kept on the input's boundary) to edges of panel_size / 3, or for a badly shaped but
+extraction (quad_extraction), measures. Refine: with surface="smooth" (the default) the
+reference surface is the interpolating Loop surface through the input's vertices
+(sspq_workbench.reference_surface: for an input whose mean edge is longer than
+panel_size / 1.5, a fine triangle mesh on it with edges of about panel_size / 3, at most
+200k faces; a finer input is its own reference), so that curvature,
+field, map and panel corners come from the smooth shell rather than from the facets of a
+coarse thrust network; surface="facets" takes the input's triangles themselves (a faceted
+gridshell). A reference mesh that is still coarse (mean edge longer than panel_size / 1.5:
+it cannot carry a map with panels of that size; with "facets", or where the face limit stops
+the subdivision) or badly shaped (more than 1% of its triangles with an angle below 10
+degrees: slivers spoil the curvature and the map) is remeshed by CGAL's isotropic remeshing
+(helper.isotropic_remesh: vertices on the reference mesh, boundary kept on its boundary) to edges of panel_size / 3, or for a badly shaped but
 fine input to its own resolution (the edge of an equilateral triangle of its mean area, at
 least panel_size / 10); the measures say so (input_remeshed, input_remesh_edge,
 input_remesh_reason). Parameterisation: integer_grid_map with the direction rows of the MIQ
@@ -24,13 +31,15 @@ keeping the map with fewer folds; measures["direction_weight"] says which. With
 direction_weight=1 the map is made once, with plain MIQ (Bommes et al.'s energy), and
 field="principal" with direction_weight=1 is the paper's MIQ baseline (its Table 2);
 field="principal" with the default weight is the principal cross with the weighted energy, not
-MIQ. Distances are measured against the original input, not the remeshed one.
+MIQ. Distances are measured against the reference surface and the input's facets, not
+the remeshed mesh.
 Measures: gamma (paper Eq. 9, over the quads, dimensionless), gamma_interior (the same over
 the interior quads, those with no corner on the boundary: the grid's own cells, as in the
 paper; a quad with a corner on the boundary is a cell trimmed by it, and along a straight
 support, which is an asymptotic line of the shell, such a panel is twisted whatever the
 field), interior_quads, phi (Eq. 8, radians, over interior valence-4 vertices), quads, other_faces, valence histogram, max_distance and
-mean_distance of the vertices to the input surface (model units), per-panel planarity
+mean_distance of the vertices to the reference surface, max_facet_distance and
+mean_facet_distance to the input's facets (model units), per-panel planarity
 deviation (largest vertex distance to the best-fit plane, model units) and its ratio to the
 panel's longest diagonal (max over panels), area_ratio (panel area / input area),
 flipped_faces (triangles with non-positive (s, t) area left after the repair), singularities,
@@ -57,13 +66,13 @@ from .mesh_arrays import as_triangle_mesh
 from .polygon_mesh import PolygonMesh
 from .progress import as_progress
 from .quad_extraction import extract_quads
+from .reference_surface import (COARSE_EDGE_RATIO, EDGE_RATIO as REMESH_EDGE_RATIO,
+                                ReferenceSurface, parent_faces, reference_surface)
 
 STAGES = ("refine", "field", "cut_graph", "parameterisation", "extraction", "measures")
-COARSE_EDGE_RATIO = 1.5     # an input whose mean edge exceeds panel_size / this is coarse
 SLIVER_ANGLE_DEG = 10.0     # a triangle with a smaller angle is a sliver
 MAX_SLIVER_SHARE = 0.01     # an input with more slivers than this share is badly shaped
-REMESH_EDGE_RATIO = 3.0     # remeshed inputs get edges of panel_size / this ...
-MAX_REMESH_EDGE_RATIO = 10.0  # ... or of their own resolution, but not below panel_size / this
+MAX_REMESH_EDGE_RATIO = 10.0  # remeshed to their own resolution, but not below panel_size / this
 MAX_FOLDED_SHARE = 1e-3     # more triangles left folded than this share: try plain MIQ
 MAX_REMESHED_FACES = 2_000_000  # a larger remeshed input would take minutes and gigabytes
 
@@ -76,9 +85,10 @@ class RemeshResult:
     measures: dict = dataclass_field(default_factory=dict)
     timings: dict = dataclass_field(default_factory=dict)
     singularity_count: int = 0
-    refined_V: np.ndarray = None   # the triangle mesh the map lives on (the input unless
-                                   # it was remeshed)
+    refined_V: np.ndarray = None   # the triangle mesh the map lives on (the reference
+                                   # mesh unless it was remeshed)
     refined_F: np.ndarray = None
+    reference: ReferenceSurface = None  # the reference surface (its fine mesh and the input)
 
 
 def smallest_angles(V, F):
@@ -159,14 +169,17 @@ def _check(panel_size, field, eps, direction_weight):
             f"direction_weight must be >= 1 (1 = plain MIQ), got {direction_weight!r}")
 
 
-def quad_mesh_report(quads, reference_V, reference_F):
-    """The measures of a polygon mesh against its reference surface (module docstring)."""
+def quad_mesh_report(quads, reference_V, reference_F, input_V=None, input_F=None):
+    """The measures of a polygon mesh against its reference surface (module docstring) and,
+    given, against the input's facets (input_V, input_F; default: the reference)."""
     from ._native import helper
 
     m = helper.quad_mesh_measures(quads.V, quads.start, quads.index)
     ring_start, _, on_boundary = helper.polygon_vertex_rings(quads.V, quads.start, quads.index)
     valence = np.diff(ring_start)
     to_surface, _ = helper.reference_distances(quads.V, reference_V, reference_F)
+    to_facets = to_surface if input_V is None else helper.reference_distances(
+        quads.V, input_V, input_F)[0]
     _, _, deviation = helper.polygon_planes(quads.V, quads.start, quads.index)
     corners = quads.corner_counts()
     diagonal = quads.longest_diagonals()
@@ -187,6 +200,8 @@ def quad_mesh_report(quads, reference_V, reference_F):
         "interior_valence_histogram": {int(k): int(c) for k, c in enumerate(interior_valence) if c},
         "vertices": int(len(quads.V)),
         "max_distance": float(to_surface.max()), "mean_distance": float(to_surface.mean()),
+        "max_facet_distance": float(to_facets.max()),
+        "mean_facet_distance": float(to_facets.mean()),
         "max_planarity_deviation": float(deviation[quad].max()) if quad.any() else 0.0,
         "max_planarity_deviation_ratio": float((deviation[quad] / diagonal[quad]).max())
         if quad.any() else 0.0,
@@ -196,7 +211,7 @@ def quad_mesh_report(quads, reference_V, reference_F):
 
 def remesh(V, F=None, panel_size=None, field="conjugate", eps=DEFAULT_EPS,
            alignment=DEFAULT_ALIGNMENT, direction_weight=DIRECTION_WEIGHT, directions=None,
-           progress=None):
+           surface="smooth", progress=None):
     """Quad-dominant panel mesh of a triangle mesh (see the module docstring).
 
     V, F: vertex positions (n, 3) and triangles (m, 3); or, with F omitted, a FreeCAD mesh.
@@ -213,6 +228,8 @@ def remesh(V, F=None, panel_size=None, field="conjugate", eps=DEFAULT_EPS,
     planes (e.g. an exact field), used instead of computing the field (on a remeshed input
     each new face takes those of the input face nearest it); their matchings are found by
     transport (cut_graph.frame_matching).
+    surface: the reference surface, "smooth" (the interpolating Loop surface through the
+    input's vertices) or "facets" (the input's triangles); module docstring.
     progress: a progress.Progress (stages STAGES); cancelling raises Cancelled.
     Returns a RemeshResult.
     """
@@ -234,12 +251,18 @@ def remesh(V, F=None, panel_size=None, field="conjugate", eps=DEFAULT_EPS,
             raise ParameterisationError(
                 f"panel size {panel_size:g} is larger than half the shell's extent "
                 f"({extent:g}): no panel mesh can be made")
-        V1, F1, origin = V0, F0, None
-        target_edge, reason = input_remeshing(V0, F0, float(panel_size))
+        reference = reference_surface(V0, F0, float(panel_size), surface)
+        V1, F1 = reference.V, reference.F
+        # origin: per face of the map mesh, the input face it lies on
+        origin = parent_faces(len(F0), reference.levels, len(F1)) if reference.levels else None
+        if reference.levels:
+            across = helper.validate_mesh(V1, F1)["face_across"]
+        target_edge, reason = input_remeshing(V1, F1, float(panel_size))
         if target_edge is not None:
             try:  # the mesh is valid: what can fail is the face limit
-                V1, F1, origin = helper.isotropic_remesh(V0, F0, target_edge,
-                                                         max_faces=MAX_REMESHED_FACES)
+                V1, F1, remeshed_origin = helper.isotropic_remesh(
+                    reference.V, reference.F, target_edge, max_faces=MAX_REMESHED_FACES)
+                origin = remeshed_origin if origin is None else origin[remeshed_origin]
             except InvalidMeshError as exc:
                 raise ParameterisationError(
                     f"panel size {panel_size:g} is too small for this input ({reason}): "
@@ -309,8 +332,10 @@ def remesh(V, F=None, panel_size=None, field="conjugate", eps=DEFAULT_EPS,
 
         progress.stage("measures")
         t = time.perf_counter()
-        measures = quad_mesh_report(quads, V0, F0)
+        measures = quad_mesh_report(quads, reference.V, reference.F, V0, F0)
         measures.update({
+            "surface": surface, "reference_levels": reference.levels,
+            "reference_faces": int(len(reference.F)),
             "panel_size": float(panel_size), "field": field, "eps": float(eps),
             "alignment": float(alignment), "direction_weight": weight,
             "input_faces": int(len(F0)), "map_faces": int(len(F1)),
@@ -329,4 +354,4 @@ def remesh(V, F=None, panel_size=None, field="conjugate", eps=DEFAULT_EPS,
     return RemeshResult(quads=quads, face=cleanup.face, barycentric=cleanup.barycentric,
                         measures=measures, timings=timings,
                         singularity_count=singularities,
-                        refined_V=V1, refined_F=F1)
+                        refined_V=V1, refined_F=F1, reference=reference)

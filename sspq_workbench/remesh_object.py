@@ -13,12 +13,14 @@ make_remesh adds "Remesh", a Part::FeaturePython (proxy RemeshFeature). Inputs: 
 to the shell, a Mesh::Feature), PanelSize (target panel edge length h), Field ("conjugate" or
 "principal"), Eps (free-face threshold of the conjugate field), Alignment (the field's
 smoothing strength: its pull towards the principal directions, conjugate_field's
-`alignment`; smaller is smoother). Its Shape is a shell of one planar face per panel
+`alignment`; smaller is smoother), Surface (the reference surface: "smooth", the
+interpolating Loop surface through the shell's vertices, or "facets", its triangles; see
+sspq_workbench.remesh). Its Shape is a shell of one planar face per panel
 (remesh_document.pq_shell: each panel's corners projected onto its best-fit plane). Outputs
 (read-only): the panel mesh as a PolygonMesh in CSR form
 (Vertices, FaceStart, FaceCorners; remesh_quads(obj) reads it back), Gamma (paper Eq. 9),
 GammaInterior (the same over the quads with no corner on the boundary), Phi (Eq. 8, rad), Quads, OtherFaces, Singularities, MaxDistance (mm, of the vertices from
-the shell), MaxProjection (mm, the largest corner move onto a panel's plane) and Status (one
+the reference surface), MaxFacetDistance (mm, from the shell's facets), MaxProjection (mm, the largest corner move onto a panel's plane) and Status (one
 line). Changing an input, or the shell's mesh, recomputes it, and with it the panel objects
 made from it (panel_object.make_panels).
 
@@ -41,6 +43,7 @@ from .freecad_mesh import mesh_to_arrays
 from .polygon_mesh import PolygonMesh
 from .progress import as_progress
 from .remesh import remesh
+from .reference_surface import SURFACES
 from .remesh_document import pq_shell
 
 REMESH_TYPE = "SSPQ::Remesh"
@@ -114,6 +117,10 @@ class RemeshFeature(RecomputedFeature):
         add_property(obj, "App::PropertyFloat", "Alignment", "Remesh",
                      "Smoothing strength: pull of the field towards the principal directions "
                      "(>= 0; smaller is smoother)", value=DEFAULT_ALIGNMENT)
+        add_property(obj, "App::PropertyEnumeration", "Surface", "Remesh",
+                     "smooth: the interpolating Loop surface through the shell's vertices; "
+                     "facets: the shell's triangles themselves (a faceted gridshell)",
+                     value=list(SURFACES), default=SURFACES[0])
         add_property(obj, "App::PropertyVectorList", "Vertices", "Result",
                      "Vertices of the panel mesh", RESULT)
         add_property(obj, "App::PropertyIntegerList", "FaceStart", "Result",
@@ -136,7 +143,10 @@ class RemeshFeature(RecomputedFeature):
         add_property(obj, "App::PropertyInteger", "Singularities", "Result",
                      "Singularities of the direction field", RESULT)
         add_property(obj, "App::PropertyLength", "MaxDistance", "Result",
-                     "Largest distance of a panel-mesh vertex from the shell", RESULT)
+                     "Largest distance of a panel-mesh vertex from the reference surface",
+                     RESULT)
+        add_property(obj, "App::PropertyLength", "MaxFacetDistance", "Result",
+                     "Largest distance of a panel-mesh vertex from the shell's facets", RESULT)
         add_property(obj, "App::PropertyLength", "MaxProjection", "Result",
                      "Largest distance a panel corner was moved onto its best-fit plane for the "
                      "shape", RESULT)
@@ -157,7 +167,8 @@ def update_remesh(obj, progress=None):
         raise SSPQError("no shell: set the Source property to a mesh object")
     V, F = mesh_to_arrays(source)
     result = remesh(V, F, panel_size=float(obj.PanelSize.Value), field=str(obj.Field),
-                    eps=float(obj.Eps), alignment=float(obj.Alignment), progress=progress)
+                    eps=float(obj.Eps), alignment=float(obj.Alignment),
+                    surface=str(obj.Surface), progress=progress)
     shell, max_projection = pq_shell(result.quads)
     progress.check()
     measures = result.measures
@@ -170,6 +181,7 @@ def update_remesh(obj, progress=None):
     obj.OtherFaces = measures["other_faces"]
     obj.Singularities = int(measures["singularities"])
     obj.MaxDistance = measures["max_distance"]
+    obj.MaxFacetDistance = measures["max_facet_distance"]
     obj.MaxProjection = max_projection
     obj.Status = summary_line(source.Label, result)
     return result
@@ -181,7 +193,8 @@ def summary_line(label, result):
     return (f"{label}: {m['quads']} quads and {m['other_faces']} other panels at "
             f"{m['panel_size']:g} mm ({m['field']} field, eps {m['eps']:.3g}, alignment "
             f"{m['alignment']:g}, {m['singularities']} singularities), gamma {m['gamma']:.3g}, phi "
-            f"{m['phi']:.3g} rad, max distance to the shell {m['max_distance']:.3g} mm, "
+            f"{m['phi']:.3g} rad, max distance to the {m['surface']} surface "
+            f"{m['max_distance']:.3g} mm (to the facets {m['max_facet_distance']:.3g} mm), "
             f"{result.timings['total']:.2f} s")
 
 
@@ -198,10 +211,12 @@ def remesh_quads(obj):
 
 
 def make_remesh(doc, mesh_obj, panel_size=None, field=DEFAULT_FIELD, eps=DEFAULT_EPS,
-                alignment=DEFAULT_ALIGNMENT, name="Remesh", progress=None):
+                alignment=DEFAULT_ALIGNMENT, surface=SURFACES[0], name="Remesh",
+                progress=None):
     """Add the panel mesh of the Mesh::Feature `mesh_obj` to `doc` as a Remesh object (see
     the module docstring), compute it and return it. panel_size: target panel edge length
-    in mm; None picks default_panel_size of the shell's area. Raises SSPQError (Cancelled
+    in mm; None picks default_panel_size of the shell's area; surface: "smooth" or
+    "facets" (the reference surface). Raises SSPQError (Cancelled
     when `progress` was cancelled, ParameterisationError when the shell cannot hold panels
     of that size) or ValueError for bad parameters, after removing what it added; the
     caller opens and commits the undo transaction."""
@@ -209,6 +224,8 @@ def make_remesh(doc, mesh_obj, panel_size=None, field=DEFAULT_FIELD, eps=DEFAULT
 
     if field not in MODES:
         raise ValueError(f"unknown field {field!r}: use one of {', '.join(MODES)}")
+    if surface not in SURFACES:
+        raise ValueError(f"surface must be one of {', '.join(SURFACES)}, got {surface!r}")
     if not (hasattr(mesh_obj, "isDerivedFrom") and mesh_obj.isDerivedFrom("Mesh::Feature")):
         raise SSPQError(f"the remesh needs a mesh object, got "
                         f"{getattr(mesh_obj, 'TypeId', type(mesh_obj).__name__)}")
@@ -226,6 +243,7 @@ def make_remesh(doc, mesh_obj, panel_size=None, field=DEFAULT_FIELD, eps=DEFAULT
         obj.Field = field
         obj.Eps = float(eps)
         obj.Alignment = float(alignment)
+        obj.Surface = surface
         if FreeCAD.GuiUp:
             from .gui import stage_views
             stage_views.ViewProviderRemesh(obj.ViewObject)

@@ -6,8 +6,8 @@ Each panel makes a stage's parametric object from its input, or edits an existin
 - FieldTaskPanel: the conjugate field of a mesh (field mode, free-face threshold eps,
   smoothing strength = alignment, curvature method; field_object.make_field);
 - RemeshTaskPanel: the PQ mesh of a mesh (panel size h, with a live estimate of the panel
-  count, shell area / h^2; field mode; eps; smoothing strength = alignment;
-  remesh_object.make_remesh);
+  count, shell area / h^2; field mode; eps; smoothing strength = alignment; reference
+  surface, smooth or facets; remesh_object.make_remesh);
 - PanelsTaskPanel: the glass panels of a PQ mesh (thickness, joint gap, planarity
   tolerance, split distance (0: the span / 500); panel_object.make_panels).
 Lengths are shown and stored in mm, FreeCAD's internal unit.
@@ -27,6 +27,7 @@ import FreeCADGui
 import sspq_workbench
 from sspq_workbench import field_object, panel_object, remesh_object
 from sspq_workbench.conjugate_field import MODES
+from sspq_workbench.reference_surface import SURFACES
 from sspq_workbench.curvature import METHODS as CURVATURE_METHODS
 from sspq_workbench.gui.progress import FreeCADProgress
 from sspq_workbench.gui.transactions import ANTICIPATED, abort, report_error
@@ -219,8 +220,9 @@ class RemeshTaskPanel(ParametricStagePanel):
     title = "PQ remesh"
     window_title = "SSPQ PQ remesh"
     properties = {"panel_size": ("panelSizeBox", "PanelSize"), "field": ("fieldBox", "Field"),
-                  "eps": ("epsBox", "Eps"), "alignment": ("alignmentBox", "Alignment")}
-    choices = {"fieldBox": MODES}
+                  "eps": ("epsBox", "Eps"), "alignment": ("alignmentBox", "Alignment"),
+                  "surface": ("surfaceBox", "Surface")}
+    choices = {"fieldBox": MODES, "surfaceBox": SURFACES}
 
     def __init__(self, input_obj=None, edited_obj=None):
         shell = input_obj if edited_obj is None else edited_obj.Source
@@ -236,7 +238,7 @@ class RemeshTaskPanel(ParametricStagePanel):
     def defaults(self):
         return {"panel_size": remesh_object.default_panel_size(self.area),
                 "field": remesh_object.DEFAULT_FIELD, "eps": remesh_object.DEFAULT_EPS,
-                "alignment": remesh_object.DEFAULT_ALIGNMENT}
+                "alignment": remesh_object.DEFAULT_ALIGNMENT, "surface": SURFACES[0]}
 
     def describe(self):
         shell = self.input_obj if self.edited_obj is None else self.edited_obj.Source
