@@ -190,7 +190,11 @@ def quad_mesh_report(quads, reference_V, reference_F, input_V=None, input_F=None
     interior = quad & ~touches_boundary
     gamma_interior = math.nan
     if interior.any():
-        cells = quads.subset(interior)
+        # Each interior quad with corners of its own: the quads alone need not form a
+        # manifold mesh (two may share only a vertex), and Eq. 9 is a mean over quads.
+        corners_of = quads.index[np.repeat(interior, corners)]
+        cells = PolygonMesh(quads.V[corners_of], 4 * np.arange(interior.sum() + 1),
+                            np.arange(len(corners_of)))
         gamma_interior = helper.quad_mesh_measures(cells.V, cells.start, cells.index)["gamma"]
     return {
         "gamma": float(m["gamma"]), "gamma_interior": float(gamma_interior),

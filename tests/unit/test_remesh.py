@@ -104,6 +104,31 @@ def test_gamma_interior_leaves_out_the_quads_on_the_boundary():
     assert m["gamma"] == pytest.approx(4 * one / 9, rel=1e-12)
 
 
+def test_gamma_interior_of_interior_quads_that_share_only_a_vertex():
+    """Issue 13: the interior quads of a valid panel mesh need not form a manifold mesh
+    (here two of them meet only at the vertex (3, 3), its other two quads touching holes);
+    gamma_interior is still their mean, not an error about an internal vertex."""
+    n = 6
+    index = {(x, y): (n + 1) * y + x for y in range(n + 1) for x in range(n + 1)}
+    V = np.array([(x, y, 0.05 * x * y * (x - y)) for y in range(n + 1) for x in range(n + 1)],
+                 dtype=float)
+    holes = {(1, 4), (4, 1)}
+    cells = [[index[x, y], index[x + 1, y], index[x + 1, y + 1], index[x, y + 1]]
+             for y in range(n) for x in range(n) if (x, y) not in holes]
+    quads = sspq.PolygonMesh.from_faces(V, cells)
+    F = np.array([[a, b, c] for a, b, c, d in cells] + [[a, c, d] for a, b, c, d in cells])
+    m = quad_mesh_report(quads, V, F)
+    _, _, on_boundary = helper.polygon_vertex_rings(quads.V, quads.start, quads.index)
+    interior = [c for c in cells if not on_boundary[c].any()]
+    assert [index[2, 2], index[3, 2], index[3, 3], index[2, 3]] in interior
+    assert [index[3, 3], index[4, 3], index[4, 4], index[3, 4]] in interior
+    assert [index[2, 3], index[3, 3], index[3, 4], index[2, 4]] not in interior
+    each = [helper.quad_mesh_measures(V[c], np.array([0, 4]), np.arange(4))["gamma"]
+            for c in interior]
+    assert m["interior_quads"] == len(interior)
+    assert m["gamma_interior"] == pytest.approx(np.mean(each), rel=1e-12)
+
+
 def test_frame_matching_agrees_with_the_field():
     V, F = sspq.sample("lshape", faces=4000)
     field = sspq.conjugate_field(V, F)
