@@ -8,10 +8,13 @@
 Accuracy: the interpolating Loop surface (sspq_workbench.reference_surface) against OpenMesh's
 interpolating modified butterfly (bench/peers/openmesh_butterfly.cpp, compiled here with g++
 against Debian's OpenMesh) and the input facets themselves, on the coarse (~500 faces) sphere,
-cylinder and torus samples, both schemes subdivided LEVELS times: largest distance of the fine
-mesh's vertices to the exact surface (/ radius), the mean curvature averaged over the faces
-(/ exact - 1), and per face |k - k_exact| / max(|k1|, |k2|) exact for both principal curvatures
-(mean and max). Curvature: sspq_workbench.curvature (the "ring" method) on the fine mesh, the
+cylinder and torus samples and a 2k-face torus with a jittered grid, both schemes subdivided
+LEVELS times: largest distance of the fine mesh's vertices to the exact surface (/ radius),
+the mean curvature averaged over the faces (/ exact - 1), and per face
+|k - k_exact| / max(|k1|, |k2|) exact for both principal curvatures (mean and max). Thrust
+networks: the spread of the mean curvature (standard deviation / mean over the faces within
+0.6 of the radius) of the Loop surface through the dome sample at 400 and 2000 faces, against
+the 32k-face dome itself: how bumpy the smooth surface through a coarse network is. Curvature: sspq_workbench.curvature (the "ring" method) on the fine mesh, the
 exact one at the face centroids; the cylinder's faces within a radius of its ends are left out.
 
 Pipeline: every sample shell at COARSE_FACES faces, in metres (V / 1000, units="m"), at the
@@ -19,8 +22,8 @@ default panel size (about 500 panels) and at about 300 and 1500 panels, remeshed
 fabricated (planarised, split where needed; no files) once with surface="smooth" and once
 with surface="facets" (the input's triangles, as before issue 13): quads share of the final
 panels, share within the tolerance, gamma before and after planarisation, the largest corner
-distance to the reference surface and to the input's facets (mm and span / distance), panels
-split, time. Each run is a fresh process; a failure is recorded with its message.
+distance to the reference surface, to the input's facets and to the smooth surface (mm and
+span / distance), panels split, time. Each run is a fresh process; a failure is recorded with its message.
 """
 
 import argparse
@@ -37,8 +40,10 @@ sys.path.insert(0, str(ROOT))
 
 from machine import machine_summary  # noqa: E402
 
-ANALYTIC = ("sphere", "cylinder", "torus")
-ANALYTIC_FACES = 500
+# (name, sample parameters, faces): the coarse analytic samples, and a torus whose grid is
+# jittered by 20% of a cell (irregular spacing, as in the thrust networks' lattices)
+ANALYTIC = (("sphere", {}, 500), ("cylinder", {}, 500), ("torus", {}, 500),
+            ("torus", {"jitter": 0.2}, 2000))
 LEVELS = 3
 SHELLS = ("dome", "square", "rect", "lshape", "holes", "anisotropic")
 COARSE_FACES = 2000
@@ -79,8 +84,8 @@ def accuracy_rows():
                "modified butterfly (OpenMesh)": lambda V, F: butterfly(V, F, LEVELS),
                "input facets": lambda V, F: (V, F)}
     rows = []
-    for name in ANALYTIC:
-        V, F = sample(name, faces=ANALYTIC_FACES)
+    for name, params, faces in ANALYTIC:
+        V, F = sample(name, faces=faces, **params)
         surface = analytic_surface(name)
         for scheme, make in schemes.items():
             start = time.perf_counter()
@@ -96,11 +101,34 @@ def accuracy_rows():
             d2 = np.abs(k2 - e2)[keep] / scale
             mean_h = np.mean((k1 + k2)[keep]) / np.mean((e1 + e2)[keep]) - 1.0
             distance = np.linalg.norm(surface.closest_point(W) - W, axis=1).max()
-            rows.append({"name": name, "scheme": scheme, "input_faces": int(len(F)),
+            label = name + "".join(f", {k} {v:g}" for k, v in params.items())
+            rows.append({"name": label, "scheme": scheme, "input_faces": int(len(F)),
                          "faces": int(len(G)), "distance": float(distance),
                          "mean_H_error": float(mean_h), "k1_mean": float(d1.mean()),
                          "k1_max": float(d1.max()), "k2_mean": float(d2.mean()),
                          "k2_max": float(d2.max()), "seconds": seconds})
+    return rows
+
+
+NETWORK_FACES = ((400, 3), (2000, 2), (32000, 0))   # (dome sample faces, Loop steps)
+
+
+def network_rows():
+    from sspq_workbench import sample
+    from sspq_workbench.curvature import curvature
+    from sspq_workbench.reference_surface import interpolating_loop
+
+    rows = []
+    for faces, levels in NETWORK_FACES:
+        V, F = sample("dome", faces=faces)
+        W, G = interpolating_loop(V, F, levels) if levels else (V, F)
+        k1, k2, _, _ = curvature(W, G)
+        centroid = W[G].mean(axis=1)
+        radius = np.ptp(V[:, 0]) / 2
+        keep = np.linalg.norm(centroid[:, :2], axis=1) < 0.6 * radius
+        H = 0.5 * (k1 + k2)[keep]
+        rows.append({"input_faces": int(len(F)), "levels": levels, "faces": int(len(G)),
+                     "H_mean": float(H.mean()), "H_spread": float(H.std() / H.mean())})
     return rows
 
 
@@ -117,6 +145,8 @@ def coarse_shells():
 def one_run(name, count, surface):
     from sspq_workbench.convert import default_panel_size
     from sspq_workbench.fabrication import fabricate
+    from sspq_workbench._native import helper
+    from sspq_workbench.reference_surface import reference_surface
     from sspq_workbench.remesh import remesh
 
     V, F = coarse_shells()[name]
@@ -128,6 +158,9 @@ def one_run(name, count, surface):
     fabricated = fabricate(remeshed.quads, V, F, surface=remeshed.reference, step=False)
     s = fabricated.summary
     span = float(np.ptp(V, axis=0).max())
+    smooth = (remeshed.reference if surface == "smooth"
+              else reference_surface(V, F, h, surface="smooth"))
+    to_smooth, _ = helper.reference_distances(fabricated.mesh.V, smooth.V, smooth.F)
     return {"input_faces": int(len(F)), "span_mm": span, "panel_size_mm": h,
             "levels": remeshed.measures["reference_levels"],
             "map_faces": remeshed.measures["map_faces"],
@@ -137,6 +170,7 @@ def one_run(name, count, surface):
             "within": s["within_tolerance"], "gamma_before": s["gamma_before"],
             "gamma_after": s["gamma"], "max_distance_mm": s["max_distance_mm"],
             "max_facet_distance_mm": s["max_facet_distance_mm"],
+            "max_smooth_distance_mm": float(to_smooth.max()),
             "split": len(s["split_panels"]), "stop": fabricated.planarization.stop_reason,
             "remesh_s": remesh_seconds, "fabricate_s": sum(s["timings_s"].values())}
 
@@ -151,9 +185,21 @@ def run(name, count, surface):
     return json.loads(proc.stdout.strip().splitlines()[-1])
 
 
+def network_table(rows):
+    lines = ["## The smooth surface through a coarse thrust network", "",
+             "Dome sample (exact thrust networks at each resolution); mean curvature H over the "
+             "faces within 0.6 of the radius: mean (1/m) and spread (std / mean).", "",
+             "| input faces | Loop steps | faces | H mean 1/m | H spread |", "|---|---|---|---|---|"]
+    for r in rows:
+        lines.append(f"| {r['input_faces']} | {r['levels']} | {r['faces']} | "
+                     f"{r['H_mean'] * 1e3:.4f} | {100 * r['H_spread']:.1f}% |")
+    return lines + [""]
+
+
 def accuracy_table(rows):
     lines = ["## Accuracy: interpolating Loop against modified butterfly",
-             "", f"Coarse analytic samples (~{ANALYTIC_FACES} faces), {LEVELS} subdivision "
+             "", "Coarse analytic samples (faces as given), "
+             f"{LEVELS} subdivision "
              "steps; distance of the fine vertices to the exact surface / radius (torus: "
              "/ tube radius); mean H: the mean curvature averaged over the faces, / exact - 1; "
              "|dk|: per face |k - k_exact| / max(|k1|, |k2|) exact, mean and max.", "",
@@ -174,11 +220,15 @@ def pipeline_table(rows):
              "Loop reference) against facets (the input's triangles, the pipeline before "
              "issue 13). quads: share of the final panels (target "
              f"{100 * QUADS_TARGET:.0f}%); distance: largest corner distance to the reference "
-             f"surface (target span / {SPAN_PER_DISTANCE:g}) and to the input's facets.", "",
+             f"surface (target span / {SPAN_PER_DISTANCE:g}), to the input's facets and to the smooth "
+             "surface of the same panel size (for the facets runs: how far their corners are "
+             "from the shell the vertices describe). levels 0: the input is not coarse at this "
+             "panel size and is its own reference, so both runs are the same run.", "",
              "| shell | panels target | surface | h mm | levels | map faces | panels | quads | "
              "within tol. | gamma before | gamma after | max dist. ref mm (span /) | "
-             "max dist. facets mm | split | remesh s | fabricate s |",
-             "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
+             "max dist. facets mm | max dist. smooth surface mm | split | remesh s | "
+             "fabricate s |",
+             "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
     for r in rows:
         head = f"| {r['name']} | {r['count'] or 'default'} | {r['surface']} |"
         if "error" in r:
@@ -190,6 +240,7 @@ def pipeline_table(rows):
             f"{100 * r['within'] / r['panels']:.1f}% | {r['gamma_before']:.2e} | "
             f"{r['gamma_after']:.2e} | {r['max_distance_mm']:.1f} "
             f"({r['span_mm'] / r['max_distance_mm']:.0f}) | {r['max_facet_distance_mm']:.1f} | "
+            f"{r['max_smooth_distance_mm']:.1f} | "
             f"{r['split']} | {r['remesh_s']:.1f} | {r['fabricate_s']:.1f} |")
     return lines + [""]
 
@@ -229,10 +280,16 @@ def main():
               f"|dk2| mean {r['k2_mean']:.4f}", flush=True)
     rows = []
     counts = PANEL_COUNTS[:1] if args.quick else PANEL_COUNTS
+    networks = network_rows()
     for name in coarse_shells():
         for count in counts:
             for surface in SURFACES:
-                r = run(name, count, surface)
+                smooth = rows[-1] if surface == "facets" else None
+                if smooth is not None and smooth.get("levels") == 0:
+                    # not coarse at this panel size: the smooth run used the facets as well
+                    r = dict(smooth, same_as_smooth=True)
+                else:
+                    r = run(name, count, surface)
                 r.update(name=name, count=count, surface=surface)
                 rows.append(r)
                 print(f"{name} {count} {surface}: " + (r["error"] if "error" in r else
@@ -241,12 +298,12 @@ def main():
     out = ROOT / "out" / "bench"
     out.mkdir(parents=True, exist_ok=True)
     (out / "reference_surface.json").write_text(json.dumps(
-        {"accuracy": accuracy, "pipeline": rows}, indent=2))
+        {"accuracy": accuracy, "networks": networks, "pipeline": rows}, indent=2))
     text = "\n".join(
         ["# Reference surface of coarse shells (issue 13)", "",
          f"Generated by `bench/reference_surface.py{' --quick' if args.quick else ''}`; "
          f"machine: {machine_summary()}.", ""]
-        + accuracy_table(accuracy) + pipeline_table(rows) + summary_table(rows)) + "\n"
+        + accuracy_table(accuracy) + network_table(networks) + pipeline_table(rows) + summary_table(rows)) + "\n"
     target = (out / "reference_surface.md" if args.quick
               else ROOT / "docs" / "benchmarks" / "reference_surface.md")
     discussion = ""
