@@ -193,9 +193,12 @@ def test_coarse_input_is_remeshed_and_measured_against_the_original():
     assert m["input_remeshed"] and m["input_remesh_edge"] == pytest.approx(h / 3)
     assert "longer than panel size" in m["input_remesh_reason"]
     assert m["map_faces"] > 10 * len(F)
-    # The remeshed triangles are chords across the folds of the coarse input (edges of 700
-    # mm): 4.4 mm here, measured against the original.
-    assert m["max_distance"] < 0.01 * h
+    # The quad corners lie on the remeshed triangles, chords across the folds of the coarse
+    # input (edges of 700 mm, folds up to 8.6 degrees), so against the original they are off
+    # by a few mm, against the remeshed surface by nothing. The chords' sag depends on where
+    # the remeshing puts its vertices, which moves with 1-ulp changes of the input: over 24
+    # runs with 1-ulp jitter or shuffled faces (AMD EPYC) it ranged from 0.007 h to 0.014 h.
+    assert 0.002 * h < m["max_distance"] < 0.03 * h
     assert abs(m["area_ratio"] - 1.0) < 0.02 and m["flipped_faces"] == 0
 
 
