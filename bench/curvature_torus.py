@@ -10,7 +10,7 @@ R = sqrt(10), r = 1 of the paper, in several mesh families (FAMILIES below: regu
 stretched, jittered, right-triangle grids). Anisotropy tau per face from
 samples.triangle_anisotropy (mean reported).
 
-Methods: sspq_workbench.curvature(V, F, method) for every CURVATURE_METHODS entry ("paper",
+Methods: sspq_workbench.curvature.curvature(V, F, method) for every CURVATURE_METHODS entry ("paper",
 "ring", "rusinkiewicz"), and libigl's igl.principal_curvature (quadric fit over the
 k-ring, per vertex) run by bench/peers/libigl_principal_curvature.py inside bench/.venv,
 its vertex values turned into per-face values by averaging the three vertex tensors (see
@@ -30,7 +30,7 @@ Errors, per face, against the exact values at the face centroid's closest torus 
     is the plain relative error). The RMS variant, sqrt(mean (k_est - k_exact)^2) /
     sqrt(mean k_exact^2), goes to the JSON file.
 
-Timing: median of --repeats calls of sspq_workbench.curvature (the public function, with
+Timing: median of --repeats calls of sspq_workbench.curvature.curvature (the public function, with
 its input checks and mesh validation) on the largest mesh of each family, per million
 faces; libigl: the median of its own igl.principal_curvature calls timed inside the venv
 (the vertex-to-face step is reported separately). Raw results: out/bench/curvature_torus.json.
@@ -201,7 +201,7 @@ def study(sizes, families, methods, igl_methods, repeats, log=print):
                     if largest:
                         t, all_t = time_sspq(V, F, method, repeats)
                         timings.append(dict(mesh, method=method, time_s=t, times_s=all_t,
-                                            source="sspq_workbench.curvature, median"))
+                                            source="sspq_workbench.curvature.curvature, median"))
                 for method in igl_methods:
                     est = run_libigl(V, F, LIBIGL_VARIANTS[method], repeats if largest else 1, workdir)
                     rows.append(dict(mesh, method=method, bad_vertices=est["bad_vertices"],
@@ -219,7 +219,7 @@ def study(sizes, families, methods, igl_methods, repeats, log=print):
 
 
 def target_timing(repeats, one_thread_too=True):
-    """sspq_workbench.curvature on a ~100k-face regular torus, every method, with the default
+    """sspq_workbench.curvature.curvature on a ~100k-face regular torus, every method, with the default
     threads (OpenMP, all cores) and, in a subprocess with OMP_NUM_THREADS=1, on one thread."""
     V, F = samples.sample("torus", faces=100000)
     out = []
@@ -412,7 +412,7 @@ def write_markdown(path, png_name, info, rows, timings, target, families, method
     out.append(f"\n![convergence]({png_name})\n")
 
     out.append("## Timings\n")
-    out.append(f"Target: `sspq_workbench.curvature` under {TARGET_MS_100K:.0f} ms for 100k faces on this "
+    out.append(f"Target: `sspq_workbench.curvature.curvature` under {TARGET_MS_100K:.0f} ms for 100k faces on this "
                "machine. Median of several calls of the public function (input checks, mesh "
                "validation and edge topology included), after one warm-up call:\n")
     out.append(fmt_table(["method", "threads", "faces", "median ms", "min ms", "all runs ms",
@@ -498,7 +498,7 @@ def main(argv=None):
     p.add_argument("--no-libigl", action="store_true", help="skip the libigl peer")
     p.add_argument("--repeats", type=int, help="timing runs (default 9, quick 3)")
     p.add_argument("--target-only", action="store_true",
-                   help="only time sspq_workbench.curvature on 100k faces, print JSON (internal)")
+                   help="only time sspq_workbench.curvature.curvature on 100k faces, print JSON (internal)")
     p.add_argument("--outdir", type=Path,
                    help="where curvature.md and the PNG go (default docs/benchmarks, quick out/bench)")
     args = p.parse_args(argv)
@@ -536,7 +536,7 @@ def main(argv=None):
     print_tables(rows, args.families, all_methods)
     print("\nTimings (median):")
     for t in target:
-        print(f"  sspq_workbench.curvature {t['method']:13s} {t['faces']} faces, threads {t['threads']}: "
+        print(f"  sspq_workbench.curvature.curvature {t['method']:13s} {t['faces']} faces, threads {t['threads']}: "
               f"median {1e3 * t['time_s']:.1f} ms, min {1e3 * min(t['times_s']):.1f} ms")
     for t in timings:
         print(f"  {t['family']:9s} {t['method']:13s} {t['faces']} faces: {1e3 * t['time_s']:.1f} ms "

@@ -13,18 +13,18 @@ Shells: sspq_workbench.sample(name, faces=20000), every default shell (10 m span
              vaults), each face split into triangles as the reference surface, then every
              vertex moved by N(0, sigma^2) noise with sigma chosen so that the noise adds
              1e-4 to gamma. Distances are to that reference.
-  remesh     sspq_workbench.remesh(V, F, panel_size) of the shell as the remesh stage stands,
-             its boundary slivers collapsed (sspq_workbench.boundary_cleanup; the few left
+  remesh     sspq_workbench.remesh.remesh(V, F, panel_size) of the shell as the remesh stage stands,
+             its boundary slivers collapsed (sspq_workbench.remesh.boundary_cleanup; the few left
              are counted in out/bench/fabrication.json). Distances are to the shell.
   lifted     a plan grid laid over the shell and lifted onto it (tests/lifted_quad_grids.py),
              plus 0.1 mm noise. Not a conjugate net except on the dome, so on the vaults it is
              far from any planar-quad mesh. Distances are to the shell.
-SSPQ: sspq_workbench.planarize (tolerance 0.5 mm, then 0.1 mm; on the remesh input with its
+SSPQ: sspq_workbench.fabrication.planarize (tolerance 0.5 mm, then 0.1 mm; on the remesh input with its
 default distance limit, span / 500, beyond which panels are split into triangles, "split" in
 the table; the synthetic inputs without a limit) and the FreeCAD panel solids
-(sspq_workbench.panels.panel_solids, 10 mm glass) timed separately (median of --repeats
+(sspq_workbench.freecad.panels.panel_solids, 10 mm glass) timed separately (median of --repeats
 runs; the solids once, without FreeCAD's import), and the STEP file of those solids
-(sspq_workbench.panel_export.export_step, one named product per panel) once. libigl:
+(sspq_workbench.fabrication.panel_export.export_step, one named product per panel) once. libigl:
 igl.planarize_quad_mesh (2.6.3, Shape-Up without closeness) in bench/.venv through
 bench/peers/libigl_planarize.py, on the quads only (it takes no other polygons), threshold
 2 * tolerance / mean diagonal (the diagonals of a twisted quad are twice its deviation
@@ -52,9 +52,9 @@ import sspq_workbench as sspq  # noqa: E402
 from lifted_quad_grids import lifted_quad_grid, perturb  # noqa: E402
 from machine import machine_info  # noqa: E402
 from sspq_workbench._native import helper  # noqa: E402
-from sspq_workbench.panel_geometry import is_simple_polygon, panel_outlines, panel_planes  # noqa: E402
-from sspq_workbench.planarize import PlanarizeWeights, planarize  # noqa: E402
-from sspq_workbench.remesh import remesh  # noqa: E402
+from sspq_workbench.fabrication.panel_geometry import is_simple_polygon, panel_outlines, panel_planes  # noqa: E402
+from sspq_workbench.fabrication.planarize import PlanarizeWeights, planarize  # noqa: E402
+from sspq_workbench.remesh.remesh import remesh  # noqa: E402
 
 VENV_PYTHON = ROOT / "bench" / ".venv" / "bin" / "python"
 PEER = ROOT / "bench" / "peers" / "libigl_planarize.py"
@@ -176,16 +176,16 @@ def measure(case, tolerance, repeats, with_solids, with_libigl):
     }
     row["crossed_panels"] = int(sum(not is_simple_polygon(o) for o in flat_outlines(after, planes)))
     if with_solids and row["crossed_panels"] == 0:
-        from sspq_workbench.freecad_import import freecad_modules
-        from sspq_workbench.panels import panel_solids
+        from sspq_workbench.fabrication.freecad_import import freecad_modules
+        from sspq_workbench.freecad.panels import panel_solids
         freecad_modules()
         outlines = panel_outlines(after, planes, 0.0)
         t0 = time.perf_counter()
         solids = panel_solids(planes, outlines, 10.0)
         row["time_solids_s"] = time.perf_counter() - t0
         assert len(solids) == after.face_count
-        from sspq_workbench.panel_export import export_step
-        from sspq_workbench.panel_geometry import panel_names
+        from sspq_workbench.fabrication.panel_export import export_step
+        from sspq_workbench.fabrication.panel_geometry import panel_names
         with tempfile.TemporaryDirectory() as tmp:
             t0 = time.perf_counter()
             export_step(os.path.join(tmp, "panels.step"), solids, panel_names(len(solids)))
@@ -227,7 +227,7 @@ def write_markdown(path, results, info):
              "distance of a panel corner from its least-squares plane. Distance: of the "
              "vertices to the reference surface. Boundary: largest distance of a boundary vertex "
              "that started on the reference's boundary from it. Times: helper = "
-             "`sspq_workbench.planarize` (median), solids = the FreeCAD panel solids, STEP = "
+             "`sspq_workbench.fabrication.planarize` (median), solids = the FreeCAD panel solids, STEP = "
              "writing them to a STEP file (not part of the targets).", ""]
     targets = (f"Targets (0.5 mm tolerance): {100 * TARGET['share']:.0f}% of panels within "
                f"0.5 mm, max distance below {100 * TARGET['distance_of_span']:.1f}% of the span, "

@@ -12,9 +12,9 @@ for the bundled dome (resources/samples/dome.obj, about DEFAULT_PANEL_COUNT pane
 
 - the input triangle mesh, checked with the shell's self-weight (material "shell":
   2400 kg/m^3, 100 mm);
-- the PQ mesh before planarisation: sspq_workbench.remesh(V, F, panel_size=h,
+- the PQ mesh before planarisation: sspq_workbench.remesh.remesh(V, F, panel_size=h,
   field="conjugate"), h = sqrt(area / 2000) for about 2000 panels (bench/remesh.py);
-- the PQ mesh after planarisation: sspq_workbench.planarize.planarize(before, V, F,
+- the PQ mesh after planarisation: sspq_workbench.fabrication.planarize.planarize(before, V, F,
   tolerance=0.5 mm) with fabricate's defaults (max_iterations, weights);
 - the PQ mesh of the principal field with the plain MIQ energy (field="principal",
   direction_weight=1: the paper's MIQ), not planarised.
@@ -48,9 +48,9 @@ from machine import machine_info, machine_summary  # noqa: E402
 from sspq_workbench import read_mesh, samples  # noqa: E402
 from sspq_workbench._native import helper  # noqa: E402
 from sspq_workbench.convert import default_panel_size  # noqa: E402
-from sspq_workbench.integer_grid_map import DIRECTION_WEIGHT  # noqa: E402
-from sspq_workbench.planarize import DEFAULT_MAX_ITERATIONS, planarize  # noqa: E402
-from sspq_workbench.remesh import remesh  # noqa: E402
+from sspq_workbench.remesh.integer_grid_map import DIRECTION_WEIGHT  # noqa: E402
+from sspq_workbench.fabrication.planarize import DEFAULT_MAX_ITERATIONS, planarize  # noqa: E402
+from sspq_workbench.remesh.remesh import remesh  # noqa: E402
 from sspq_workbench.self_support import check_self_supporting  # noqa: E402
 
 SHELLS = ["dome", "square", "rect", "lshape", "holes", "anisotropic"]

@@ -6,7 +6,7 @@
                                                 # out/bench/remesh.json, ~15 min
     /usr/bin/python3 bench/remesh.py --quick    # 20k faces only, writes out/bench/remesh.md
 
-Per sample shell and size: sspq_workbench.remesh with the panel size
+Per sample shell and size: sspq_workbench.remesh.remesh with the panel size
 h = default_panel_size(V, F, 2000) (about 2,000 panels at every input resolution) in the
 VARIANTS below. Table 2 compares the paper's baseline, "principal plain MIQ" (the smoothed
 principal cross with the plain MIQ energy, direction_weight=1), with "conjugate" (the
@@ -62,7 +62,7 @@ TABLE2_SIZES = (20000, 50000)
 def one_run(name, faces, variant):
     from sspq_workbench import sample
     from sspq_workbench.convert import default_panel_size
-    from sspq_workbench.remesh import remesh
+    from sspq_workbench.remesh.remesh import remesh
 
     V, F = sample(name, faces=faces)
     result = remesh(V, F, panel_size=default_panel_size(V, F, PANELS), **VARIANTS[variant])

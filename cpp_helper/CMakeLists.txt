@@ -15,42 +15,53 @@ find_package(OpenMesh REQUIRED)
 find_package(OpenMP REQUIRED COMPONENTS CXX)  # per-face loops over 2 cores
 
 # The pipeline stages, one file each, as a static library shared by the module and the tests.
+# The folders mirror the Python stages (sspq_workbench/<stage>/); core/ holds what every stage
+# uses (errors, progress, the sparse Cholesky solver).
+set(SSPQ_STAGE_DIRS core mesh curvature field remesh fabrication)
 add_library(sspq_core STATIC
-  src/progress_callback.cpp
-  src/edge_topology.cpp
-  src/validate_mesh.cpp
-  src/polygon_mesh.cpp
-  src/mesh_io.cpp
-  src/mesh_io_text.cpp
-  src/mesh_io_openmesh.cpp
-  src/face_geometry.cpp
-  src/vertex_faces.cpp
-  src/curvature_normal_fit.cpp
-  src/curvature_rusinkiewicz.cpp
-  src/face_transport.cpp
-  src/principal_alignment_weight.cpp
-  src/hermitian_multigrid.cpp
-  src/cross_field_smooth.cpp
-  src/cross_field_energy.cpp
-  src/comb_cross_field.cpp
-  src/cross_field_matching.cpp
-  src/vertex_index.cpp
-  src/cross_field_singularities.cpp
-  src/cancel_singularity_pairs.cpp
-  src/principal_cross_field.cpp
-  src/free_faces.cpp
-  src/conjugate_directions.cpp
-  src/quad_extraction.cpp
-  src/polygon_vertex_rings.cpp
-  src/polygon_planes.cpp
-  src/quad_mesh_measures.cpp
-  src/polyline_fairness.cpp
-  src/reference_surface.cpp
-  src/planarize_quad_mesh.cpp
-  src/sparse_cholesky.cpp
-  src/isotropic_remesh.cpp
+  # core: progress reporting, the sparse Cholesky factorisation (CHOLMOD)
+  src/core/progress_callback.cpp
+  src/core/sparse_cholesky.cpp
+  # mesh: validation, topology, polygon meshes, I/O, per-face geometry
+  src/mesh/edge_topology.cpp
+  src/mesh/validate_mesh.cpp
+  src/mesh/polygon_mesh.cpp
+  src/mesh/mesh_io.cpp
+  src/mesh/mesh_io_text.cpp
+  src/mesh/mesh_io_openmesh.cpp
+  src/mesh/face_geometry.cpp
+  src/mesh/vertex_faces.cpp
+  src/mesh/vertex_index.cpp
+  src/mesh/polygon_vertex_rings.cpp
+  # curvature: per-face principal curvatures
+  src/curvature/curvature_normal_fit.cpp
+  src/curvature/curvature_rusinkiewicz.cpp
+  # field: the smoothed cross field, free/fixed faces, conjugate directions
+  src/field/face_transport.cpp
+  src/field/principal_alignment_weight.cpp
+  src/field/hermitian_multigrid.cpp
+  src/field/cross_field_smooth.cpp
+  src/field/cross_field_energy.cpp
+  src/field/comb_cross_field.cpp
+  src/field/cross_field_matching.cpp
+  src/field/cross_field_singularities.cpp
+  src/field/cancel_singularity_pairs.cpp
+  src/field/principal_cross_field.cpp
+  src/field/free_faces.cpp
+  src/field/conjugate_directions.cpp
+  # remesh: input remeshing, quad extraction
+  src/remesh/isotropic_remesh.cpp
+  src/remesh/quad_extraction.cpp
+  # fabrication: planarisation against the reference surface, panel measures
+  src/fabrication/polygon_planes.cpp
+  src/fabrication/quad_mesh_measures.cpp
+  src/fabrication/polyline_fairness.cpp
+  src/fabrication/reference_surface.cpp
+  src/fabrication/planarize_quad_mesh.cpp
 )
-target_include_directories(sspq_core PUBLIC src)
+# Each stage folder is an include directory: sources include headers by name ("mesh_io.h").
+list(TRANSFORM SSPQ_STAGE_DIRS PREPEND ${CMAKE_CURRENT_SOURCE_DIR}/src/ OUTPUT_VARIABLE SSPQ_INCLUDE_DIRS)
+target_include_directories(sspq_core PUBLIC ${SSPQ_INCLUDE_DIRS})
 target_link_libraries(sspq_core PUBLIC Eigen3::Eigen OpenMeshCore OpenMP::OpenMP_CXX)
 set_target_properties(sspq_core PROPERTIES POSITION_INDEPENDENT_CODE ON)
 # CHOLMOD (SuiteSparse): the cross field's coarsest level, the planariser, the parameterisation.
@@ -63,7 +74,7 @@ find_package(CGAL REQUIRED)
 target_link_libraries(sspq_core PUBLIC CGAL::CGAL)
 target_compile_options(sspq_core PRIVATE -Wall -Wextra)
 # GCC 12 at -O3 reports a false 'may be used uninitialized' inside OpenMesh's property vectors.
-set_source_files_properties(src/mesh_io_openmesh.cpp PROPERTIES COMPILE_OPTIONS
+set_source_files_properties(src/mesh/mesh_io_openmesh.cpp PROPERTIES COMPILE_OPTIONS
                             -Wno-maybe-uninitialized)
 
 pybind11_add_module(_sspq src/bindings.cpp)

@@ -14,20 +14,23 @@ console and in /usr/bin/python3. Lengths are in the mesh's unit (FreeCAD: millim
     result = sspq.convert("dome.obj", "out/dome")   # panels, reports, STEP, cut sheets
 """
 
-from .conjugate_field import MODES as FIELD_MODES
-from .conjugate_field import ConjugateField, conjugate_field
+from . import _moved_modules
+from .field.conjugate_field import MODES as FIELD_MODES
+from .field.conjugate_field import ConjugateField, conjugate_field
 from .convert import ConvertResult, convert
-from .curvature import METHODS as CURVATURE_METHODS
-from .curvature import PrincipalCurvature, curvature
+from .curvature.curvature import METHODS as CURVATURE_METHODS
+from .curvature.curvature import PrincipalCurvature, curvature
 from .errors import (Cancelled, FreeCADMissingError, HelperNotBuiltError, InvalidMeshError,
                      MeshIOError, ParameterisationError, SSPQError, TriangulationWarning)
-from .fabrication import FabricationResult, fabricate
-from .mesh_io import read_mesh, write_mesh
-from .planarize import Planarization, PlanarizeWeights, planarize
-from .polygon_mesh import PolygonMesh, read_polygon_mesh, write_polygon_mesh
-from .remesh import RemeshResult, remesh
+from .fabrication.fabrication import FabricationResult, fabricate
+from .mesh.mesh_io import read_mesh, write_mesh
+from .fabrication.planarize import Planarization, PlanarizeWeights, planarize
+from .mesh.polygon_mesh import PolygonMesh, read_polygon_mesh, write_polygon_mesh
+from .remesh.remesh import RemeshResult, remesh
 from .samples import sample, sample_names
 from .self_support import SelfSupportResult, check_self_supporting, vertices_below
+
+_moved_modules.install()  # documents saved before the stage folders name the old paths
 
 __version__ = "0.1.0"
 

@@ -25,7 +25,7 @@ def configure_sample(parser):
 
 
 def run_sample(args):
-    from .mesh_io import write_mesh
+    from .mesh.mesh_io import write_mesh
     from .samples import sample, sample_descriptions
 
     if args.list:
@@ -42,7 +42,7 @@ def run_sample(args):
 
 
 def configure_curvature(parser):
-    from .curvature import DEFAULT_METHOD, METHODS
+    from .curvature.curvature import DEFAULT_METHOD, METHODS
 
     parser.add_argument("mesh", help="triangle mesh (.obj, .ply, .off, .stl)")
     parser.add_argument("--method", choices=METHODS, default=DEFAULT_METHOD,
@@ -53,8 +53,8 @@ def configure_curvature(parser):
 
 def run_curvature(args):
     from . import _native  # noqa: F401  (load the helper before the clock starts)
-    from .curvature import curvature
-    from .mesh_io import read_mesh
+    from .curvature.curvature import curvature
+    from .mesh.mesh_io import read_mesh
 
     V, F = read_mesh(args.mesh)
     start = time.perf_counter()
@@ -85,9 +85,9 @@ def _stage_printer():
 def _add_panel_options(parser, inputs):
     """The glass options of `panels` and `convert`: thickness, gap, tolerance, max distance,
     units."""
-    from .fabrication import MM_PER_UNIT
-    from .panels import DEFAULT_GAP, DEFAULT_THICKNESS
-    from .planarize import DEFAULT_TOLERANCE, SPAN_PER_SPLIT_DISTANCE
+    from .fabrication.fabrication import MM_PER_UNIT
+    from .freecad.panels import DEFAULT_GAP, DEFAULT_THICKNESS
+    from .fabrication.planarize import DEFAULT_TOLERANCE, SPAN_PER_SPLIT_DISTANCE
 
     parser.add_argument("--thickness", type=float, default=DEFAULT_THICKNESS,
                         help=f"glass thickness in mm (default: {DEFAULT_THICKNESS:g})")
@@ -177,7 +177,7 @@ def configure_check(parser):
 
 
 def run_check(args):
-    from .polygon_mesh import read_polygon_mesh
+    from .mesh.polygon_mesh import read_polygon_mesh
     from .self_support import check_self_supporting, vertices_below
 
     mesh = read_polygon_mesh(args.mesh)
@@ -213,9 +213,9 @@ def _read_vertex_indices(path):
 
 
 def configure_field(parser):
-    from .conjugate_field import (DEFAULT_ALIGNMENT, DEFAULT_CANCEL_DISTANCE, DEFAULT_EPS,
+    from .field.conjugate_field import (DEFAULT_ALIGNMENT, DEFAULT_CANCEL_DISTANCE, DEFAULT_EPS,
                                   DEFAULT_MODE, MODES)
-    from .curvature import DEFAULT_METHOD, METHODS
+    from .curvature.curvature import DEFAULT_METHOD, METHODS
 
     parser.add_argument("mesh", help="triangle mesh (.obj, .ply, .off, .stl)")
     parser.add_argument("-o", "--output", required=True,
@@ -237,8 +237,8 @@ def configure_field(parser):
 
 
 def run_field(args):
-    from .conjugate_field import conjugate_field
-    from .mesh_io import read_mesh
+    from .field.conjugate_field import conjugate_field
+    from .mesh.mesh_io import read_mesh
 
     V, F = read_mesh(args.mesh)
     field = conjugate_field(V, F, eps=args.eps, mode=args.mode, alignment=args.alignment,
@@ -267,8 +267,8 @@ def run_field(args):
 
 
 def configure_remesh(parser):
-    from .conjugate_field import DEFAULT_EPS, DEFAULT_MODE, MODES
-    from .integer_grid_map import DIRECTION_WEIGHT
+    from .field.conjugate_field import DEFAULT_EPS, DEFAULT_MODE, MODES
+    from .remesh.integer_grid_map import DIRECTION_WEIGHT
 
     parser.add_argument("mesh", help="triangle mesh (.obj, .ply, .off, .stl)")
     parser.add_argument("--panel-size", type=float, required=True,
@@ -288,9 +288,9 @@ def configure_remesh(parser):
 
 
 def run_remesh(args):
-    from .mesh_io import read_mesh
-    from .polygon_mesh import write_polygon_mesh
-    from .remesh import remesh
+    from .mesh.mesh_io import read_mesh
+    from .mesh.polygon_mesh import write_polygon_mesh
+    from .remesh.remesh import remesh
 
     V, F = read_mesh(args.mesh)
     result = remesh(V, F, panel_size=args.panel_size, field=args.field, eps=args.eps,
@@ -325,9 +325,9 @@ def configure_panels(parser):
 
 
 def run_panels(args):
-    from .fabrication import fabricate
-    from .mesh_io import read_mesh
-    from .polygon_mesh import read_polygon_mesh
+    from .fabrication.fabrication import fabricate
+    from .mesh.mesh_io import read_mesh
+    from .mesh.polygon_mesh import read_polygon_mesh
 
     quads = read_polygon_mesh(args.quads)
     V, F = read_mesh(args.reference)

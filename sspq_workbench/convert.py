@@ -5,7 +5,7 @@
     result = sspq.convert(mesh_feature, "out/shell")        # a FreeCAD Mesh object works too
     result.summary["within_tolerance"], result.summary["self_support"]
 
-Stages: remesh (sspq_workbench.remesh: field, cut graph, integer-grid map, quad extraction),
+Stages: remesh (sspq_workbench.remesh.remesh: field, cut graph, integer-grid map, quad extraction),
 fabricate (planarisation, panel solids, reports, STEP, cut sheets) and the self-support
 check of the input shell and of the panels, side by side in report.json (paper Table 3):
 "input", "panels" (bars on the joints only) and "panels_as_plates" (each panel's diagonals
@@ -19,14 +19,14 @@ import os
 import time
 from dataclasses import dataclass
 
-from .fabrication import MM_PER_UNIT, fabricate
-from .mesh_arrays import as_triangle_mesh
-from .panel_report import GLASS_DENSITY, write_report_json
-from .panels import DEFAULT_GAP, DEFAULT_THICKNESS
-from .planarize import DEFAULT_TOLERANCE
-from .polygon_mesh import PolygonMesh
+from .fabrication.fabrication import MM_PER_UNIT, fabricate
+from .mesh.mesh_arrays import as_triangle_mesh
+from .fabrication.panel_report import GLASS_DENSITY, write_report_json
+from .freecad.panels import DEFAULT_GAP, DEFAULT_THICKNESS
+from .fabrication.planarize import DEFAULT_TOLERANCE
+from .mesh.polygon_mesh import PolygonMesh
 from .progress import as_progress
-from .remesh import remesh
+from .remesh.remesh import remesh
 from .self_support import check_self_supporting
 
 # Without a panel size, aim at this many panels: h = sqrt(surface area / count).
@@ -54,11 +54,11 @@ def _read_shell(source):
     """(V, F) of a mesh file path, a FreeCAD mesh (Mesh.Mesh or Mesh::Feature) or a (V, F)
     pair."""
     if isinstance(source, (str, os.PathLike)):
-        from .mesh_io import read_mesh
+        from .mesh.mesh_io import read_mesh
         return read_mesh(source)
     if isinstance(source, tuple) and len(source) == 2:
         return as_triangle_mesh(*source)
-    from .freecad_mesh import mesh_to_arrays
+    from .mesh.freecad_mesh import mesh_to_arrays
     return mesh_to_arrays(source)
 
 

@@ -19,8 +19,8 @@ def make_screenshot():
     import FreeCAD
 
     import sspq_workbench as sspq
-    from sspq_workbench.conjugate_field import conjugate_field
-    from sspq_workbench.field_display import add_field_objects
+    from sspq_workbench.field.conjugate_field import conjugate_field
+    from sspq_workbench.freecad.field_display import add_field_objects
 
     name, faces, path = screenshot_common.sample_settings(2000, "docs/images/field_{name}.png")
     doc = FreeCAD.newDocument("Field")

@@ -25,9 +25,9 @@ TOLERANCE = 0.5  # mm
 def make_screenshot():
     import FreeCAD
 
-    from sspq_workbench.document import make_sample_shell
-    from sspq_workbench.panel_object import make_panels
-    from sspq_workbench.remesh_object import default_panel_size, make_remesh, shell_area
+    from sspq_workbench.freecad.document import make_sample_shell
+    from sspq_workbench.freecad.panel_object import make_panels
+    from sspq_workbench.freecad.remesh_object import default_panel_size, make_remesh, shell_area
 
     name, faces, path = screenshot_common.sample_settings(4000,
                                                           "docs/images/panels_planarity.png")

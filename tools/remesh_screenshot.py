@@ -3,7 +3,7 @@
     SSPQ_SAMPLE=dome SSPQ_FACES=20000 SSPQ_PANELS=600 SSPQ_SCREENSHOT=docs/images/remesh_dome.png \\
         tools/run_freecad_gui.sh tools/remesh_screenshot.py
 
-Adds the parametric PQ mesh (sspq_workbench.remesh_object.make_remesh: a Part shell, one
+Adds the parametric PQ mesh (sspq_workbench.freecad.remesh_object.make_remesh: a Part shell, one
 face per panel, edges drawn) with the panel size that gives about $SSPQ_PANELS panels,
 isometric and fitted, and saves the 3D view to $SSPQ_SCREENSHOT
 (tools/screenshot_common.py).
@@ -19,8 +19,8 @@ import screenshot_common  # noqa: E402
 def make_screenshot():
     import FreeCAD
 
-    from sspq_workbench.document import make_sample_shell
-    from sspq_workbench.remesh_object import default_panel_size, make_remesh, shell_area
+    from sspq_workbench.freecad.document import make_sample_shell
+    from sspq_workbench.freecad.remesh_object import default_panel_size, make_remesh, shell_area
 
     name, faces, path = screenshot_common.sample_settings(20000, "docs/images/remesh_{name}.png")
     panels = int(os.environ.get("SSPQ_PANELS", "600"))

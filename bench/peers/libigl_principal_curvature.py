@@ -16,7 +16,7 @@ libigl 2.6.3 (Python): igl.principal_curvature(V, F, radius=5, useKring=True) re
 (PD1, PD2, PV1, PV2, bad_vertices) per vertex, PV1 >= PV2 (PD1 the max-curvature
 direction), from a quadric fit over the `radius`-ring. Sign (checked on a torus): with
 counter-clockwise faces whose normals point out of the solid, convex directions are
-positive, the same convention as sspq_workbench.curvature (+1/R on a sphere); reversing
+positive, the same convention as sspq_workbench.curvature.curvature (+1/R on a sphere); reversing
 the faces negates and swaps them. So k1 = PV2, k2 = PV1 before the face step.
 
 Vertex-to-face step: the directions cannot be averaged as vectors (they are defined up to

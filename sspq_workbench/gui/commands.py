@@ -1,7 +1,7 @@
 """The SSPQ workbench's commands, registered with FreeCADGui on import.
 
 Each command asks for its options (a dialog, a task panel, or a folder), then calls a
-non-GUI factory (sspq_workbench.document, field_object, self_support_display,
+non-GUI factory (sspq_workbench.freecad.document, field_object, self_support_display,
 remesh_object, panel_object) inside one undo transaction (gui.transactions). Errors that
 SSPQ anticipates (SSPQError: invalid meshes, unreadable files, a missing helper, a failed
 parameterisation, Cancelled; ValueError: a bad parameter) go to the Report view as one line
@@ -18,7 +18,7 @@ import FreeCAD
 import FreeCADGui
 
 from sspq_workbench import CURVATURE_METHODS, sample_names
-from sspq_workbench import document
+from sspq_workbench.freecad import document
 from sspq_workbench.gui import dialogs
 from sspq_workbench.gui import progress as gui_progress
 from sspq_workbench.gui.resources import icon_path
@@ -166,12 +166,12 @@ def _single_selected_mesh():
 
 
 def _is_remesh(obj):
-    from sspq_workbench.remesh_object import is_remesh
+    from sspq_workbench.freecad.remesh_object import is_remesh
     return is_remesh(obj)
 
 
 def _is_panels(obj):
-    from sspq_workbench.panel_object import is_panels
+    from sspq_workbench.freecad.panel_object import is_panels
     return is_panels(obj)
 
 
@@ -228,7 +228,7 @@ class FieldCommand(_StageCommand):
     panel = "FieldTaskPanel"
 
     def make(self, mesh, progress):
-        from sspq_workbench.field_object import make_field
+        from sspq_workbench.freecad.field_object import make_field
         return make_field(mesh.Document, mesh, progress=progress)
 
 
@@ -249,8 +249,8 @@ class CheckSelfSupportCommand:
         return _single_selected_mesh() is not None
 
     def Activated(self):
-        from sspq_workbench import self_support_display
-        from sspq_workbench.freecad_mesh import mesh_to_arrays
+        from sspq_workbench.freecad import self_support_display
+        from sspq_workbench.mesh.freecad_mesh import mesh_to_arrays
         from sspq_workbench.self_support import check_self_supporting
 
         mesh = _single_selected_mesh()
@@ -285,7 +285,7 @@ class RemeshCommand(_StageCommand):
     panel = "RemeshTaskPanel"
 
     def make(self, mesh, progress):
-        from sspq_workbench.remesh_object import make_remesh
+        from sspq_workbench.freecad.remesh_object import make_remesh
         return make_remesh(mesh.Document, mesh, progress=progress)
 
 
@@ -337,7 +337,7 @@ class PlanarityReportCommand(_PanelFilesCommand):
     folder_title = "Folder for the planarity report"
 
     def write(self, panels, folder):
-        from sspq_workbench.panel_object import write_planarity_report
+        from sspq_workbench.freecad.panel_object import write_planarity_report
 
         doc = panels.Document
         progress = gui_progress.FreeCADProgress("SSPQ planarity report")
@@ -368,7 +368,7 @@ class ExportCommand(_PanelFilesCommand):
 
     def write(self, panels, folder):
         from sspq_workbench.gui.transactions import ANTICIPATED, report_error
-        from sspq_workbench.panel_object import export_panels
+        from sspq_workbench.freecad.panel_object import export_panels
 
         progress = gui_progress.FreeCADProgress("SSPQ export")
         try:   # writes files only: nothing to undo in the document

@@ -1,4 +1,4 @@
-"""View providers of the Field objects (sspq_workbench.field_object) and the redraw of
+"""View providers of the Field objects (sspq_workbench.freecad.field_object) and the redraw of
 stored colours after a document is opened (also for the remesh and panel objects of
 gui.stage_views, when a script made them without the GUI).
 
@@ -19,9 +19,9 @@ self-support colourings alike.
 import FreeCAD
 import FreeCADGui
 
-from sspq_workbench.field_display import OTHER_INDEX_COLOR, INDEX_COLORS, U_COLOR, V_COLOR
-from sspq_workbench.field_object import FIELD_FACES_TYPE, FIELD_TYPE, faces_of
-from sspq_workbench.freecad_mesh import FACE_COLORS_PROPERTY
+from sspq_workbench.freecad.field_display import OTHER_INDEX_COLOR, INDEX_COLORS, U_COLOR, V_COLOR
+from sspq_workbench.freecad.field_object import FIELD_FACES_TYPE, FIELD_TYPE, faces_of
+from sspq_workbench.mesh.freecad_mesh import FACE_COLORS_PROPERTY
 from sspq_workbench.gui.stage_views import EditedInTaskPanel, StatelessViewProvider
 
 MARKER_EDGE_COLOR = (0.2, 0.2, 0.2)
@@ -121,11 +121,11 @@ def redraw_document(name):
     """Redraw the SSPQ colours of every object of the document `name`; objects that a
     script made without the GUI get their view providers (and the panels their colours by
     deviation) now."""
-    from sspq_workbench.field_object import is_field
+    from sspq_workbench.freecad.field_object import is_field
     from sspq_workbench.gui import stage_views
-    from sspq_workbench.panel_object import PROXY_TYPE as PANELS_TYPE
-    from sspq_workbench.panels import color_panels_by_deviation
-    from sspq_workbench.remesh_object import REMESH_TYPE
+    from sspq_workbench.freecad.panel_object import PROXY_TYPE as PANELS_TYPE
+    from sspq_workbench.freecad.panels import color_panels_by_deviation
+    from sspq_workbench.freecad.remesh_object import REMESH_TYPE
 
     view_providers = {FIELD_TYPE: ViewProviderField, FIELD_FACES_TYPE: ViewProviderFieldFaces,
                       REMESH_TYPE: stage_views.ViewProviderRemesh,

@@ -62,7 +62,7 @@ class FreeCADProgress(Progress):
 
 def install():
     """Make recomputes of SSPQ's parametric objects show FreeCAD's progress bar."""
-    from sspq_workbench import field_object, panel_object, remesh_object
+    from sspq_workbench.freecad import field_object, panel_object, remesh_object
 
     field_object.FieldFeature.progress_factory = lambda: FreeCADProgress("SSPQ field")
     remesh_object.RemeshFeature.progress_factory = lambda: FreeCADProgress("SSPQ remesh")

@@ -1,4 +1,4 @@
-"""View providers of the remesh and panel objects (sspq_workbench.remesh_object,
+"""View providers of the remesh and panel objects (sspq_workbench.freecad.remesh_object,
 panel_object), and the base classes that the Field's view providers (gui.field_view) share:
 an icon, no saved state, and a double-click that opens the stage's task panel on the object
 to edit its parameters.
@@ -11,7 +11,7 @@ provider draws the colour scale in the lower left corner of the 3D view (deviati
 """
 
 from sspq_workbench.gui.resources import icon_path
-from sspq_workbench.proxy_state import StatelessProxy
+from sspq_workbench.freecad.proxy_state import StatelessProxy
 
 REMESH_COLOR = (0.55, 0.75, 0.9)
 EDGE_COLOR = (0.1, 0.1, 0.1)
@@ -122,7 +122,7 @@ def deviation_legend(tolerance, anchor):
     import numpy as np
     from pivy import coin
 
-    from sspq_workbench.panel_report import ABOVE_TOLERANCE_COLOR, deviation_colors
+    from sspq_workbench.fabrication.panel_report import ABOVE_TOLERANCE_COLOR, deviation_colors
 
     root = coin.SoAnnotation()   # drawn after the scene, on top of it
     root.setName("SSPQ_deviation_legend")

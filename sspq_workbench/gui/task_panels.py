@@ -25,9 +25,9 @@ import FreeCAD
 import FreeCADGui
 
 import sspq_workbench
-from sspq_workbench import field_object, panel_object, remesh_object
-from sspq_workbench.conjugate_field import MODES
-from sspq_workbench.curvature import METHODS as CURVATURE_METHODS
+from sspq_workbench.freecad import field_object, panel_object, remesh_object
+from sspq_workbench.field.conjugate_field import MODES
+from sspq_workbench.curvature.curvature import METHODS as CURVATURE_METHODS
 from sspq_workbench.gui.progress import FreeCADProgress
 from sspq_workbench.gui.transactions import ANTICIPATED, abort, report_error
 

@@ -10,7 +10,7 @@ corners[starts[f]:starts[f + 1]]. A triangle mesh is the case of three corners p
 import numpy as np
 
 from ..errors import InvalidMeshError
-from ..polygon_mesh import PolygonMesh
+from ..mesh.polygon_mesh import PolygonMesh
 
 
 def as_polygon_mesh(V, faces):

@@ -4,9 +4,9 @@ import numpy as np
 import pytest
 
 import sspq_workbench as sspq
-from sspq_workbench import document
+from sspq_workbench.freecad import document
 from sspq_workbench.errors import InvalidMeshError, MeshIOError
-from sspq_workbench.freecad_mesh import FACE_COLORS_PROPERTY, add_mesh_object, mesh_to_arrays
+from sspq_workbench.mesh.freecad_mesh import FACE_COLORS_PROPERTY, add_mesh_object, mesh_to_arrays
 
 
 def test_make_sample_shell_adds_the_sample(doc):

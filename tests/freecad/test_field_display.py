@@ -4,10 +4,10 @@ screenshot session tools/field_screenshot.py)."""
 import numpy as np
 import pytest
 
-from sspq_workbench.conjugate_field import conjugate_field
+from sspq_workbench.field.conjugate_field import conjugate_field
 from sspq_workbench.errors import InvalidMeshError
-from sspq_workbench.field_display import FIXED_COLOR, FREE_COLOR, add_field_objects
-from sspq_workbench.freecad_mesh import FACE_COLORS_PROPERTY, mesh_to_arrays
+from sspq_workbench.freecad.field_display import FIXED_COLOR, FREE_COLOR, add_field_objects
+from sspq_workbench.mesh.freecad_mesh import FACE_COLORS_PROPERTY, mesh_to_arrays
 from sspq_workbench.samples import sample
 
 

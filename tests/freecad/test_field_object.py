@@ -1,17 +1,17 @@
-"""The parametric Field object (sspq_workbench.field_object) and the Progress protocol, in
+"""The parametric Field object (sspq_workbench.freecad.field_object) and the Progress protocol, in
 FreeCAD's App (no GUI): recompute on a parameter or input change, save/close/reopen, errors
 and cancellation."""
 
 import numpy as np
 import pytest
 
-from sspq_workbench.conjugate_field import conjugate_field
-from sspq_workbench.document import make_sample_shell
+from sspq_workbench.field.conjugate_field import conjugate_field
+from sspq_workbench.freecad.document import make_sample_shell
 from sspq_workbench.errors import Cancelled, SSPQError
-from sspq_workbench.field_display import FIXED_COLOR, FREE_COLOR
-from sspq_workbench.field_object import (FIELD_STAGES, compute_field, faces_of, make_field,
+from sspq_workbench.freecad.field_display import FIXED_COLOR, FREE_COLOR
+from sspq_workbench.freecad.field_object import (FIELD_STAGES, compute_field, faces_of, make_field,
                                          update_field)
-from sspq_workbench.freecad_mesh import FACE_COLORS_PROPERTY
+from sspq_workbench.mesh.freecad_mesh import FACE_COLORS_PROPERTY
 from sspq_workbench.progress import CallbackProgress, Progress
 
 
@@ -100,7 +100,7 @@ def test_field_object_recomputes_and_survives_reopening(tmp_path, freecad):
     assert field.Mode == "principal"
 
     # The input changes: the field follows it.
-    from sspq_workbench.freecad_mesh import arrays_to_mesh
+    from sspq_workbench.mesh.freecad_mesh import arrays_to_mesh
     from sspq_workbench.samples import sample
     V, F = sample("square", faces=1200)
     shell.Mesh = arrays_to_mesh(V, F)

@@ -4,7 +4,7 @@ import numpy as np
 import pytest
 
 from sspq_workbench.errors import InvalidMeshError
-from sspq_workbench.freecad_mesh import (FACE_COLORS_PROPERTY, add_mesh_object,
+from sspq_workbench.mesh.freecad_mesh import (FACE_COLORS_PROPERTY, add_mesh_object,
                                          arrays_to_mesh, mesh_to_arrays, set_face_colors)
 
 # A 4 x 3 grid of vertices split into 12 triangles, with coordinates that are float32

@@ -11,7 +11,7 @@ GUI_MODULES = {"FreeCADGui", "PySide", "PySide2", "PySide6", "PyQt5", "PyQt6"}
 
 
 def test_package_imports_without_freecad():
-    code = ("import sys, sspq_workbench, sspq_workbench.freecad_mesh, sspq_workbench.document\n"
+    code = ("import sys, sspq_workbench, sspq_workbench.mesh.freecad_mesh, sspq_workbench.freecad.document\n"
             "loaded = sorted(m for m in sys.modules if m.split('.')[0] in "
             "{'FreeCAD', 'Mesh', 'FreeCADGui', 'PySide', 'PySide2'})\n"
             "assert not loaded, loaded\n")

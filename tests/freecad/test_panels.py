@@ -8,13 +8,13 @@ import pytest
 
 import sspq_workbench as sspq
 from lifted_quad_grids import grid_triangles, lifted_quad_grid, perturb, quad_grid
-from sspq_workbench.fabrication import fabricate
-from sspq_workbench.freecad_mesh import add_mesh_object
-from sspq_workbench.panel_export import ASSEMBLY_NAME, export_step, step_product_names
-from sspq_workbench.panel_geometry import panel_names, panel_outlines, panel_planes
-from sspq_workbench.panel_object import PROXY_TYPE, input_quads, output_quads
-from sspq_workbench.panels import face_colors, make_panels, make_report_spreadsheet, panel_solids
-from sspq_workbench.planarize import planarize
+from sspq_workbench.fabrication.fabrication import fabricate
+from sspq_workbench.mesh.freecad_mesh import add_mesh_object
+from sspq_workbench.fabrication.panel_export import ASSEMBLY_NAME, export_step, step_product_names
+from sspq_workbench.fabrication.panel_geometry import panel_names, panel_outlines, panel_planes
+from sspq_workbench.freecad.panel_object import PROXY_TYPE, input_quads, output_quads
+from sspq_workbench.freecad.panels import face_colors, make_panels, make_report_spreadsheet, panel_solids
+from sspq_workbench.fabrication.planarize import planarize
 
 
 @pytest.fixture(scope="module")

@@ -1,12 +1,12 @@
-"""The remeshed panel mesh in a FreeCAD document (sspq_workbench.remesh_document)."""
+"""The remeshed panel mesh in a FreeCAD document (sspq_workbench.freecad.remesh_document)."""
 
 import numpy as np
 import pytest
 
 import sspq_workbench as sspq
 from sspq_workbench._native import helper
-from sspq_workbench.remesh import remesh
-from sspq_workbench.remesh_document import add_pq_mesh
+from sspq_workbench.remesh.remesh import remesh
+from sspq_workbench.freecad.remesh_document import add_pq_mesh
 
 
 def test_add_pq_mesh_makes_one_planar_face_per_panel(doc):

@@ -1,17 +1,17 @@
-"""The parametric remesh object (sspq_workbench.remesh_object) and the panels made from it
+"""The parametric remesh object (sspq_workbench.freecad.remesh_object) and the panels made from it
 (panel_object.make_panels), in FreeCAD's App (no GUI): recompute of the chain on a
 parameter or input change, save/close/reopen, errors and cancellation."""
 
 import numpy as np
 import pytest
 
-from sspq_workbench.document import make_sample_shell
+from sspq_workbench.freecad.document import make_sample_shell
 from sspq_workbench.errors import Cancelled, SSPQError
-from sspq_workbench.freecad_mesh import arrays_to_mesh, mesh_to_arrays
-from sspq_workbench.panel_object import input_quads, make_panels
+from sspq_workbench.mesh.freecad_mesh import arrays_to_mesh, mesh_to_arrays
+from sspq_workbench.freecad.panel_object import input_quads, make_panels
 from sspq_workbench.progress import CallbackProgress, Progress
-from sspq_workbench.remesh import STAGES, remesh
-from sspq_workbench.remesh_object import (REMESH_TYPE, default_panel_size,
+from sspq_workbench.remesh.remesh import STAGES, remesh
+from sspq_workbench.freecad.remesh_object import (REMESH_TYPE, default_panel_size,
                                           estimated_panel_count, make_remesh, remesh_quads,
                                           shell_area)
 
@@ -156,8 +156,8 @@ def test_report_and_export_of_the_panels(freecad, doc, dome, tmp_path):
 
     import Part
 
-    from sspq_workbench.panel_export import ASSEMBLY_NAME, step_product_names
-    from sspq_workbench.panel_object import export_panels, write_planarity_report
+    from sspq_workbench.fabrication.panel_export import ASSEMBLY_NAME, step_product_names
+    from sspq_workbench.freecad.panel_object import export_panels, write_planarity_report
 
     panels = make_panels(doc, make_remesh(doc, dome, panel_size=1000.0), gap=4.0)
     count = len(panels.Shape.Solids)

@@ -20,9 +20,9 @@ def session():
     import numpy as np
 
     import sspq_workbench  # noqa: F401  (the Mod folder is on sys.path)
-    from sspq_workbench.freecad_mesh import add_mesh_object
-    from sspq_workbench.panels import face_colors, make_panels
-    from sspq_workbench.polygon_mesh import PolygonMesh
+    from sspq_workbench.mesh.freecad_mesh import add_mesh_object
+    from sspq_workbench.freecad.panels import face_colors, make_panels
+    from sspq_workbench.mesh.polygon_mesh import PolygonMesh
 
     # A twisted 4 x 3 grid over a hyperbolic paraboloid, and the surface as the source.
     n = 4

@@ -70,7 +70,7 @@ def check_remesh_panel(doc, shell, shots):
     """Cancel leaves the document as it was; the live estimate follows the panel size; OK
     adds the remesh object. Returns it."""
     from sspq_workbench.gui import task_panels
-    from sspq_workbench.remesh_object import is_remesh
+    from sspq_workbench.freecad.remesh_object import is_remesh
 
     area = shell.Mesh.Area
     before = state_of(doc)
@@ -158,7 +158,7 @@ def check_legend(panels, work_dir, what):
     of a flat panel (sampled from an image of the view)."""
     import numpy as np
     from sspq_workbench.gui import stage_views
-    from sspq_workbench.panel_report import deviation_colors
+    from sspq_workbench.fabrication.panel_report import deviation_colors
 
     tolerance = panels.Tolerance.Value
     expected = [text for _height, text in stage_views.legend_labels(tolerance)]
@@ -182,8 +182,8 @@ def check_commands_with_defaults(doc, shell):
     """PQ remesh and Build panels as a script runs them (no task panel): the defaults, one
     undo step each; an aborted progress bar cancels and changes nothing."""
     from sspq_workbench.gui import commands
-    from sspq_workbench.panel_object import DEFAULT_THICKNESS, is_panels
-    from sspq_workbench.remesh_object import default_panel_size, is_remesh
+    from sspq_workbench.freecad.panel_object import DEFAULT_THICKNESS, is_panels
+    from sspq_workbench.freecad.remesh_object import default_panel_size, is_remesh
 
     commands.ask_for_options = False
     before = state_of(doc)
@@ -220,8 +220,8 @@ def check_commands_with_defaults(doc, shell):
 def check_panels(doc, remesh_obj, work_dir):
     """Build panels through its task panel; the panels follow the remesh's PanelSize."""
     from sspq_workbench.gui import task_panels
-    from sspq_workbench.panel_object import is_panels
-    from sspq_workbench.panels import face_colors
+    from sspq_workbench.freecad.panel_object import is_panels
+    from sspq_workbench.freecad.panels import face_colors
     import numpy as np
 
     select(remesh_obj)
@@ -314,7 +314,7 @@ def check_edit_and_undo(doc, remesh_obj, panels):
 
 def check_report_and_export(doc, panels, work_dir):
     from sspq_workbench.gui import commands
-    from sspq_workbench.panel_export import ASSEMBLY_NAME, step_product_names
+    from sspq_workbench.fabrication.panel_export import ASSEMBLY_NAME, step_product_names
     import Part
 
     count = len(panels.Shape.Solids)
@@ -384,8 +384,8 @@ def check_report_and_export(doc, panels, work_dir):
 
 
 def check_save_and_reopen(doc, work_dir):
-    from sspq_workbench.panel_object import is_panels
-    from sspq_workbench.remesh_object import is_remesh
+    from sspq_workbench.freecad.panel_object import is_panels
+    from sspq_workbench.freecad.remesh_object import is_remesh
 
     remesh_obj = objects_of(doc, is_remesh)[0]
     panels = objects_of(doc, is_panels)[0]
@@ -426,7 +426,7 @@ def check_report_after_reopening(doc, work_dir, shots):
     """The planarity report of the reopened panels, with a clean Report view: what the
     toolbar screenshot shows."""
     from sspq_workbench.gui import commands
-    from sspq_workbench.panel_object import is_panels
+    from sspq_workbench.freecad.panel_object import is_panels
 
     panels = objects_of(doc, is_panels)[0]
     FreeCADGui.getMainWindow().findChild(QtGui.QDockWidget, "Report view") \
@@ -445,7 +445,7 @@ def check_report_after_reopening(doc, work_dir, shots):
 
 
 def session():
-    from sspq_workbench.document import make_sample_shell
+    from sspq_workbench.freecad.document import make_sample_shell
     from sspq_workbench.gui import commands
 
     FreeCADGui.activateWorkbench("SSPQWorkbench")

@@ -88,7 +88,7 @@ def check_commands_with_defaults(doc):
     check(shell.ViewObject.Coloring, "the view shows the face colours (Coloring is on)")
     check(doc.UndoNames[:2] == ["Curvature", "Sample shell"],
           f"each command is one undo step ({doc.UndoNames})")
-    from sspq_workbench.curvature import DEFAULT_METHOD
+    from sspq_workbench.curvature.curvature import DEFAULT_METHOD
     check(f"Curvature ({DEFAULT_METHOD}): dome: {faces} faces; min/median/max k1 " in report_text(),
           "SSPQ_Curvature printed its summary to the Report view")
     FreeCADGui.Selection.clearSelection()
@@ -158,13 +158,13 @@ def check_commands_through_dialogs(doc, work_dir):
 
 
 def fields_of(doc):
-    from sspq_workbench.field_object import is_field
+    from sspq_workbench.freecad.field_object import is_field
     return [obj for obj in doc.Objects if is_field(obj)]
 
 
 def check_field_colors(field, what):
-    from sspq_workbench.field_display import U_COLOR, V_COLOR
-    from sspq_workbench.field_object import faces_of
+    from sspq_workbench.freecad.field_display import U_COLOR, V_COLOR
+    from sspq_workbench.freecad.field_object import faces_of
     vobj = field.ViewObject
     n = field.SegmentCount
     colors = vobj.LineColorArray
@@ -191,7 +191,7 @@ def check_field_and_self_support(doc, work_dir, shots):
     recompute, SSPQ_CheckSelfSupport, and the document saved and reopened."""
     from sspq_workbench.gui import commands, task_panels
 
-    from sspq_workbench.document import make_sample_shell
+    from sspq_workbench.freecad.document import make_sample_shell
 
     commands.ask_for_options = False
     shell = make_sample_shell(doc, "square", faces=2500)
@@ -231,8 +231,8 @@ def check_field_and_self_support(doc, work_dir, shots):
     shell.ViewObject.Visibility = False
 
     # A parameter of the Field changes: it recomputes, with its faces.
-    from sspq_workbench.field_display import FIXED_COLOR
-    from sspq_workbench.field_object import faces_of
+    from sspq_workbench.freecad.field_display import FIXED_COLOR
+    from sspq_workbench.freecad.field_object import faces_of
     field.Eps = 1.0
     doc.recompute()
     check(sum(field.FreeFaces) == 0 and all(max(abs(a - b) for a, b in zip(rgba, FIXED_COLOR))
@@ -276,7 +276,7 @@ def check_field_and_self_support(doc, work_dir, shots):
     panel.form.curvatureBox.setCurrentIndex(panel.form.curvatureBox.findText("rusinkiewicz"))
     if shots:
         FreeCADGui.Selection.clearSelection()
-        from sspq_workbench.field_object import faces_of
+        from sspq_workbench.freecad.field_object import faces_of
         show_only(doc, [field] + faces_of(field))
         combo = FreeCADGui.getMainWindow().findChild(QtGui.QDockWidget, "Combo View")
         if combo is not None:
@@ -342,7 +342,7 @@ def check_field_and_self_support(doc, work_dir, shots):
 
     # A dome with a dent does not stand: the check says so, and shows where.
     import numpy as np
-    from sspq_workbench.freecad_mesh import add_mesh_object, mesh_to_arrays
+    from sspq_workbench.mesh.freecad_mesh import add_mesh_object, mesh_to_arrays
     V, F = mesh_to_arrays(dome)
     centre = V.mean(axis=0) + np.array([0.2, 0.1, 0.0]) * np.ptp(V, axis=0)
     r2 = ((V[:, :2] - centre[:2]) ** 2).sum(axis=1) / (0.12 * np.ptp(V[:, 0])) ** 2
@@ -411,10 +411,10 @@ def check_field_and_self_support(doc, work_dir, shots):
 
 HEADLESS_SCRIPT = """
 import FreeCAD
-from sspq_workbench.document import make_sample_shell
-from sspq_workbench.field_object import make_field
-from sspq_workbench.panel_object import make_panels
-from sspq_workbench.remesh_object import make_remesh
+from sspq_workbench.freecad.document import make_sample_shell
+from sspq_workbench.freecad.field_object import make_field
+from sspq_workbench.freecad.panel_object import make_panels
+from sspq_workbench.freecad.remesh_object import make_remesh
 doc = FreeCAD.newDocument("headless")
 shell = make_sample_shell(doc, "dome", faces=1500)
 doc.recompute()
@@ -428,7 +428,7 @@ def check_headless_document(work_dir):
     """A Field made by a script without the GUI gets its view provider and colours when
     the document is opened in the GUI."""
     import subprocess
-    from sspq_workbench.field_object import faces_of
+    from sspq_workbench.freecad.field_object import faces_of
 
     path = os.path.join(work_dir, "headless.FCStd")
     script = os.path.join(work_dir, "make_headless.py")

@@ -1,11 +1,11 @@
-"""Removing boundary slivers from an extracted panel mesh (sspq_workbench.boundary_cleanup)."""
+"""Removing boundary slivers from an extracted panel mesh (sspq_workbench.remesh.boundary_cleanup)."""
 
 import numpy as np
 import pytest
 
 from sspq_workbench._native import helper
-from sspq_workbench.boundary_cleanup import panel_width, remove_boundary_slivers
-from sspq_workbench.polygon_mesh import PolygonMesh
+from sspq_workbench.remesh.boundary_cleanup import panel_width, remove_boundary_slivers
+from sspq_workbench.mesh.polygon_mesh import PolygonMesh
 
 
 def clipped_grid(offset, h=1.0, side=10.0):

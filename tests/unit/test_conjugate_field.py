@@ -8,9 +8,9 @@ import numpy as np
 import pytest
 
 from sspq_workbench.cli import main
-from sspq_workbench.conjugate_field import MODES, conjugate_field
+from sspq_workbench.field.conjugate_field import MODES, conjugate_field
 from sspq_workbench.errors import InvalidMeshError
-from sspq_workbench.mesh_io import write_mesh
+from sspq_workbench.mesh.mesh_io import write_mesh
 from sspq_workbench.samples import analytic_surface, sample
 
 SHELLS = ("dome", "square", "rect", "lshape", "holes", "anisotropic")
@@ -244,7 +244,7 @@ def test_bad_meshes_and_curvature_raise_invalid_mesh_error(meshes):
 
 
 def test_freecad_mesh_is_accepted(meshes, freecad):
-    from sspq_workbench.freecad_mesh import arrays_to_mesh
+    from sspq_workbench.mesh.freecad_mesh import arrays_to_mesh
 
     V, F = meshes["dome"]
     mesh = arrays_to_mesh(V, F)

@@ -15,12 +15,12 @@ import pytest
 import sspq_workbench as sspq
 from lifted_quad_grids import grid_triangles, lifted_quad_grid, perturb, quad_grid
 from sspq_workbench._native import helper
-from sspq_workbench.cut_sheets import layout_cut_sheets, write_cut_sheets_dxf, write_cut_sheets_svg
+from sspq_workbench.fabrication.cut_sheets import layout_cut_sheets, write_cut_sheets_dxf, write_cut_sheets_svg
 from sspq_workbench.errors import FreeCADMissingError, InvalidMeshError
-from sspq_workbench.fabrication import fabricate
-from sspq_workbench.freecad_import import freecad_modules
-from sspq_workbench.panel_geometry import panel_names, panel_outlines, panel_planes, polygon_area
-from sspq_workbench.planarize import planarize
+from sspq_workbench.fabrication.fabrication import fabricate
+from sspq_workbench.fabrication.freecad_import import freecad_modules
+from sspq_workbench.fabrication.panel_geometry import panel_names, panel_outlines, panel_planes, polygon_area
+from sspq_workbench.fabrication.planarize import planarize
 
 
 # --- independent recomputation helpers ---------------------------------------------------
@@ -273,7 +273,7 @@ def test_a_quad_is_split_along_the_diagonal_on_the_surface():
     # The reference is the quad folded along its diagonal 0-2: that diagonal lies on it, the
     # other one 50 mm off; likewise for a non-convex hexagon, ear clipping keeps every
     # triangle inside the polygon.
-    from sspq_workbench.panel_splitting import split_into_triangles
+    from sspq_workbench.fabrication.panel_splitting import split_into_triangles
     V = np.array([[0.0, 0, 0], [1000, 0, 100], [1000, 1000, 0], [0, 1000, 100]])
     quad = sspq.PolygonMesh.from_faces(V, [[0, 1, 2, 3]])
     mesh, split_from = split_into_triangles(quad, [0], V, np.array([[0, 1, 2], [0, 2, 3]]))

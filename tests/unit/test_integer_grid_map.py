@@ -6,8 +6,8 @@ import math
 import pytest
 
 import sspq_workbench as sspq
-from sspq_workbench.integer_grid_map import DIRECTION_WEIGHT
-from sspq_workbench.polygon_mesh import PolygonMesh
+from sspq_workbench.remesh.integer_grid_map import DIRECTION_WEIGHT
+from sspq_workbench.mesh.polygon_mesh import PolygonMesh
 
 
 def shell_area(V, F):

@@ -5,7 +5,7 @@ import math
 import numpy as np
 import pytest
 
-from sspq_workbench.polygon_mesh import PolygonMesh
+from sspq_workbench.mesh.polygon_mesh import PolygonMesh
 
 
 def mixed_mesh():

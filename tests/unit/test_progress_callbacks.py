@@ -10,9 +10,9 @@ import pytest
 import sspq_workbench as sspq
 from lifted_quad_grids import lifted_quad_grid
 from sspq_workbench._native import helper
-from sspq_workbench.conjugate_field import conjugate_field
+from sspq_workbench.field.conjugate_field import conjugate_field
 from sspq_workbench.errors import Cancelled
-from sspq_workbench.planarize import planarize
+from sspq_workbench.fabrication.planarize import planarize
 from sspq_workbench.progress import Progress
 
 

@@ -10,11 +10,11 @@ import pytest
 
 import sspq_workbench as sspq
 from sspq_workbench._native import helper
-from sspq_workbench.boundary_cleanup import panel_width
-from sspq_workbench.cut_graph import cut_graph, frame_matching
+from sspq_workbench.remesh.boundary_cleanup import panel_width
+from sspq_workbench.remesh.cut_graph import cut_graph, frame_matching
 from sspq_workbench.errors import InvalidMeshError, ParameterisationError
-from sspq_workbench.integer_grid_map import DIRECTION_WEIGHT
-from sspq_workbench.remesh import quad_mesh_report, remesh
+from sspq_workbench.remesh.integer_grid_map import DIRECTION_WEIGHT
+from sspq_workbench.remesh.remesh import quad_mesh_report, remesh
 
 SHELLS = ("dome", "square", "rect", "lshape", "holes", "anisotropic")
 
@@ -221,7 +221,7 @@ def test_badly_shaped_input_is_remeshed_and_panels_as_well_as_from_a_clean_one(m
     assert needles["gamma"] < 1.3 * clean["gamma"]
     assert needles["flipped_faces"] == 0 and abs(needles["area_ratio"] - 1.0) < 0.02
     assert needles["max_distance"] < 0.005 * h  # chords of the remeshed input: 1.2 mm
-    monkeypatch.setattr(sys.modules["sspq_workbench.remesh"], "input_remeshing",
+    monkeypatch.setattr(sys.modules["sspq_workbench.remesh.remesh"], "input_remeshing",
                         lambda *args: (None, None))
     as_is = remesh(Vn, Fn, panel_size=h).measures
     assert as_is["gamma"] > 2 * needles["gamma"]

@@ -443,8 +443,8 @@ def test_face_diagonals_of_polygons():
 # ---- FreeCAD -------------------------------------------------------------------------------
 
 def test_show_in_freecad_document(doc):
-    from sspq_workbench.freecad_mesh import FACE_COLORS_PROPERTY
-    from sspq_workbench.self_support_display import FORCE_BINS, show_self_support
+    from sspq_workbench.mesh.freecad_mesh import FACE_COLORS_PROPERTY
+    from sspq_workbench.freecad.self_support_display import FORCE_BINS, show_self_support
 
     V, quads, arch_ends, _ = barrel_vault()
     result = check_self_supporting(V, quads, supports=arch_ends)
@@ -460,7 +460,7 @@ def test_show_in_freecad_document(doc):
 
 
 def test_show_plate_reading_draws_the_diagonals(doc):
-    from sspq_workbench.self_support_display import show_self_support
+    from sspq_workbench.freecad.self_support_display import show_self_support
 
     V, quads = four_quads_on_a_low_crown(-500.0)
     result = check_self_supporting(V, quads, panel_diagonals=True)

@@ -1,0 +1,1 @@
+"""Stage 1: per-face principal curvatures and directions of a triangle mesh."""

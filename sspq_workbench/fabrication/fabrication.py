@@ -1,0 +1,162 @@
+"""From a PQ mesh to glass panels: planarisation, panel outlines and solids, reports, STEP and
+cut sheets, in one call (issue 5). The `panels` command and, after remeshing, `convert` use it.
+
+    import sspq_workbench as sspq
+    result = sspq.fabricate(quads, V, F, out_dir="out/panels", thickness=10, gap=6,
+                            tolerance=0.5)
+    result.mesh                       # planarised PolygonMesh (mm)
+    result.panels.records()           # per panel: id, name, area, deviations, distance, ...
+    result.summary["within_tolerance"], result.summary["glass_mass_kg"]
+    result.files["step"]              # out_dir/panels.step
+
+With out_dir, it writes there: quads.obj (the planarised mesh), panels.step (one named solid
+per panel, needs FreeCAD), report.json, report.csv, report.html, cutsheets.dxf,
+cutsheets.svg. Without out_dir nothing is written and FreeCAD is not needed. Every output
+is in mm whatever `units` the input is given in ("mm" or "m": both quads and reference).
+"""
+
+import os
+import time
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from .cut_sheets import DEFAULT_SHEET, layout_cut_sheets, write_cut_sheets_dxf, write_cut_sheets_svg
+from ..errors import InvalidMeshError
+from .freecad_import import freecad_modules
+from ..mesh.mesh_arrays import as_triangle_mesh
+from .panel_geometry import check_gap, panel_names, panel_outlines, panel_planes
+from .panel_report import (GLASS_DENSITY, fabrication_summary, panel_table, write_report_csv,
+                           write_report_html, write_report_json)
+from ..freecad.panels import DEFAULT_GAP, DEFAULT_THICKNESS, check_thickness
+from .planarize import (DEFAULT_MAX_ITERATIONS, DEFAULT_TOLERANCE, PlanarizeWeights,
+                        check_positive_length, planarize)
+from ..mesh.polygon_mesh import PolygonMesh, write_polygon_mesh
+from ..progress import as_progress
+
+MM_PER_UNIT = {"mm": 1.0, "m": 1000.0}
+# The quads must lie on the reference: a vertex farther than this share of the reference's
+# bounding-box diagonal means the two are not the same shell (or not in the same units).
+MAX_START_DISTANCE = 0.05
+STAGES = ("planarize", "measures", "cut_sheets", "solids", "step", "report")
+OUTPUT_FILES = {"quads": "quads.obj", "step": "panels.step", "json": "report.json",
+                "csv": "report.csv", "html": "report.html", "dxf": "cutsheets.dxf",
+                "svg": "cutsheets.svg"}
+
+
+@dataclass(frozen=True)
+class FabricationResult:
+    """mesh: the planarised PolygonMesh (mm); panels: the PanelTable; summary: the report's
+    summary (dict, JSON-safe, with timings_s); planarization: the Planarization; planes and
+    outlines: the panels' frames and glass outlines; files: what was written (key ->
+    path, keys of OUTPUT_FILES)."""
+
+    mesh: PolygonMesh
+    panels: object
+    summary: dict
+    planarization: object
+    planes: object
+    outlines: list
+    files: dict = field(default_factory=dict)
+
+
+def fabricate(quads, reference_V, reference_F, out_dir=None, thickness=DEFAULT_THICKNESS,
+              gap=DEFAULT_GAP, tolerance=DEFAULT_TOLERANCE, units="mm",
+              density=GLASS_DENSITY, max_iterations=DEFAULT_MAX_ITERATIONS,
+              weights=PlanarizeWeights(), split_distance=None, sheet_size=DEFAULT_SHEET,
+              step=True, progress=None):
+    """Planarise the PolygonMesh `quads` near the shell (reference_V, reference_F) to
+    `tolerance` (mm), make its glass panels (thickness and joint gap in mm, density in
+    kg/m^3) and, with out_dir, write the files of the module docstring (the STEP file only
+    if `step`). `units`: the length unit of quads and reference ("mm" or "m").
+    split_distance (mm): panels that cannot be planar with their corners this close to the
+    shell are split into triangles (planarize; None: the span / 500).
+    `progress`: a progress.Progress (stages STAGES). Returns a FabricationResult.
+    Raises InvalidMeshError for unusable meshes or quads that are not on the reference,
+    ValueError for a bad parameter (non-positive thickness, negative gap, a gap larger than
+    a panel), FreeCADMissingError when a STEP file is asked for without FreeCAD."""
+    if not isinstance(quads, PolygonMesh):
+        raise TypeError(f"quads must be a PolygonMesh, got {type(quads).__name__}")
+    if units not in MM_PER_UNIT:
+        raise ValueError(f"units must be one of {', '.join(MM_PER_UNIT)}, got {units!r}")
+    thickness = check_thickness(thickness)
+    gap = check_gap(gap)
+    tolerance = check_positive_length(tolerance, "tolerance")
+    scale = MM_PER_UNIT[units]
+    reference_V, reference_F = as_triangle_mesh(reference_V, reference_F)
+    reference_V = reference_V * scale
+    before = PolygonMesh(quads.V * scale, quads.start, quads.index)
+    if out_dir is not None and step:
+        freecad_modules("FreeCAD", "Part", "Import")  # before the work, not after it
+    progress = as_progress(progress)
+    timings = {}
+    files = {}
+
+    from .._native import helper
+    with progress.run(STAGES):
+        progress.stage("planarize")
+        clock = time.perf_counter()
+        start_distance, _ = helper.reference_distances(before.V, reference_V, reference_F)
+        _check_on_reference(start_distance, reference_V)
+        planarization = planarize(before, reference_V, reference_F, tolerance, max_iterations,
+                                  weights, split_distance, progress=progress)
+        after = planarization.mesh
+        before = PolygonMesh(before.V, after.start, after.index)  # the faces split, if any
+        timings["planarize"] = time.perf_counter() - clock
+
+        progress.stage("measures")
+        clock = time.perf_counter()
+        planes = panel_planes(after)
+        outlines = panel_outlines(after, planes, gap)
+        distance, boundary_distance = helper.reference_distances(after.V, reference_V,
+                                                                 reference_F)
+        table = panel_table(before, after, planes, outlines, distance, tolerance)
+        summary = fabrication_summary(table, before, after, distance, boundary_distance,
+                                      planarization, tolerance, thickness, gap, density)
+        timings["measures"] = time.perf_counter() - clock
+
+        if out_dir is not None:
+            os.makedirs(out_dir, exist_ok=True)
+            files = {key: os.path.join(out_dir, name) for key, name in OUTPUT_FILES.items()}
+            if not step:
+                del files["step"]
+            write_polygon_mesh(files["quads"], after)
+            progress.stage("cut_sheets")  # first: a panel too large for a sheet fails early
+            clock = time.perf_counter()
+            layout = layout_cut_sheets(outlines, table.names, sheet_size)
+            write_cut_sheets_dxf(files["dxf"], layout)
+            write_cut_sheets_svg(files["svg"], layout)
+            summary["cut_sheets"] = layout.sheet_count
+            timings["cut_sheets"] = time.perf_counter() - clock
+            if step:
+                from .panel_export import export_step
+                from ..freecad.panels import panel_solids
+
+                progress.stage("solids")
+                clock = time.perf_counter()
+                solids = panel_solids(planes, outlines, thickness)
+                timings["solids"] = time.perf_counter() - clock
+                progress.stage("step")
+                clock = time.perf_counter()
+                export_step(files["step"], solids, panel_names(after.face_count))
+                timings["step"] = time.perf_counter() - clock
+
+            progress.stage("report")
+            clock = time.perf_counter()
+            summary["timings_s"] = timings
+            write_report_json(files["json"], summary, table)
+            write_report_csv(files["csv"], table)
+            write_report_html(files["html"], summary, table, after)
+            timings["report"] = time.perf_counter() - clock
+        summary["timings_s"] = timings
+    return FabricationResult(after, table, summary, planarization, planes, outlines, files)
+
+
+def _check_on_reference(distance, reference_V):
+    diagonal = float(np.linalg.norm(np.ptp(reference_V, axis=0)))
+    worst = int(np.argmax(distance))
+    if distance[worst] > MAX_START_DISTANCE * diagonal:
+        raise InvalidMeshError(
+            f"the quad mesh is not on the reference surface: vertex {worst} is "
+            f"{distance[worst]:.4g} mm from it, more than {100 * MAX_START_DISTANCE:g}% of the "
+            f"reference's size ({diagonal:.4g} mm); are both in the same units?")

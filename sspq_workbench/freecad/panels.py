@@ -1,0 +1,135 @@
+"""Glass panel solids in FreeCAD (non-GUI): shapes, the panel document object's factory,
+colours by deviation and the report spreadsheet.
+
+    solids = panel_solids(planes, outlines, thickness=10.0)   # Part.Solid per panel
+    obj = make_panels(doc, quads, source=shell_object, thickness=10, gap=0, tolerance=0.5)
+    sheet = make_report_spreadsheet(doc, table, summary)
+    color_panels_by_deviation(obj)        # only when FreeCAD.GuiUp
+
+A panel is its outline (panel_geometry.panel_outlines: the corners projected onto the
+panel's best-fit plane, shrunk by half the joint gap) made a planar face, extruded by the
+glass thickness along the panel normal: the fitted plane is the glass's inner face, the
+glass lies on the side the normal points to (counter-clockwise corners: for the sample
+shells, above). Solid f is panel f (panel_geometry.panel_names); the compound holds them in
+that order, and each solid's faces are its bottom, its top and its sides, k + 2 faces for an
+outline of k corners. Lengths in mm.
+"""
+
+import numpy as np
+
+from ..errors import InvalidMeshError
+from ..fabrication.freecad_import import freecad_modules
+from ..fabrication.panel_geometry import panel_names, panel_outlines, panel_planes
+from ..fabrication.panel_report import deviation_colors
+from ..fabrication.planarize import check_positive_length
+
+DEFAULT_THICKNESS = 10.0  # mm
+DEFAULT_GAP = 0.0         # mm
+
+
+def check_thickness(thickness):
+    """thickness as a float; ValueError unless it is a finite length > 0 (mm)."""
+    return check_positive_length(thickness, "the glass thickness")
+
+
+def panel_solids(planes, outlines, thickness=DEFAULT_THICKNESS):
+    """One Part.Solid per panel: the outline (k, 2) in the frame of PanelPlanes `planes`,
+    extruded by `thickness` (mm) along the panel normal. The outlines are simple polygons
+    (panel_outlines checks), so the prisms are valid by construction; OCCT's full isValid
+    check would take 0.9 ms a panel, three times the rest. Raises ValueError for a bad
+    thickness, InvalidMeshError if FreeCAD cannot make a face of a panel."""
+    FreeCAD, Part = freecad_modules("FreeCAD", "Part")
+    thickness = check_thickness(thickness)
+    names = panel_names(len(outlines))
+    solids = []
+    for f, outline in enumerate(outlines):
+        points = [FreeCAD.Vector(*p) for p in planes.to_3d(f, outline).tolist()]
+        try:
+            face = Part.Face(Part.makePolygon(points + points[:1]))
+            solid = face.extrude(FreeCAD.Vector(*(thickness * planes.normal[f]).tolist()))
+        except Part.OCCError as exc:
+            raise InvalidMeshError(f"panel {names[f]}: FreeCAD cannot make its face ({exc}); "
+                                   "is its outline self-intersecting?") from None
+        solids.append(solid)
+    return solids
+
+
+def make_panels(doc, quads, source=None, thickness=DEFAULT_THICKNESS, gap=DEFAULT_GAP,
+                tolerance=None, split_distance=None, name="Panels"):
+    """Add a panel object (panel_object.PanelSet) for the PolygonMesh `quads` (mm) to the
+    document `doc` and recompute it. `source`: the shell (a Mesh::Feature) the panels are
+    for; with it the object planarises `quads` against the shell's mesh to its Tolerance on
+    every recompute, without it the panels are made from `quads` as they are. split_distance:
+    see planarize (None or 0: the shell's span / 500). Returns the object; its Shape is the
+    compound of the panel solids."""
+    from .panel_object import PanelSet, set_quads
+    from ..fabrication.planarize import DEFAULT_TOLERANCE
+
+    obj = doc.addObject("Part::FeaturePython", name)
+    PanelSet(obj)
+    set_quads(obj, quads)
+    obj.Source = source
+    obj.Thickness = check_thickness(thickness)
+    obj.JointGap = float(gap)
+    obj.Tolerance = DEFAULT_TOLERANCE if tolerance is None else float(tolerance)
+    obj.SplitDistance = float(split_distance or 0.0)
+    doc.recompute()
+    if "Invalid" in obj.State or obj.Status.startswith("error:"):
+        raise InvalidMeshError(f"{obj.Label}: {obj.Status}")
+    return obj
+
+
+def build_panel_shape(quads, thickness, gap):
+    """(compound of the panel solids, PanelPlanes) of the PolygonMesh `quads`."""
+    _, Part = freecad_modules("FreeCAD", "Part")
+    planes = panel_planes(quads)
+    outlines = panel_outlines(quads, planes, gap)
+    return Part.makeCompound(panel_solids(planes, outlines, thickness)), planes
+
+
+def face_colors(deviation, tolerance, faces_per_panel):
+    """One (r, g, b) per face of the panel compound: each panel's deviation colour
+    (panel_report.deviation_colors) repeated over its faces (its outline's corners + 2)."""
+    rgb = deviation_colors(deviation, tolerance)
+    return [tuple(c) for c, k in zip(rgb.tolist(), faces_per_panel) for _ in range(int(k))]
+
+
+def color_panels_by_deviation(obj):
+    """Colour the panel object's faces by each panel's deviation from its plane (before the
+    corners are projected onto it), when FreeCAD's GUI is up; returns the colour list (one
+    per face of the compound) either way."""
+    FreeCAD, = freecad_modules("FreeCAD")
+    colors = face_colors(np.array(obj.Deviation), obj.Tolerance.Value,
+                         [len(solid.Faces) for solid in obj.Shape.Solids])
+    if FreeCAD.GuiUp and getattr(obj, "ViewObject", None) is not None:
+        obj.ViewObject.DiffuseColor = colors
+    return colors
+
+
+def make_report_spreadsheet(doc, table, summary, name="PanelReport"):
+    """A Spreadsheet::Sheet with one row per panel (the columns of report.csv) and the
+    summary to their right; returns it."""
+    from ..fabrication.panel_report import CSV_COLUMNS
+
+    sheet = doc.addObject("Spreadsheet::Sheet", name)
+    letters = [chr(ord("A") + i) for i in range(len(CSV_COLUMNS))]
+    for letter, column in zip(letters, CSV_COLUMNS):
+        sheet.set(f"{letter}1", column)
+    for row, record in enumerate(table.records(), start=2):
+        for letter, column in zip(letters, CSV_COLUMNS):
+            value = record[column]
+            text = f"{value:.9g}" if isinstance(value, float) else str(value)
+            # A leading apostrophe keeps names and booleans as text.
+            sheet.set(f"{letter}{row}", text if isinstance(value, (int, float)) and
+                      not isinstance(value, bool) else "'" + text)
+    summary_column = chr(ord("A") + len(CSV_COLUMNS) + 1)
+    value_column = chr(ord(summary_column) + 1)
+    rows = [(k, v) for k, v in summary.items() if isinstance(v, (int, float, str)) and v is not None]
+    rows += [(f"time {k} (s)", v) for k, v in summary.get("timings_s", {}).items()]
+    for row, (key, value) in enumerate(rows, start=1):
+        sheet.set(f"{summary_column}{row}", "'" + str(key))
+        sheet.set(f"{value_column}{row}", f"{value:.9g}" if isinstance(value, float) else
+                  (str(value) if isinstance(value, int) else "'" + str(value)))
+    doc.recompute()
+    return sheet
+

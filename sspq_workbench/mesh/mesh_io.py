@@ -1,0 +1,38 @@
+"""Reading and writing triangle meshes: OBJ, PLY, OFF and STL (OpenMesh, in the helper).
+
+Coordinates are stored as given: SSPQ does not rescale on I/O. OBJ, PLY and OFF are written
+as text with 17 significant digits, so they round-trip exactly; STL is written binary, in
+single precision, and has no shared vertices (equal points are merged on reading).
+"""
+
+import os
+import warnings
+
+from ..errors import TriangulationWarning
+from .mesh_arrays import as_triangle_mesh
+
+
+def read_mesh(path):
+    """Read a mesh file; returns (V (n, 3) float64, F (m, 3) int32).
+
+    Faces with more than three corners are triangulated, with a TriangulationWarning.
+    Raises MeshIOError for a missing, unreadable or unknown file, and InvalidMeshError for
+    faces that cannot be used (and after reading, for every check of as_triangle_mesh and
+    the helper's validate_mesh)."""
+    from .._native import helper
+    path = os.fspath(path)
+    V, F, triangulated = helper.read_mesh(path)
+    if triangulated:
+        warnings.warn(f"{path}: {triangulated} polygons with more than three corners were "
+                      "split into triangles", TriangulationWarning, stacklevel=2)
+    V, F = as_triangle_mesh(V, F)
+    helper.validate_mesh(V, F)
+    return V, F
+
+
+def write_mesh(path, V, F):
+    """Write (V, F) to path; the format follows the extension (.obj, .ply, .off, .stl).
+    The mesh is validated first, so no invalid file is written."""
+    from .._native import helper
+    V, F = as_triangle_mesh(V, F)
+    helper.write_mesh(os.fspath(path), V, F)

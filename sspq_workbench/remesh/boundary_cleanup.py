@@ -1,0 +1,350 @@
+"""Removing the thin trimmed panels along the boundary of an extracted panel mesh.
+
+    from sspq_workbench.remesh.boundary_cleanup import remove_boundary_slivers
+    cleaned = remove_boundary_slivers(quads, panel_size=200.0, face=face, barycentric=bary)
+    cleaned.mesh, cleaned.face, cleaned.barycentric, cleaned.collapsed_vertices
+
+Why: quad extraction trims the grid cells that the shell's boundary crosses, so where an
+iso-line runs close to the boundary the trimmed cells between them are slivers a few mm wide.
+A sliver is nearly collapsed already, so planarisation folds it (a collapsed panel is
+planar), and a glass panel a few mm wide cannot be cut anyway.
+
+Method (edge collapses, repeated until no sliver is left or none can be removed): a boundary
+panel (one with a corner on the mesh boundary) is a sliver when its width, the smallest
+extent of its corners perpendicular to one of its edges (exact for convex panels), is below
+min_width_ratio x panel_size. Its edges that join an interior vertex to a boundary vertex,
+shortest first and at most max_snap_ratio x panel_size long, are collapsed by replacing the
+interior vertex with the boundary vertex: the grid vertex is snapped onto the boundary, the
+sliver shrinks to nothing and its neighbour towards the interior takes its place, now with
+two corners on the boundary. An edge along the boundary between two boundary vertices is
+collapsed likewise (into a shell corner if one end is one: corners stay). A collapse is
+made only if
+- it keeps the mesh a manifold (the faces holding both ends hold them as an edge; no other
+  common neighbour, which would pinch the surface);
+- every changed panel stays a simple polygon turning the way it did (no fold, orientation
+  kept) and twists by at most MAX_TWIST_RATIO of its size or twice its twist before (in a
+  corner region a collapse can make a kite with two far corners: gamma 0.08 for one quad
+  of the L-shape; a vault's corner panel, in the plane of its supports after
+  planarisation, starts near 1%);
+- no panel gets a third corner on a curved stretch of the boundary or at a shell corner:
+  three such corners fix the panel's plane (on a dome's circular support, the horizontal
+  plane). Corners on straight support lines are free: the panels along one are coplanar
+  whatever their corner count; so are boundary vertices that the collapse leaves in that
+  panel alone (they are dissolved, below).
+Faces reduced to two corners disappear. Then vertices the collapses left with two edges
+are dropped from their faces, as the extraction does: an interior one would join two panels
+along a kinked edge and so force them into one plane (on the holes shell such vertices held
+four panels 0.55 to 0.86 mm off planar).
+Thin boundary triangles whose short edge joins two interior vertices (the fan of the
+singular vertex at the L-shape's re-entrant corner) are left and counted: merging two
+interior vertices turns interior quads into triangles.
+Vertices are only removed, never moved: every remaining vertex keeps its position and its
+(face, barycentric) point on the input surface, so the mesh stays on the surface, has no
+duplicate vertices and no T-junctions, and covers what it covered up to chords of the
+boundary between kept boundary vertices (as in the extraction).
+
+Inputs: a PolygonMesh (positions in model units, mm for the workbench; faces
+counter-clockwise, manifold), the target panel size h in the same unit, and optionally
+(face (n,), barycentric (n, 3)) of its vertices on the input surface.
+Output: a SliverCleanup with the cleaned PolygonMesh, the kept vertices' face and
+barycentric rows (None if none were given), kept_vertices (old index of each new vertex),
+the numbers of collapsed and dissolved vertices and of removed panels, and the slivers that
+are left.
+"""
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from ..errors import InvalidMeshError
+from ..fabrication.panel_geometry import is_simple_polygon
+from ..mesh.polygon_mesh import PolygonMesh
+from .quad_extraction import BOUNDARY_CORNER_DEG   # turning more than this: a shell corner
+
+MIN_WIDTH_RATIO = 1.0 / 3.0   # a boundary panel narrower than this x h is a sliver
+MAX_SNAP_RATIO = 0.5          # the longest edge collapsed, x h: no vertex jumps farther
+COLLINEAR_RATIO = 1e-3        # a boundary vertex this close (x h) to its neighbours' chord
+                              # is on a straight stretch
+MAX_TWIST_RATIO = 0.01        # no collapse leaves a panel farther than this x its size from
+                              # planar, or than twice as far as it was
+MAX_PASSES = 10
+
+
+@dataclass(frozen=True)
+class SliverCleanup:
+    mesh: PolygonMesh
+    face: np.ndarray            # (k,) input triangle of each kept vertex, or None
+    barycentric: np.ndarray     # (k, 3) its barycentric coordinates there, or None
+    kept_vertices: np.ndarray   # (k,) index of each kept vertex in the input mesh
+    collapsed_vertices: int     # vertices removed by the collapses
+    dissolved_vertices: int     # vertices left with two edges, dropped from their faces
+    removed_faces: int          # panels that the collapses reduced to nothing
+    slivers_left: int           # boundary panels still narrower than the threshold
+
+
+def panel_width(P):
+    """Smallest extent of the corners P (k, 3) perpendicular to one of the polygon's edges:
+    the width of a convex panel (rotating calipers), an upper bound of it otherwise."""
+    edges = np.roll(P, -1, axis=0) - P
+    width = math.inf
+    for c in range(len(P)):
+        e = edges[c]
+        length = np.linalg.norm(e)
+        if length == 0:
+            return 0.0
+        rel = P - P[c]
+        perpendicular = rel - np.outer(rel @ e / length ** 2, e)
+        width = min(width, float(np.linalg.norm(perpendicular, axis=1).max()))
+    return width
+
+
+def _twist_ratio(P):
+    """Largest corner distance of the polygon P (k, 3) from its least-squares plane, over
+    its largest corner distance."""
+    C = P - P.mean(axis=0)
+    normal = np.linalg.svd(C)[2][-1]
+    return float(np.abs(C @ normal).max() / np.linalg.norm(P[:, None] - P[None], axis=2).max())
+
+
+def _unit(v):
+    return v / np.linalg.norm(v)
+
+
+def _vector_area(P):
+    return 0.5 * np.cross(P, np.roll(P, -1, axis=0)).sum(axis=0)
+
+
+def _is_simple_about(P, normal):
+    """Whether the polygon P (k, 3), seen along `normal`, is simple and counter-clockwise."""
+    e1 = P[1] - P[0]
+    e1 = e1 - (e1 @ normal) * normal
+    if np.linalg.norm(e1) == 0:
+        return False
+    e1 /= np.linalg.norm(e1)
+    e2 = np.cross(normal, e1)
+    Q = P - P.mean(axis=0)
+    return is_simple_polygon(np.c_[Q @ e1, Q @ e2])
+
+
+class _Mesh:
+    """Faces as lists with the vertex -> faces map and boundary flags, for local edits."""
+
+    def __init__(self, mesh, collinear_tolerance):
+        self.V = mesh.V
+        self.collinear_tolerance = collinear_tolerance
+        self.faces = mesh.faces()
+        self.vertex_faces = [set() for _ in range(len(self.V))]
+        for f, loop in enumerate(self.faces):
+            for x in loop:
+                self.vertex_faces[x].add(f)
+        count = {}
+        for loop in self.faces:
+            for x, y in zip(loop, loop[1:] + loop[:1]):
+                key = (min(x, y), max(x, y))
+                count[key] = count.get(key, 0) + 1
+        if any(c > 2 for c in count.values()):
+            raise InvalidMeshError("the panel mesh has an edge with more than two faces")
+        self.boundary_next = {}   # boundary vertex -> next one along the boundary
+        for loop in self.faces:
+            for x, y in zip(loop, loop[1:] + loop[:1]):
+                if count[(min(x, y), max(x, y))] == 1:
+                    self.boundary_next[x] = y
+        self.on_boundary = np.zeros(len(self.V), dtype=bool)
+        self.on_boundary[list(self.boundary_next)] = True
+        self.corner = np.zeros(len(self.V), dtype=bool)
+        self.boundary_previous = {y: x for x, y in self.boundary_next.items()}
+        cos_limit = math.cos(math.radians(BOUNDARY_CORNER_DEG))
+        for x, y in self.boundary_next.items():
+            d0, d1 = self.V[x] - self.V[self.boundary_previous[x]], self.V[y] - self.V[x]
+            self.corner[x] = d0 @ d1 < cos_limit * np.linalg.norm(d0) * np.linalg.norm(d1)
+
+    def boundary_corners_allowed(self, new, old, leaving):
+        """At most two corners of the face `new` on curved stretches of the boundary or at
+        shell corners (or no more than `old` had); corners on straight stretches are free,
+        and so are those in `leaving` (left in this face only: dissolved at the end)."""
+        def fixed(loop, skip=()):
+            return sum(1 for x in loop if self.on_boundary[x] and x not in skip and
+                       (self.corner[x] or self.on_curved_boundary(x)))
+        return fixed(new, leaving) <= max(2, fixed(old))
+
+    def on_curved_boundary(self, x):
+        """Whether the boundary turns at x: farther than the collinear tolerance from the
+        chord of its two boundary neighbours."""
+        a, b = self.boundary_previous[x], self.boundary_next[x]
+        axis = self.V[b] - self.V[a]
+        rel = self.V[x] - self.V[a]
+        off = rel - (rel @ axis) / (axis @ axis) * axis
+        return float(np.linalg.norm(off)) > self.collinear_tolerance
+
+    def is_boundary_edge(self, x, y):
+        return self.boundary_next.get(x) == y or self.boundary_previous.get(x) == y
+
+    def neighbours(self, x):
+        out = set()
+        for f in self.vertex_faces[x]:
+            loop = self.faces[f]
+            c = loop.index(x)
+            out.update((loop[c - 1], loop[(c + 1) % len(loop)]))
+        return out
+
+    def collapse(self, gone, kept):
+        """Replace vertex `gone` by its neighbour `kept` if that keeps the mesh valid (module
+        docstring); returns whether it did."""
+        shared = self.vertex_faces[gone] & self.vertex_faces[kept]
+        removed_third = set()
+        for f in shared:
+            loop = self.faces[f]
+            a, b = loop.index(gone), loop.index(kept)
+            if (a - b) % len(loop) not in (1, len(loop) - 1):
+                return False   # both in one face but not as an edge: the face would pinch
+            if len(loop) == 3:
+                removed_third.add(loop[3 - a - b])
+        if self.neighbours(gone) & self.neighbours(kept) - removed_third - {gone, kept}:
+            return False       # a common neighbour off the collapsed faces: non-manifold
+        if self.on_boundary[gone] and self.boundary_next.get(gone) != kept and \
+                self.boundary_next.get(kept) != gone:
+            return False       # two boundary vertices not along the boundary: a pinch
+        leaving = set()
+        for w in removed_third:  # a triangle with its three edges on the boundary
+            if self.is_boundary_edge(gone, w) and self.is_boundary_edge(kept, w):
+                return False
+            remaining = [f for f in self.vertex_faces[w] if f not in shared]
+            if self.on_boundary[w] and not self.corner[w] and len(remaining) == 1:
+                leaving.add(w)
+        new_faces = {}
+        for f in self.vertex_faces[gone]:
+            loop = self.faces[f]
+            if f in shared:
+                new = [x for x in loop if x != gone]
+                if len(new) < 3:
+                    new_faces[f] = None
+                    continue
+            else:
+                new = [kept if x == gone else x for x in loop]
+            P_old, P_new = self.V[loop], self.V[new]
+            normal = _vector_area(P_old)
+            if np.linalg.norm(normal) == 0:
+                return False
+            normal /= np.linalg.norm(normal)
+            if _vector_area(P_new) @ normal <= 0 or not _is_simple_about(P_new, normal):
+                return False
+            if not self.boundary_corners_allowed(new, loop, leaving):
+                return False
+            if _twist_ratio(P_new) > max(MAX_TWIST_RATIO, 2 * _twist_ratio(P_old)):
+                return False
+            new_faces[f] = new
+        for f, new in new_faces.items():
+            for x in self.faces[f]:
+                self.vertex_faces[x].discard(f)
+            self.faces[f] = new
+            if new is not None:
+                for x in new:
+                    self.vertex_faces[x].add(f)
+        if self.on_boundary[gone]:
+            before, after = self.boundary_previous.pop(gone), self.boundary_next.pop(gone)
+            if after == kept:
+                self.boundary_next[before], self.boundary_previous[kept] = kept, before
+            else:
+                self.boundary_next[kept], self.boundary_previous[after] = after, kept
+        self.on_boundary[gone] = False
+        return True
+
+    def dissolve_two_edge_vertices(self):
+        """Drop the vertices that the collapses left with two edges from their faces, as the
+        extraction does: an interior one joins two panels along a kinked edge, which makes
+        them coplanar; a boundary one (not a shell corner) is in one panel only. Returns how
+        many were dropped."""
+        dropped = 0
+        for x in range(len(self.V)):
+            faces = self.vertex_faces[x]
+            ends = self.neighbours(x)
+            if not faces or len(ends) != 2 or \
+                    len(faces) != (1 if self.on_boundary[x] else 2) or self.corner[x]:
+                continue
+            a, b = ends
+            if b in self.neighbours(a):
+                continue   # the new edge a-b is one already: it would get three faces
+            new = {f: [y for y in self.faces[f] if y != x] for f in faces}
+            if any(len(loop) < 3 for loop in new.values()):
+                continue
+            if not all(_is_simple_about(self.V[loop], _unit(_vector_area(self.V[self.faces[f]])))
+                       for f, loop in new.items()):
+                continue
+            for f, loop in new.items():
+                self.faces[f] = loop
+            self.vertex_faces[x] = set()
+            if self.on_boundary[x]:
+                before, after = self.boundary_previous.pop(x), self.boundary_next.pop(x)
+                self.boundary_next[before], self.boundary_previous[after] = after, before
+                self.on_boundary[x] = False
+            dropped += 1
+        return dropped
+
+    def is_sliver(self, f, min_width):
+        loop = self.faces[f]
+        return loop is not None and bool(self.on_boundary[loop].any()) and \
+            panel_width(self.V[loop]) < min_width
+
+
+def remove_boundary_slivers(mesh, panel_size, face=None, barycentric=None,
+                            min_width_ratio=MIN_WIDTH_RATIO, max_snap_ratio=MAX_SNAP_RATIO):
+    """The PolygonMesh `mesh` without boundary panels narrower than min_width_ratio x
+    panel_size, by edge collapses (module docstring). face, barycentric: the vertices'
+    points on the input surface, returned for the kept vertices. Returns a SliverCleanup.
+    Raises InvalidMeshError for a mesh with an edge in more than two faces, ValueError for
+    a panel size that is not a positive length."""
+    if not isinstance(mesh, PolygonMesh):
+        raise TypeError(f"mesh must be a PolygonMesh, got {type(mesh).__name__}")
+    if not (isinstance(panel_size, (int, float, np.floating, np.integer)) and
+            math.isfinite(panel_size) and panel_size > 0):
+        raise ValueError(f"panel_size must be a positive length, got {panel_size!r}")
+    min_width = min_width_ratio * panel_size
+    max_snap = max_snap_ratio * panel_size
+    work = _Mesh(mesh, COLLINEAR_RATIO * panel_size)
+    collapsed = 0
+    for _ in range(MAX_PASSES):
+        slivers = [f for f in range(len(work.faces)) if work.is_sliver(f, min_width)]
+        progress = False
+        for f in sorted(slivers, key=lambda f: panel_width(work.V[work.faces[f]])):
+            while work.is_sliver(f, min_width):
+                loop = work.faces[f]
+                candidates = []
+                for x, y in zip(loop, loop[1:] + loop[:1]):
+                    length = float(np.linalg.norm(work.V[x] - work.V[y]))
+                    if length > max_snap:
+                        continue
+                    bx, by = work.on_boundary[x], work.on_boundary[y]
+                    if bx != by:      # snap the interior end onto the boundary
+                        candidates.append((length, (y, x) if bx else (x, y)))
+                    elif bx and by and work.is_boundary_edge(x, y):
+                        if not work.corner[x]:
+                            candidates.append((length, (x, y)))
+                        elif not work.corner[y]:
+                            candidates.append((length, (y, x)))
+                for _, (gone, kept) in sorted(candidates):
+                    if work.collapse(gone, kept):
+                        collapsed += 1
+                        progress = True
+                        break
+                else:
+                    break
+        if not progress:
+            break
+    dissolved = work.dissolve_two_edge_vertices()
+    kept_faces = [loop for loop in work.faces if loop is not None]
+    used = np.zeros(len(mesh.V), dtype=bool)
+    for loop in kept_faces:
+        used[loop] = True
+    kept_vertices = np.flatnonzero(used)
+    new_index = -np.ones(len(mesh.V), dtype=np.int64)
+    new_index[kept_vertices] = np.arange(len(kept_vertices))
+    cleaned = PolygonMesh.from_faces(mesh.V[kept_vertices],
+                                     [new_index[loop].tolist() for loop in kept_faces])
+    left = sum(work.is_sliver(f, min_width) for f in range(len(work.faces)))
+    return SliverCleanup(
+        mesh=cleaned,
+        face=None if face is None else np.asarray(face)[kept_vertices],
+        barycentric=None if barycentric is None else np.asarray(barycentric)[kept_vertices],
+        kept_vertices=kept_vertices, collapsed_vertices=collapsed, dissolved_vertices=dissolved,
+        removed_faces=mesh.face_count - cleaned.face_count, slivers_left=int(left))
