@@ -30,3 +30,11 @@ class SSPQWorkbench(Workbench):  # noqa: F821  (Workbench is provided by FreeCAD
 
 
 FreeCADGui.addWorkbench(SSPQWorkbench())  # noqa: F821  (FreeCADGui is provided by FreeCAD)
+
+# Importing sspq_workbench.gui registers the view providers of SSPQ's document objects
+# (sspq_workbench.freecad.view_providers); at start, so that objects made from the Python
+# console before the workbench is first activated get them too.
+try:
+    import sspq_workbench.gui  # noqa: F401
+except Exception as exc:  # the workbench still lists and reports the problem when activated
+    FreeCAD.Console.PrintError(f"SSPQ: the workbench's GUI did not load: {exc}\n")  # noqa: F821

@@ -177,7 +177,7 @@ def measure(case, tolerance, repeats, with_solids, with_libigl):
     row["crossed_panels"] = int(sum(not is_simple_polygon(o) for o in flat_outlines(after, planes)))
     if with_solids and row["crossed_panels"] == 0:
         from sspq_workbench.fabrication.freecad_import import freecad_modules
-        from sspq_workbench.freecad.panels import panel_solids
+        from sspq_workbench.fabrication.panel_solids import panel_solids
         freecad_modules()
         outlines = panel_outlines(after, planes, 0.0)
         t0 = time.perf_counter()

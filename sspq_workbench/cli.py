@@ -86,7 +86,7 @@ def _add_panel_options(parser, inputs):
     """The glass options of `panels` and `convert`: thickness, gap, tolerance, max distance,
     units."""
     from .fabrication.fabrication import MM_PER_UNIT
-    from .freecad.panels import DEFAULT_GAP, DEFAULT_THICKNESS
+    from .fabrication.panel_solids import DEFAULT_GAP, DEFAULT_THICKNESS
     from .fabrication.planarize import DEFAULT_TOLERANCE, SPAN_PER_SPLIT_DISTANCE
 
     parser.add_argument("--thickness", type=float, default=DEFAULT_THICKNESS,

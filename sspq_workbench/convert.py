@@ -22,7 +22,7 @@ from dataclasses import dataclass
 from .fabrication.fabrication import MM_PER_UNIT, fabricate
 from .mesh.mesh_arrays import as_triangle_mesh
 from .fabrication.panel_report import GLASS_DENSITY, write_report_json
-from .freecad.panels import DEFAULT_GAP, DEFAULT_THICKNESS
+from .fabrication.panel_solids import DEFAULT_GAP, DEFAULT_THICKNESS
 from .fabrication.planarize import DEFAULT_TOLERANCE
 from .mesh.polygon_mesh import PolygonMesh
 from .progress import as_progress

@@ -28,7 +28,7 @@ from ..mesh.mesh_arrays import as_triangle_mesh
 from .panel_geometry import check_gap, panel_names, panel_outlines, panel_planes
 from .panel_report import (GLASS_DENSITY, fabrication_summary, panel_table, write_report_csv,
                            write_report_html, write_report_json)
-from ..freecad.panels import DEFAULT_GAP, DEFAULT_THICKNESS, check_thickness
+from .panel_solids import DEFAULT_GAP, DEFAULT_THICKNESS, check_thickness
 from .planarize import (DEFAULT_MAX_ITERATIONS, DEFAULT_TOLERANCE, PlanarizeWeights,
                         check_positive_length, planarize)
 from ..mesh.polygon_mesh import PolygonMesh, write_polygon_mesh
@@ -130,7 +130,7 @@ def fabricate(quads, reference_V, reference_F, out_dir=None, thickness=DEFAULT_T
             timings["cut_sheets"] = time.perf_counter() - clock
             if step:
                 from .panel_export import export_step
-                from ..freecad.panels import panel_solids
+                from .panel_solids import panel_solids
 
                 progress.stage("solids")
                 clock = time.perf_counter()

@@ -45,6 +45,7 @@ from .field_display import (DEFAULT_MAX_SEGMENT_FACES, FIXED_COLOR, FREE_COLOR,
 from ..mesh.freecad_mesh import mesh_to_arrays, set_face_colors
 from ..mesh.mesh_arrays import as_triangle_mesh
 from ..progress import as_progress
+from . import view_providers
 from .feature_proxy import RESULT, RecomputedFeature, add_property
 from .proxy_state import StatelessProxy
 
@@ -222,8 +223,6 @@ def make_field(doc, mesh_obj, eps=DEFAULT_EPS, mode=DEFAULT_MODE, alignment=DEFA
     the Field object. Raises SSPQError (Cancelled when `progress` was cancelled) or
     ValueError for bad parameters, after removing what it added; the caller opens and
     commits the undo transaction."""
-    import FreeCAD
-
     if mode not in MODES:
         raise ValueError(f"unknown field mode {mode!r}: use one of {', '.join(MODES)}")
     if curvature_method not in CURVATURE_METHODS:
@@ -245,10 +244,8 @@ def make_field(doc, mesh_obj, eps=DEFAULT_EPS, mode=DEFAULT_MODE, alignment=DEFA
         obj.Alignment = float(alignment)
         obj.CurvatureMethod = curvature_method
         faces.Field = obj
-        if FreeCAD.GuiUp:
-            from ..gui import field_view
-            field_view.ViewProviderField(obj.ViewObject)
-            field_view.ViewProviderFieldFaces(faces.ViewObject)
+        view_providers.attach(obj, FIELD_TYPE)
+        view_providers.attach(faces, FIELD_FACES_TYPE)
         update_field(obj, progress)
         obj.purgeTouched()   # computed: the recompute below only builds FieldFaces
         doc.recompute()

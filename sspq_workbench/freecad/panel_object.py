@@ -36,8 +36,9 @@ commands call):
 """
 
 from ..errors import SSPQError
+from . import view_providers
 from .feature_proxy import RESULT, RecomputedFeature, add_property
-from .panels import DEFAULT_GAP, DEFAULT_THICKNESS
+from ..fabrication.panel_solids import DEFAULT_GAP, DEFAULT_THICKNESS
 from ..fabrication.planarize import DEFAULT_TOLERANCE
 from .remesh_object import is_remesh, remesh_quads, store_polygon_mesh, stored_polygon_mesh
 
@@ -174,8 +175,6 @@ def make_panels(doc, remesh_obj, thickness=DEFAULT_THICKNESS, gap=DEFAULT_GAP,
     Raises SSPQError when remesh_obj is not a remesh object with a
     panel mesh, ValueError or InvalidMeshError for bad parameters (the object is removed
     again); the caller opens and commits the undo transaction."""
-    import FreeCAD
-
     from . import panels
 
     if not is_remesh(remesh_obj):
@@ -190,9 +189,7 @@ def make_panels(doc, remesh_obj, thickness=DEFAULT_THICKNESS, gap=DEFAULT_GAP,
         for added in {o.Name for o in doc.Objects} - before:
             doc.removeObject(added)
         raise
-    if FreeCAD.GuiUp:
-        from ..gui import stage_views
-        stage_views.ViewProviderPanels(obj.ViewObject)
+    view_providers.attach(obj, PROXY_TYPE)
     obj.Label = f"{getattr(remesh_obj.Source, 'Label', remesh_obj.Label)} glass panels"
     return obj
 

@@ -1,57 +1,24 @@
-"""Glass panel solids in FreeCAD (non-GUI): shapes, the panel document object's factory,
-colours by deviation and the report spreadsheet.
+"""The panels in a FreeCAD document (non-GUI): the panel document object's factory, the
+compound of the panel solids (fabrication.panel_solids), colours by deviation and the report
+spreadsheet.
 
-    solids = panel_solids(planes, outlines, thickness=10.0)   # Part.Solid per panel
     obj = make_panels(doc, quads, source=shell_object, thickness=10, gap=0, tolerance=0.5)
     sheet = make_report_spreadsheet(doc, table, summary)
     color_panels_by_deviation(obj)        # only when FreeCAD.GuiUp
 
-A panel is its outline (panel_geometry.panel_outlines: the corners projected onto the
-panel's best-fit plane, shrunk by half the joint gap) made a planar face, extruded by the
-glass thickness along the panel normal: the fitted plane is the glass's inner face, the
-glass lies on the side the normal points to (counter-clockwise corners: for the sample
-shells, above). Solid f is panel f (panel_geometry.panel_names); the compound holds them in
-that order, and each solid's faces are its bottom, its top and its sides, k + 2 faces for an
-outline of k corners. Lengths in mm.
+The compound holds solid f for panel f (panel_geometry.panel_names), in that order, each
+with k + 2 faces for an outline of k corners; face_colors repeats each panel's deviation
+colour over its faces. Lengths in mm.
 """
 
 import numpy as np
 
 from ..errors import InvalidMeshError
 from ..fabrication.freecad_import import freecad_modules
-from ..fabrication.panel_geometry import panel_names, panel_outlines, panel_planes
+from ..fabrication.panel_geometry import panel_outlines, panel_planes
 from ..fabrication.panel_report import deviation_colors
-from ..fabrication.planarize import check_positive_length
-
-DEFAULT_THICKNESS = 10.0  # mm
-DEFAULT_GAP = 0.0         # mm
-
-
-def check_thickness(thickness):
-    """thickness as a float; ValueError unless it is a finite length > 0 (mm)."""
-    return check_positive_length(thickness, "the glass thickness")
-
-
-def panel_solids(planes, outlines, thickness=DEFAULT_THICKNESS):
-    """One Part.Solid per panel: the outline (k, 2) in the frame of PanelPlanes `planes`,
-    extruded by `thickness` (mm) along the panel normal. The outlines are simple polygons
-    (panel_outlines checks), so the prisms are valid by construction; OCCT's full isValid
-    check would take 0.9 ms a panel, three times the rest. Raises ValueError for a bad
-    thickness, InvalidMeshError if FreeCAD cannot make a face of a panel."""
-    FreeCAD, Part = freecad_modules("FreeCAD", "Part")
-    thickness = check_thickness(thickness)
-    names = panel_names(len(outlines))
-    solids = []
-    for f, outline in enumerate(outlines):
-        points = [FreeCAD.Vector(*p) for p in planes.to_3d(f, outline).tolist()]
-        try:
-            face = Part.Face(Part.makePolygon(points + points[:1]))
-            solid = face.extrude(FreeCAD.Vector(*(thickness * planes.normal[f]).tolist()))
-        except Part.OCCError as exc:
-            raise InvalidMeshError(f"panel {names[f]}: FreeCAD cannot make its face ({exc}); "
-                                   "is its outline self-intersecting?") from None
-        solids.append(solid)
-    return solids
+from ..fabrication.panel_solids import (DEFAULT_GAP, DEFAULT_THICKNESS, check_thickness,
+                                        panel_solids)
 
 
 def make_panels(doc, quads, source=None, thickness=DEFAULT_THICKNESS, gap=DEFAULT_GAP,

@@ -36,6 +36,7 @@ import numpy as np
 
 from ..field.conjugate_field import DEFAULT_ALIGNMENT, DEFAULT_EPS, MODES
 from ..errors import SSPQError
+from . import view_providers
 from .feature_proxy import RESULT, RecomputedFeature, add_property
 from ..mesh.freecad_mesh import mesh_to_arrays
 from ..mesh.polygon_mesh import PolygonMesh
@@ -205,8 +206,6 @@ def make_remesh(doc, mesh_obj, panel_size=None, field=DEFAULT_FIELD, eps=DEFAULT
     when `progress` was cancelled, ParameterisationError when the shell cannot hold panels
     of that size) or ValueError for bad parameters, after removing what it added; the
     caller opens and commits the undo transaction."""
-    import FreeCAD
-
     if field not in MODES:
         raise ValueError(f"unknown field {field!r}: use one of {', '.join(MODES)}")
     if not (hasattr(mesh_obj, "isDerivedFrom") and mesh_obj.isDerivedFrom("Mesh::Feature")):
@@ -226,9 +225,7 @@ def make_remesh(doc, mesh_obj, panel_size=None, field=DEFAULT_FIELD, eps=DEFAULT
         obj.Field = field
         obj.Eps = float(eps)
         obj.Alignment = float(alignment)
-        if FreeCAD.GuiUp:
-            from ..gui import stage_views
-            stage_views.ViewProviderRemesh(obj.ViewObject)
+        view_providers.attach(obj, REMESH_TYPE)
         update_remesh(obj, progress)
         obj.purgeTouched()   # computed: a recompute now would only repeat it
     except BaseException:

@@ -13,7 +13,8 @@ from sspq_workbench.mesh.freecad_mesh import add_mesh_object
 from sspq_workbench.fabrication.panel_export import ASSEMBLY_NAME, export_step, step_product_names
 from sspq_workbench.fabrication.panel_geometry import panel_names, panel_outlines, panel_planes
 from sspq_workbench.freecad.panel_object import PROXY_TYPE, input_quads, output_quads
-from sspq_workbench.freecad.panels import face_colors, make_panels, make_report_spreadsheet, panel_solids
+from sspq_workbench.fabrication.panel_solids import panel_solids
+from sspq_workbench.freecad.panels import face_colors, make_panels, make_report_spreadsheet
 from sspq_workbench.fabrication.planarize import planarize
 
 
