@@ -10,11 +10,10 @@ STEP file back with names through FreeCAD's Import.insert/open crashes FreeCAD 0
 headless (ImportOCAF2), so `step_product_names` reads the names from the file's PRODUCT
 entities, and Part.read gives the solids.
 
-Speed: nearly all the time is OCCT's STEP writer (Import.export; a single unnamed compound
-through Shape.exportStep takes as long), the document costs a few percent. By default OCCT
-also writes every edge as a curve in the parameter space of each of its faces (pcurves);
-the panels' faces are planes bounded by lines, which a reader rebuilds exactly, so they are
-left out: 2279 panels 5.5 -> 3.2 s and 47 -> 23 MB (docs/benchmarks/fabrication.md).
+Speed: nearly all the time is OCCT's STEP writer. By default OCCT also writes every edge as
+a curve in the parameter space of each of its faces (pcurves); the panels' faces are planes
+bounded by lines, which a reader rebuilds exactly, so they are left out, which halves the
+time and the file (measured in docs/benchmarks/fabrication.md, "STEP").
 """
 
 import re

@@ -29,8 +29,8 @@ def check_thickness(thickness):
 def panel_solids(planes, outlines, thickness=DEFAULT_THICKNESS):
     """One Part.Solid per panel: the outline (k, 2) in the frame of PanelPlanes `planes`,
     extruded by `thickness` (mm) along the panel normal. The outlines are simple polygons
-    (panel_outlines checks), so the prisms are valid by construction; OCCT's full isValid
-    check would take 0.9 ms a panel, three times the rest. Raises ValueError for a bad
+    (panel_outlines checks), so the prisms are valid by construction and OCCT's full
+    isValid check, which would cost more than making them, is not run. Raises ValueError for a bad
     thickness, InvalidMeshError if FreeCAD cannot make a face of a panel."""
     FreeCAD, Part = freecad_modules("FreeCAD", "Part")
     thickness = check_thickness(thickness)

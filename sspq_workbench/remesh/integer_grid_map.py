@@ -28,21 +28,17 @@ mesh vertex class) and the remaining T's. Integer variables: the remaining T's a
 values of interior singular vertices; one vertex per component is pinned at (0, 0).
 
 Mixed-integer solve: the continuous variables are eliminated once with one sparse Cholesky
-factorisation (CHOLMOD, supernodal, in the helper: 2.4 s against SuperLU's 7.3 s for the
-200k-face dome's 200k unknowns) and k back-substitutions for the k integer
+factorisation (CHOLMOD, supernodal, in the helper) and k back-substitutions for the k integer
 variables, giving the dense k x k Schur complement; greedy rounding (closest to an integer
 first, in batches: every variable within 0.1 of an integer plus at least the best one) is
 then done on that small dense system, exactly, and one last back-substitution gives the
 continuous part. Flips: faces with non-positive (s, t) area are stiffened (weight x 10 on
 them and their edge neighbours) and the whole mixed-integer solve repeated (refactored on the
-first round's ordering and symbolic analysis: 1.4 to 1.65 s instead of 1.75 to 1.85 s per
-round for the 200k-face dome; the rounding is cheap once the factorisation is there), up to `flip_rounds` times; if more than
+first round's ordering and symbolic analysis), up to `flip_rounds` times; if more than
 `acceptable_flips` remain, up to `flip_rounds` more rounds in which a face that folds again
 although stiffened also gets direction weight 1 (the field turns too fast there to be
-followed). The map with the fewest flips is kept and that count reported (the 200k-face
-L-shape: 3410 -> 844 after the first 10 rounds, too many, then -> 75, under remesh's 0.1%,
-where it used to fall back to plain MIQ, and where 20 rounds of stiffening alone leave 313; on the 200k-face `holes` shell 1 of 70 remains
-after 10, in the one-ring of a cone). Deterministic.
+followed). The map with the fewest flips is kept and that count reported. Deterministic.
+Factorisation times and flip counts on the samples: docs/benchmarks/remesh.md, Discussion.
 Units: h and V in model units; (s, t) in panels (dimensionless).
 """
 
@@ -59,11 +55,9 @@ from ..progress import as_progress
 ROTATIONS = [np.linalg.matrix_power(np.array([[0, 1], [-1, 0]], dtype=np.int64), p)
              for p in range(4)]
 SNAP = 1e-6  # (s, t) closer than this to an integer are made that integer
-# Weight of the direction rows against the spacing rows. On the 20k-face sample shells at
-# ~2000 panels, 1 (plain MIQ) gives gamma 28e-5 (dome) and 151e-5 (square vault), 100 gives
-# 10.8e-5 and 30e-5 (docs/benchmarks/remesh.md); 1e4 lets the spacing collapse (hundreds of
-# flipped triangles on the dome). More weight also means more folds next to the cones for
-# the repair (lshape: 2 at 1, 89 at 100, all repaired).
+# Weight of the direction rows against the spacing rows: 1 is plain MIQ; 100 makes the
+# panels about 3 to 5 times flatter on the samples, 1e4 lets the spacing collapse, and more
+# weight means more folds next to the cones for the repair (docs/benchmarks/remesh.md).
 DIRECTION_WEIGHT = 100.0
 
 
