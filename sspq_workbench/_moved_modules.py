@@ -7,6 +7,9 @@ with the module at its new path: the same module object (classes, constants and 
 shared), entered in sys.modules under both names. Only paths that no longer exist are
 listed; `sspq_workbench.curvature`, `.remesh` and `.fabrication` are now the stage packages
 (their drivers are `.curvature.curvature`, `.remesh.remesh`, `.fabrication.fabrication`).
+Old paths whose last name is also a function of the console API (`conjugate_field`,
+`planarize`) are not listed: importing a submodule sets the package's attribute of that
+name, which would hide `sspq.conjugate_field` behind the module; no proxy lived there.
 """
 
 import importlib
@@ -19,12 +22,10 @@ MOVED = {f"sspq_workbench.{old}": f"sspq_workbench.{new}" for old, new in {
     "mesh_io": "mesh.mesh_io",
     "polygon_mesh": "mesh.polygon_mesh",
     "freecad_mesh": "mesh.freecad_mesh",
-    "conjugate_field": "field.conjugate_field",
     "cut_graph": "remesh.cut_graph",
     "integer_grid_map": "remesh.integer_grid_map",
     "quad_extraction": "remesh.quad_extraction",
     "boundary_cleanup": "remesh.boundary_cleanup",
-    "planarize": "fabrication.planarize",
     "panel_geometry": "fabrication.panel_geometry",
     "panel_splitting": "fabrication.panel_splitting",
     "panel_report": "fabrication.panel_report",

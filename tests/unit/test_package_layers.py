@@ -85,6 +85,12 @@ def test_old_module_paths_are_the_moved_modules():
     for old, new in MOVED.items():
         assert old not in MODULES and new in MODULES, (old, new)
         assert importlib.import_module(old) is importlib.import_module(new)
+    # Importing an old path sets the package's attribute of its last name: none of them
+    # may hide a function of the console API.
+    import sspq_workbench
+
+    assert not set(old.rsplit(".", 1)[1] for old in MOVED) & set(sspq_workbench.__all__)
+    assert callable(sspq_workbench.conjugate_field) and callable(sspq_workbench.planarize)
     old = importlib.import_module("sspq_workbench.field_object")
     assert old.__spec__.name == "sspq_workbench.freecad.field_object"
     assert old.FieldFeature.__module__ == "sspq_workbench.freecad.field_object"
