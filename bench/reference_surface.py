@@ -5,7 +5,7 @@
     /usr/bin/python3 bench/reference_surface.py --quick    # accuracy table and the default
                                                            # panel size only, to out/bench/
 
-Accuracy: the interpolating Loop surface (sspq_workbench.reference_surface) against OpenMesh's
+Accuracy: the interpolating Loop surface (sspq_workbench.mesh.reference_surface) against OpenMesh's
 interpolating modified butterfly (bench/peers/openmesh_butterfly.cpp, compiled here with g++
 against Debian's OpenMesh) and the input facets themselves, on the coarse (~500 faces) sphere,
 cylinder and torus samples and a 2k-face torus with a jittered grid, both schemes subdivided
@@ -76,8 +76,8 @@ def butterfly(V, F, levels):
 
 def accuracy_rows():
     from sspq_workbench import sample
-    from sspq_workbench.curvature import curvature
-    from sspq_workbench.reference_surface import interpolating_loop
+    from sspq_workbench.curvature.curvature import curvature
+    from sspq_workbench.mesh.reference_surface import interpolating_loop
     from sspq_workbench.samples import analytic_surface
 
     schemes = {"interpolating Loop": lambda V, F: interpolating_loop(V, F, LEVELS),
@@ -115,8 +115,8 @@ NETWORK_FACES = ((400, 3), (2000, 2), (32000, 0))   # (dome sample faces, Loop s
 
 def network_rows():
     from sspq_workbench import sample
-    from sspq_workbench.curvature import curvature
-    from sspq_workbench.reference_surface import interpolating_loop
+    from sspq_workbench.curvature.curvature import curvature
+    from sspq_workbench.mesh.reference_surface import interpolating_loop
 
     rows = []
     for faces, levels in NETWORK_FACES:
@@ -144,10 +144,10 @@ def coarse_shells():
 
 def one_run(name, count, surface):
     from sspq_workbench.convert import default_panel_size
-    from sspq_workbench.fabrication import fabricate
+    from sspq_workbench.fabrication.fabrication import fabricate
     from sspq_workbench._native import helper
-    from sspq_workbench.reference_surface import reference_surface
-    from sspq_workbench.remesh import remesh
+    from sspq_workbench.mesh.reference_surface import reference_surface
+    from sspq_workbench.remesh.remesh import remesh
 
     V, F = coarse_shells()[name]
     V = V * 1000.0  # convert(units="m") works in mm

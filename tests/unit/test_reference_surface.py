@@ -6,9 +6,9 @@ import numpy as np
 import pytest
 
 import sspq_workbench as sspq
-from sspq_workbench.curvature import curvature
+from sspq_workbench.curvature.curvature import curvature
 from sspq_workbench.errors import InvalidMeshError
-from sspq_workbench.reference_surface import (MAX_FACES, boundary_corners, interpolating_loop,
+from sspq_workbench.mesh.reference_surface import (MAX_FACES, boundary_corners, interpolating_loop,
                                               parent_faces, reference_surface,
                                               subdivision_levels)
 from sspq_workbench.samples import analytic_surface
@@ -99,7 +99,7 @@ def test_boundary_corners_stay_sharp():
     assert len(corners) == 6
     W, G = interpolating_loop(V, F, 3)
     # the fine boundary still turns by about 90 degrees at each corner
-    from sspq_workbench.reference_surface import _boundary_edges
+    from sspq_workbench.mesh.reference_surface import _boundary_edges
     edges = _boundary_edges(G)
     incoming = dict(zip(edges[:, 1], edges[:, 0]))
     outgoing = dict(zip(edges[:, 0], edges[:, 1]))
@@ -115,7 +115,7 @@ def test_a_smooth_boundary_is_the_spline_through_the_boundary_vertices():
     V, F = sspq.sample("dome", faces=600)
     assert len(boundary_corners(V, F)) == 0
     W, G = interpolating_loop(V, F, 3)
-    from sspq_workbench.reference_surface import _boundary_edges
+    from sspq_workbench.mesh.reference_surface import _boundary_edges
     rim = np.unique(_boundary_edges(G))
     radius = np.linalg.norm(V[np.unique(_boundary_edges(F))][:, :2], axis=1).mean()
     chord_sag = radius * (1 - np.cos(np.pi / len(np.unique(_boundary_edges(F)))))
