@@ -27,9 +27,10 @@ So the boundary is the cubic B-spline through the input's boundary vertices, kep
 its corners (supports at the corners of a vault).
 
 Levels: an input whose mean edge is longer than panel_size / COARSE_EDGE_RATIO (facets
-about the panel size) gets the fewest steps that bring the mean edge to
-panel_size / EDGE_RATIO or below, but no more than keep the fine mesh within MAX_FACES
-triangles (each step has 4x the faces); a finer input gets 0 steps and is its own
+about the panel size) gets the number of steps (at least one) that brings the mean edge
+nearest to panel_size / EDGE_RATIO on a log scale (h / 4.2 to h / 2.1: each further step
+makes the map 4x larger and slower for no better panels), but no more than keep the fine
+mesh within MAX_FACES triangles (each step has 4x the faces); a finer input gets 0 steps and is its own
 reference (its facets are already small against the panels, and the interpolant's curvature
 ripple then costs more than the facets' creases).
 Limits: like every uniform interpolating scheme it ripples where the vertices are unevenly
@@ -49,7 +50,7 @@ from .mesh_arrays import as_triangle_mesh
 
 SURFACES = ("smooth", "facets")
 COARSE_EDGE_RATIO = 1.5     # an input whose mean edge exceeds panel_size / this is coarse
-EDGE_RATIO = 3.0            # a coarse input is refined to a mean edge of panel_size / this
+EDGE_RATIO = 3.0            # a coarse input is refined to a mean edge of about panel_size / this
 MAX_FACES = 200_000         # the fine mesh never exceeds this (or the input's own count)
 CORNER_ANGLE_DEG = 50.0     # a boundary turning more than this at a vertex is a corner
 
@@ -100,7 +101,7 @@ def subdivision_levels(V, F, panel_size, max_faces=MAX_FACES):
     edge = float(np.linalg.norm(V[F] - V[F[:, [1, 2, 0]]], axis=2).mean())
     if edge <= panel_size / COARSE_EDGE_RATIO:
         return 0
-    wanted = math.ceil(math.log2(edge * EDGE_RATIO / panel_size))
+    wanted = max(1, math.floor(math.log2(edge * EDGE_RATIO / panel_size) + 0.5))
     allowed = 0
     while len(F) * 4 ** (allowed + 1) <= max_faces:
         allowed += 1

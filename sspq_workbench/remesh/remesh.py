@@ -12,8 +12,8 @@ Stages: refine (the reference surface, and remeshing where needed), field (sspq_
 extraction (quad_extraction), measures. Refine: with surface="smooth" (the default) the
 reference surface is the interpolating Loop surface through the input's vertices
 (sspq_workbench.mesh.reference_surface: for an input whose mean edge is longer than
-panel_size / 1.5, a fine triangle mesh on it with edges of about panel_size / 3, at most
-200k faces; a finer input is its own reference), so that curvature,
+panel_size / 1.5, a fine triangle mesh on it with edges of panel_size / 4.2 to / 2.1, at
+most 200k faces; a finer input is its own reference), so that curvature,
 field, map and panel corners come from the smooth shell rather than from the facets of a
 coarse thrust network; surface="facets" takes the input's triangles themselves (a faceted
 gridshell). A reference mesh that is still coarse (mean edge longer than panel_size / 1.5:

@@ -127,15 +127,16 @@ def test_levels_follow_the_panel_size_within_the_face_limit():
     V, F = sspq.sample("dome", faces=600)
     edge = np.linalg.norm(V[F] - V[F[:, [1, 2, 0]]], axis=2).mean()
     assert subdivision_levels(V, F, 1.5 * edge) == 0        # not coarse: its own reference
-    assert subdivision_levels(V, F, 1.4 * edge) == 2        # edge / 4 <= h / 3
-    assert subdivision_levels(V, F, 0.7 * edge) == 3        # edge / 8 <= h / 3
+    assert subdivision_levels(V, F, 1.4 * edge) == 1        # edge / 2 = h / 2.8
+    assert subdivision_levels(V, F, 0.7 * edge) == 2        # edge / 4 = h / 2.9
+    assert subdivision_levels(V, F, 0.4 * edge) == 3        # edge / 8 = h / 3.2
     assert len(F) * 4 ** subdivision_levels(V, F, 1e-3 * edge) <= MAX_FACES
     fine = reference_surface(V, F, 1.5 * edge)
     assert fine.levels == 0 and fine.V is not None and np.array_equal(fine.F, F)
-    ref = reference_surface(V, F, 0.7 * edge)
+    ref = reference_surface(V, F, 0.4 * edge)
     assert ref.levels == 3 and len(ref.F) == 64 * len(F)
     assert np.array_equal(parent_faces(len(F), 3, len(ref.F))[:len(F)], np.arange(len(F)))
-    facets = reference_surface(V, F, 0.7 * edge, surface="facets")
+    facets = reference_surface(V, F, 0.4 * edge, surface="facets")
     assert facets.levels == 0 and np.array_equal(facets.V, V)
 
 
@@ -166,7 +167,8 @@ def test_remesh_of_a_coarse_shell_lies_on_the_smooth_surface():
     h = float(np.sqrt(sspq.PolygonMesh.from_faces(V, F).areas().sum() / 400))
     smooth = sspq.remesh(V, F, panel_size=h)
     m = smooth.measures
-    assert m["surface"] == "smooth" and m["reference_levels"] == 3 and not m["input_remeshed"]
+    assert m["surface"] == "smooth" and not m["input_remeshed"]
+    assert m["reference_levels"] == subdivision_levels(V, F, h) >= 2
     assert m["max_distance"] < 1e-9 * h            # on the reference mesh
     # off the facets by up to their sag: 32 mm measured (facets up to 1.8 m long on a shell
     # of radius ~6 m: sag up to 70 mm)
@@ -185,5 +187,5 @@ def test_fabricate_refuses_a_reference_of_another_shell():
         sspq.fabricate(result.quads, other_V, other_F, surface=result.reference)
     done = sspq.fabricate(result.quads, V, F, surface=result.reference, max_iterations=50)
     assert done.summary["surface"] == "smooth"
-    assert done.summary["reference_levels"] == result.reference.levels == 2
+    assert done.summary["reference_levels"] == result.reference.levels >= 1
     assert done.summary["max_facet_distance_mm"] > 0.0
