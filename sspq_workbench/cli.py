@@ -26,18 +26,41 @@ def configure_sample(parser):
 
 def run_sample(args):
     from .mesh_io import write_mesh
-    from .samples import sample, sample_descriptions
+    from .samples import corpus_descriptions, corpus_names, sample, sample_descriptions
 
     if args.list:
         for name, description in sample_descriptions().items():
             print(f"{name:12s} {description}")
+        for name, description in corpus_descriptions().items():
+            print(f"{name:12s} corpus, in metres: {description}")
         return 0
     if not args.name or not args.output:
         raise SSPQError("give a sample NAME and -o FILE, or --list")
+    if args.name in corpus_names():
+        return _write_corpus_shell(args)
     options = {} if args.faces is None else {"faces": args.faces}
     V, F = sample(args.name, **options)
     write_mesh(args.output, V, F)
     print(f"{args.name}: {len(V)} vertices, {len(F)} faces -> {args.output}")
+    return 0
+
+
+def _write_corpus_shell(args):
+    """`sample` for a corpus shell: the mesh in metres and its supported vertices beside it
+    (FILE.supports.txt, 0-based indices, for `check --supports-file`)."""
+    from .mesh_io import write_mesh
+    from .samples import corpus_shell
+
+    if args.faces is not None:
+        raise SSPQError(f"{args.name} is a corpus shell of fixed resolution: no --faces")
+    shell = corpus_shell(args.name)
+    write_mesh(args.output, shell.V, shell.F)
+    supports = os.path.splitext(args.output)[0] + ".supports.txt"
+    with open(supports, "w") as out:
+        out.write("\n".join(str(i) for i in np.flatnonzero(shell.supported)) + "\n")
+    print(f"{args.name}: {len(shell.V)} vertices, {len(shell.F)} faces, in metres (span "
+          f"{shell.span:g} m) -> {args.output}; {int(shell.supported.sum())} supported vertices "
+          f"({shell.supports}) -> {supports}")
     return 0
 
 
@@ -351,7 +374,8 @@ def run_panels(args):
 
 
 COMMANDS = {
-    "sample": (configure_sample, run_sample, "write a sample shell or test surface"),
+    "sample": (configure_sample, run_sample,
+               "write a sample shell, a corpus shell (metres) or a test surface"),
     "curvature": (configure_curvature, run_curvature, "per-face principal curvatures"),
     "check": (configure_check, run_check, "is a triangle or polygon mesh self-supporting?"),
     "field": (configure_field, run_field, "conjugate direction field (smoothed cross, stretch)"),

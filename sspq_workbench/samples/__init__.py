@@ -8,13 +8,16 @@ with exact curvature. Pure numpy/scipy; no compiled helper needed.
     surface = samples.analytic_surface("torus")            # exact k1, k2, d1, d2
     k1, k2, d1, d2 = surface.principal_curvature(V[F].mean(axis=1))
     path = samples.bundled_sample_path("dome")             # resources/samples/dome.obj
+    shell = samples.corpus_shell("cross_vault")            # realistic shell, m (corpus.py)
+    shell.V, shell.F, shell.supported                      # for names see corpus_names()
 """
 
 import inspect
 from pathlib import Path
 
-from . import analytic, shells
+from . import analytic, corpus, shells
 from .analytic import Cylinder, Saddle, Sphere, Torus, triangle_anisotropy
+from .corpus import CorpusShell
 from .thrust_network import ThrustNetwork
 
 DEFAULT_FACES = 5000
@@ -103,6 +106,25 @@ def analytic_surface(name, **params):
     return surface_class(**params)
 
 
+def corpus_names():
+    """Names of the corpus of realistic shells (samples.corpus): list of str."""
+    return list(corpus.BUILDERS)
+
+
+def corpus_descriptions():
+    """One line per corpus shell: dict name -> str (plan, rise, supports; all in metres)."""
+    return {name: " ".join(builder.__doc__.split()) for name, builder in corpus.BUILDERS.items()}
+
+
+def corpus_shell(name):
+    """The corpus shell `name` (see corpus_names) as a samples.corpus.CorpusShell: an exact
+    thrust network in metres with its supports; ValueError for an unknown name."""
+    if name not in corpus.BUILDERS:
+        raise ValueError(f"unknown corpus shell {name!r}; valid names: "
+                         f"{', '.join(corpus.BUILDERS)}")
+    return corpus.BUILDERS[name]()
+
+
 def bundled_sample_path(name):
     """Path (str) of the bundled shell resources/samples/NAME.obj (mm, about 2000 faces);
     ValueError listing the bundled names if there is none of that name."""
@@ -115,7 +137,9 @@ def bundled_sample_path(name):
 
 
 __all__ = [
-    "BUNDLED_DIR", "Cylinder", "DEFAULT_FACES", "Saddle", "Sphere", "ThrustNetwork", "Torus",
-    "analytic_surface", "bundled_sample_path", "sample", "sample_descriptions", "sample_names",
+    "BUNDLED_DIR", "CorpusShell", "Cylinder", "DEFAULT_FACES", "Saddle", "Sphere",
+    "ThrustNetwork", "Torus",
+    "analytic_surface", "bundled_sample_path", "corpus_descriptions", "corpus_names",
+    "corpus_shell", "sample", "sample_descriptions", "sample_names",
     "shell", "triangle_anisotropy",
 ]

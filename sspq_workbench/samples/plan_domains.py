@@ -1,7 +1,8 @@
 """Plan domains of the sample shells and their boundary-conforming Delaunay triangulation.
 
 A plan domain is a region of the xy-plane bounded by one outer loop and any number of
-openings; every loop is a polygon (given by its corners) or a circle. `triangulate_plan`
+openings; every loop is a polygon (given by its corners), a circle or a star-shaped smooth
+curve (PolarLoop). `triangulate_plan`
 samples the loops at the target edge length h, fills the inside with a jittered hexagonal
 lattice and triangulates all points with scipy's (unconstrained) Delaunay. Lattice points
 closer than `GABRIEL_MARGIN * h_b` to a boundary sample are dropped, h_b the longest
@@ -23,6 +24,7 @@ from scipy.spatial import Delaunay, cKDTree
 GABRIEL_MARGIN = 0.75   # > 1/sqrt(2): see the module docstring
 LATTICE_JITTER = 0.15   # lattice displacement, fraction of h: breaks the lattice's symmetry
 SEED = 20240607         # fixed, so that every sample is reproducible bit for bit
+DENSE_SAMPLES = 20000   # steps of a PolarLoop's parameter for its arc length and area
 
 
 @dataclass(frozen=True)
@@ -78,6 +80,41 @@ class Circle:
 
 
 @dataclass(frozen=True)
+class PolarLoop:
+    """A smooth star-shaped loop around `center`: the points center + r(t) (cos t, sin t),
+    t in [0, 2 pi), for a positive 2 pi-periodic `radius` function r (vectorised)."""
+    center: tuple
+    radius: object
+
+    def _dense(self, n=DENSE_SAMPLES):
+        """(n, 2) points at equal steps of t, and the angles."""
+        t = 2.0 * np.pi * np.arange(n) / n
+        return np.asarray(self.center) + self.radius(t)[:, None] * np.column_stack(
+            (np.cos(t), np.sin(t))), t
+
+    def sample(self, spacing):
+        """Points along the loop at equal arc length, about `spacing` apart (at least 12),
+        counter-clockwise; (k, 2) float64."""
+        dense, t = self._dense()
+        arc = np.concatenate(([0.0], np.cumsum(np.linalg.norm(
+            np.roll(dense, -1, axis=0) - dense, axis=1))))
+        n = max(12, int(round(arc[-1] / spacing)))
+        angles = np.interp(np.arange(n) * arc[-1] / n, arc, np.append(t, 2.0 * np.pi))
+        return np.asarray(self.center) + self.radius(angles)[:, None] * np.column_stack(
+            (np.cos(angles), np.sin(angles)))
+
+    def contains(self, points):
+        """Boolean (n,): is each (n, 2) point strictly inside the loop."""
+        d = points - np.asarray(self.center)
+        return np.hypot(d[:, 0], d[:, 1]) < self.radius(np.arctan2(d[:, 1], d[:, 0]))
+
+    def area(self):
+        """Enclosed area, (1/2) integral of r^2 dt (midpoint rule on DENSE_SAMPLES steps)."""
+        t = 2.0 * np.pi * (np.arange(DENSE_SAMPLES) + 0.5) / DENSE_SAMPLES
+        return float(np.pi * np.mean(self.radius(t) ** 2))
+
+
+@dataclass(frozen=True)
 class PlanDomain:
     """A plan region: `outer` loop minus the `openings` (loops inside it, disjoint)."""
     outer: object
@@ -111,17 +148,23 @@ def _jittered_hex_lattice(lo, hi, h, rng):
     return pts + rng.uniform(-LATTICE_JITTER, LATTICE_JITTER, pts.shape) * h
 
 
+def plan_spacing(domain, faces):
+    """The edge length h of triangulate_plan: equilateral triangles of side h tile the
+    domain's area with `faces` triangles."""
+    return np.sqrt(4.0 * domain.area() / (np.sqrt(3.0) * faces))
+
+
 def triangulate_plan(domain, faces, seed=SEED):
     """Boundary-conforming Delaunay triangulation of a PlanDomain with about `faces`
     triangles.
 
     Returns (XY, F, n_boundary): XY (n, 2) float64 plan positions, of which the first
-    n_boundary are the boundary samples (outer loop, then each opening); F (m, 3) int32,
+    n_boundary are the boundary samples (outer loop, then each opening, each loop as its
+    sample(plan_spacing(domain, faces))); F (m, 3) int32,
     counter-clockwise in the plan. All boundary segments are mesh edges (see the module
     docstring) and every point is used.
     """
-    # Equilateral triangles of side h tile the area with `faces` triangles.
-    h = np.sqrt(4.0 * domain.area() / (np.sqrt(3.0) * faces))
+    h = plan_spacing(domain, faces)
     loops = [domain.outer.sample(h)] + [o.sample(h) for o in domain.openings]
     boundary = np.concatenate(loops)
     longest_segment = max(np.linalg.norm(np.roll(p, -1, axis=0) - p, axis=1).max() for p in loops)

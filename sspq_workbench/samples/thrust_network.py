@@ -13,6 +13,12 @@ weights (and the FEM weights of a constant stress tensor) have. The vertical row
 sparse linear system for the heights; since the self-weight depends on the surface area
 and so on the heights, the loads are iterated to a fixed point, rescaling w so that the
 highest vertex stays at the chosen rise.
+
+Force densities without linear precision (a free, unsupported edge or opening, edge arches,
+ribs) first get a plan in which they balance: horizontal_equilibrium moves every free vertex
+to the w-weighted mean of its neighbours (the horizontal half of the force density method,
+Schek 1974), and the heights follow as above. Lengths are in any one unit (samples.shells:
+mm; samples.corpus: m), w and loads in newtons per that unit and newtons.
 """
 
 from dataclasses import dataclass
@@ -29,12 +35,13 @@ MAX_ITERATIONS = 200
 class ThrustNetwork:
     """A shell mesh in exact equilibrium under its self-weight.
 
-    V (n, 3) float64 vertex positions (mm); F (m, 3) int32 faces, counter-clockwise seen
-    from above (normals up); edges (k, 2) int32 vertex pairs, i < j, every edge of F once;
-    w (k,) float64 force densities (N/mm, >= 0, compression); loads (n,) float64 weight at
-    each vertex (N, downwards; a third of the adjacent triangles' areas times the areal
-    weight, also given at supported vertices); supported (n,) bool, the vertices held at
-    z = 0 (every boundary loop), where no equilibrium is asked for.
+    V (n, 3) float64 vertex positions (length unit L: mm for samples.shells, m for
+    samples.corpus); F (m, 3) int32 faces, counter-clockwise seen from above (normals up);
+    edges (k, 2) int32 vertex pairs, i < j, every edge of F once; w (k,) float64 force
+    densities (N/L, >= 0, compression); loads (n,) float64 weight at each vertex (N,
+    downwards; a third of the adjacent triangles' areas times the areal weight, also given
+    at supported vertices); supported (n,) bool, the vertices held at z = 0 (samples.shells:
+    every boundary loop), where no equilibrium is asked for.
     """
     V: np.ndarray
     F: np.ndarray
@@ -63,6 +70,43 @@ def cotangent_weights(XY, F):
     return edges.astype(np.int32), w
 
 
+def force_density_matrix(edges, w, n):
+    """The (n, n) sparse matrix L of the force densities w on edges (k, 2): L_ij = -w_ij,
+    L_ii = sum_j w_ij, so that (L x)_i = -sum_j w_ij (x_j - x_i)."""
+    i, j = edges[:, 0], edges[:, 1]
+    return sp.coo_matrix((np.concatenate([-w, -w, w, w]),
+                          (np.concatenate([i, j, i, j]), np.concatenate([j, i, i, j]))),
+                         shape=(n, n)).tocsc()
+
+
+def _spd_solver(M):
+    """solve(b) for the symmetric positive definite sparse M (a force density matrix
+    restricted to the free vertices of a connected network): symmetric ordering, no
+    pivoting."""
+    return splu(M, permc_spec="MMD_AT_PLUS_A", diag_pivot_thresh=0.0,
+                options=dict(SymmetricMode=True)).solve
+
+
+def horizontal_equilibrium(XY, edges, w, fixed):
+    """The plan in which the force densities balance: XY (n, 2) with the vertices `fixed`
+    ((n,) bool, the supports) kept and every other one at the w-weighted mean of its
+    neighbours, sum_j w_ij (x_j - x_i) = 0 (edges (k, 2), w (k,) >= 0, every free vertex
+    connected to a fixed one through edges of w > 0). Returns (n, 2) float64; the
+    horizontal residual is round-off (one step of iterative refinement)."""
+    n = len(XY)
+    free = np.flatnonzero(~fixed)
+    L = force_density_matrix(edges, w, n)
+    L_free = L[free][:, free].tocsc()
+    solve = _spd_solver(L_free)
+    XY = np.array(XY, dtype=np.float64)
+    XY[free] = 0.0
+    rhs = -(L[free] @ XY)
+    for axis in range(2):
+        x = solve(rhs[:, axis])
+        XY[free, axis] = x + solve(rhs[:, axis] - L_free @ x)
+    return XY
+
+
 def vertex_loads(V, F, areal_weight):
     """Self-weight per vertex, (n,) float64: a third of the area of every adjacent triangle
     (V (n, 3), F (m, 3)) times `areal_weight` (weight per area, e.g. N/mm^2)."""
@@ -73,10 +117,11 @@ def vertex_loads(V, F, areal_weight):
 def thrust_network(XY, F, edges, w, supported, rise, areal_weight):
     """Heights and force densities of the exact self-weight equilibrium over a plan mesh.
 
-    XY (n, 2) plan positions (mm); F (m, 3) int32 faces, counter-clockwise in the plan;
-    edges (k, 2) and w (k,) >= 0 force densities with linear precision in the plan (their
-    scale is free); supported (n,) bool, held at z = 0; rise > 0 the height of the highest
-    vertex (mm); areal_weight > 0 the weight per surface area (N/mm^2).
+    XY (n, 2) plan positions (length unit L); F (m, 3) int32 faces, counter-clockwise in
+    the plan; edges (k, 2) and w (k,) >= 0 force densities that balance horizontally at
+    every free vertex of the plan (linear precision, or a plan from horizontal_equilibrium;
+    their scale is free); supported (n,) bool, held at z = 0; rise > 0 the height of the
+    highest vertex (L); areal_weight > 0 the weight per surface area (N/L^2).
     Returns a ThrustNetwork whose w is the given w times the factor that gives the rise,
     with loads = the self-weight of the returned surface; the equilibrium residual is
     round-off (the last load change is below LOAD_TOLERANCE relative). Raises RuntimeError
@@ -84,15 +129,9 @@ def thrust_network(XY, F, edges, w, supported, rise, areal_weight):
     to 1 times the short span; it fails for rises of several spans).
     """
     n = len(XY)
-    i, j = edges[:, 0], edges[:, 1]
-    L = sp.coo_matrix((np.concatenate([-w, -w, w, w]),
-                       (np.concatenate([i, j, i, j]), np.concatenate([j, i, i, j]))),
-                      shape=(n, n)).tocsc()
     free = np.flatnonzero(~supported)
-    L_free = L[free][:, free].tocsc()
-    # Symmetric positive definite: symmetric ordering, no pivoting needed.
-    solve = splu(L_free, permc_spec="MMD_AT_PLUS_A", diag_pivot_thresh=0.0,
-                 options=dict(SymmetricMode=True)).solve
+    L_free = force_density_matrix(edges, w, n)[free][:, free].tocsc()
+    solve = _spd_solver(L_free)
 
     V = np.column_stack((XY, np.zeros(n)))
     loads = vertex_loads(V, F, areal_weight)
