@@ -39,8 +39,9 @@ or a blow-up is one row of the table. Recorded per run:
               s; on a shared machine the wall times grow with the load, the CPU time less)
 
 Raw results go to docs/benchmarks/corpus_LABEL.json (written after every run, so that a
-partial run keeps what finished); corpus.md shows every label found (before, after, ...)
-side by side. A re-run keeps the hand-written `## Discussion` of corpus.md.
+partial run keeps what finished); corpus.md shows every label found (before, after, ...):
+the headline numbers of each, and one table of every run whose cells hold the labels' values
+one under the other. A re-run keeps the hand-written `## Discussion` of corpus.md.
 """
 
 import argparse
@@ -69,6 +70,7 @@ SAMPLE_FACES = (2000, 20000)
 PANEL_COUNTS = (None, 300, 1500)     # None: convert's default panel size
 TIMEOUT_S = 600.0
 LABELS = ("before", "after")         # shown in this order; other labels follow
+LABEL_BREAK = "<br>"                 # between the labels' values in one table cell
 
 
 def shell_names():
@@ -316,10 +318,9 @@ def report(results):
         for r in results[label]["rows"]:
             if (r["shell"], r["panel_count"]) not in runs:
                 runs.append((r["shell"], r["panel_count"]))
-    header = " / ".join(labels)
     lines += ["## Every run", "",
-              f"Each cell is {header}" + (" (side by side)" if len(labels) > 1 else "")
-              + ". dist.: largest panel corner distance after planarisation; diag/h: the "
+              (f"Each cell holds {', '.join(labels)}, one under the other. " if len(labels) > 1
+               else "") + "dist.: largest panel corner distance after planarisation; diag/h: the "
               "longest diagonal of the interior quads over h; edge/h: the shortest edge of the "
               "interior quads over h, 1st percentile; plates residual: the panels as rigid "
               "plates, boundary supported (in brackets: with the shell's own supports). "
@@ -330,9 +331,10 @@ def report(results):
     for shell, count in runs:
         rows = [keyed[label].get((shell, count)) for label in labels]
         first = next(r for r in rows if r is not None)
-        h = " / ".join(_fmt(r.get("panel_size_mm") if r else None, ".0f") for r in rows)
+        h = LABEL_BREAK.join(_fmt(r.get("panel_size_mm") if r else None, ".0f") for r in rows)
         lines.append(f"| {shell} | {first['faces']} | {_size_label(count)} | {h} | "
-                     + " | ".join(" / ".join(_cell(r, c) for r in rows) for c in CELLS) + " |")
+                     + " | ".join(LABEL_BREAK.join(_cell(r, c) for r in rows) for c in CELLS)
+                     + " |")
         for label, r in zip(labels, rows):
             if r is not None and "error" in r:
                 failures.append(f"- {label}, {shell}, {_size_label(count)} panels: `{r['error']}`")
