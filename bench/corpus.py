@@ -82,7 +82,7 @@ def shell_names():
 def _input(shell, workdir):
     """(source for convert, units, V in mm, F, supported mask or None) of a shell name."""
     from sspq_workbench import sample
-    from sspq_workbench.mesh_io import write_mesh
+    from sspq_workbench.mesh.mesh_io import write_mesh
     from sspq_workbench.samples import corpus_shell
 
     if "@" in shell:
@@ -131,8 +131,8 @@ def one_run(shell, panels, workdir):
     from sspq_workbench import check_self_supporting, convert
     from sspq_workbench._native import helper
     from sspq_workbench.convert import default_panel_size
-    from sspq_workbench.panel_report import GLASS_DENSITY
-    from sspq_workbench.panels import DEFAULT_THICKNESS
+    from sspq_workbench.fabrication.panel_report import GLASS_DENSITY
+    from sspq_workbench.fabrication.panel_solids import DEFAULT_THICKNESS
 
     source, units, V, F, supported = _input(shell, workdir)
     panel_size = None if panels is None else default_panel_size(V, F, panels)

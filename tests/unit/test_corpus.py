@@ -10,7 +10,7 @@ from mesh_checks import (assert_oriented_manifold, boundary_loops, euler_charact
                          face_normals)
 from sspq_workbench import check_self_supporting, samples
 from sspq_workbench.cli import main as cli_main
-from sspq_workbench.mesh_io import read_mesh
+from sspq_workbench.mesh.mesh_io import read_mesh
 from sspq_workbench.samples.plan_domains import PolarLoop
 from sspq_workbench.samples.thrust_network import force_density_matrix, horizontal_equilibrium
 
