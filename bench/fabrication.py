@@ -30,6 +30,17 @@ bench/peers/libigl_planarize.py, on the quads only (it takes no other polygons),
 2 * tolerance / mean diagonal (the diagonals of a twisted quad are twice its deviation
 apart), at most 1000 iterations; its deviation is measured like ours (largest corner
 distance from the least-squares plane, over the quads). Raw results: out/bench/fabrication.json.
+
+    /usr/bin/python3 bench/fabrication.py --nesting   # the Nesting section only (issue 15)
+
+Nesting: the glass outlines (10 mm joint gap, 10 mm glass, joints cut on the bisecting
+planes) of the bundled dome at convert's default panel size (what `make demo` makes) and of
+the six remesh inputs above (about 2000 panels each), nested on 6000 x 3210 mm sheets with
+20 mm margins and 10 mm kerf by: SSPQ's cut_sheets (minimal-area orientation, MaxRects;
+time = orientations + packing, median of 3, and the whole layout with the label points);
+the row packer it replaced (bench/nesting_peers.py: id order, never turned, 20 mm between
+panels); libnest2d (python3-pynest2d, NFP placer, 4 turns) on the dome only (on 200 random
+quads it took 30 s). Utilisation: glass area / area of the sheets used.
 """
 
 import argparse
@@ -283,9 +294,127 @@ def write_markdown(path, results, info):
     discussion = "## Discussion\n\n(to be written)\n"
     if path.exists():
         old = path.read_text()
-        if "## Discussion" in old:
+        if "## Nesting (issue 15)" in old:  # kept: written by --nesting
+            discussion = old[old.index("## Nesting (issue 15)"):]
+        elif "## Discussion" in old:
             discussion = old[old.index("## Discussion"):]
     path.write_text("\n".join(lines) + "\n\n" + discussion)
+
+
+NESTING_SHEET = (6000.0, 3210.0)
+NESTING_MARGIN, NESTING_KERF = 20.0, 10.0
+NESTING_TARGET = {"utilisation": 0.70, "seconds_2000": 10.0}
+
+
+def nesting_inputs(shells):
+    """{name: outlines}: the bundled dome at convert's default panel size, then the remesh
+    input of each shell, planarised, cut with a 10 mm gap and 10 mm glass."""
+    from sspq_workbench.convert import default_panel_size
+    from sspq_workbench.panel_geometry import panel_cuts
+    from sspq_workbench.samples import bundled_sample_path
+
+    V, F = sspq.read_mesh(bundled_sample_path("dome"))
+    size = default_panel_size(V, F)
+    cases = {f"dome (bundled, make demo, {size:.0f} mm)": (V, F, size)}
+    for name in shells:
+        V, F = sspq.sample(name, faces=20000)
+        cases[f"{name} ({REMESH_SIZE[name]} mm)"] = (V, F, REMESH_SIZE[name])
+    out = {}
+    for label, (V, F, size) in cases.items():
+        quads = remesh(V, F, panel_size=size).quads
+        mesh = planarize(quads, V, F, tolerance=0.5).mesh
+        planes = panel_planes(mesh)
+        out[label] = panel_cuts(mesh, planes, gap=10.0, thickness=10.0).blank
+        print(f"  {label}: {len(out[label])} panels", flush=True)
+    return out
+
+
+def measure_nesting(outlines, with_pynest2d):
+    from nesting_peers import pynest2d_sheet_count, row_pack_sheet_count
+    from sspq_workbench import cut_sheets
+
+    sheet_area = NESTING_SHEET[0] * NESTING_SHEET[1]
+    glass = sum(sspq.panel_geometry.polygon_area(o) for o in outlines)
+    usable = np.array(NESTING_SHEET) - 2 * NESTING_MARGIN
+    times = []
+    for _ in range(3):
+        t0 = time.perf_counter()
+        _, boxes, fits = cut_sheets.panel_orientations(outlines, usable)
+        cut_sheets.maxrects_pack(boxes[fits] + NESTING_KERF, usable + NESTING_KERF)
+        times.append(time.perf_counter() - t0)
+    t0 = time.perf_counter()
+    layout = cut_sheets.layout_cut_sheets(outlines, [str(i) for i in range(len(outlines))],
+                                          NESTING_SHEET, NESTING_MARGIN, NESTING_KERF)
+    row = {"panels": len(outlines), "glass_m2": glass * 1e-6,
+           "sspq": {"sheets": layout.sheet_count, "utilisation": layout.utilisation,
+                    "oversize": len(layout.oversize), "nesting_s": float(np.median(times)),
+                    "layout_s": time.perf_counter() - t0}}
+    rows = row_pack_sheet_count(outlines, NESTING_SHEET, NESTING_MARGIN)
+    row["rows"] = {"sheets": rows, "utilisation": glass / (rows * sheet_area) if rows else None}
+    if with_pynest2d:
+        sheets, seconds = pynest2d_sheet_count(outlines, NESTING_SHEET, NESTING_MARGIN,
+                                               NESTING_KERF)
+        row["pynest2d"] = {"sheets": sheets, "utilisation": glass / (sheets * sheet_area),
+                           "seconds": seconds}
+    return row
+
+
+def write_nesting(path, results, info):
+    """Replace (or add, before Discussion) the Nesting section of the markdown file."""
+    def pct(x):
+        return "n/a" if x is None else f"{100 * x:.1f}%"
+
+    lines = ["## Nesting (issue 15)", "",
+             f"Machine: {info['cpu']}, {info['cores']} cores, load average "
+             f"{' / '.join(f'{x:.2f}' for x in info['load_average'])} before and "
+             f"{' / '.join(f'{x:.2f}' for x in info['load_after'])} after; {info['date']}. "
+             "Method: see the docstring of `bench/fabrication.py` (`--nesting`). Targets: at "
+             f"least {100 * NESTING_TARGET['utilisation']:.0f}% glass use on the bundled dome; "
+             f"nesting 2000 panels in under {NESTING_TARGET['seconds_2000']:g} s.", "",
+             "| input | panels | glass (m^2) | SSPQ sheets | SSPQ use | SSPQ nesting (s) | "
+             "SSPQ layout with labels (s) | row packer sheets | row packer use | libnest2d sheets "
+             "| libnest2d use | libnest2d (s) |", "|---|---|---|---|---|---|---|---|---|---|---|---|"]
+    for label, r in results.items():
+        n = r.get("pynest2d")
+        n_time = f"{n['seconds']:.1f}" if n else ""
+        lines.append(
+            f"| {label} | {r['panels']} | {r['glass_m2']:.1f} | {r['sspq']['sheets']} | "
+            f"{pct(r['sspq']['utilisation'])} | {r['sspq']['nesting_s']:.2f} | "
+            f"{r['sspq']['layout_s']:.2f} | {r['rows']['sheets'] or 'aborts'} | "
+            f"{pct(r['rows']['utilisation'])} | {n['sheets'] if n else 'not run'} | "
+            f"{pct(n['utilisation']) if n else ''} | {n_time} |")
+    section = "\n".join(lines) + "\n\n"
+    old = path.read_text() if path.exists() else "## Discussion\n\n(to be written)\n"
+    if "## Nesting (issue 15)" in old:
+        start = old.index("## Nesting (issue 15)")
+        end = old.index("## Discussion", start)
+        old = old[:start] + old[end:]
+    at = old.index("## Discussion")
+    path.write_text(old[:at] + section + old[at:])
+
+
+def run_nesting(args):
+    info = machine_info()
+    shells = args.shells or SHELLS
+    print("nesting: making the inputs ...", flush=True)
+    inputs_ = nesting_inputs(shells)
+    results = {}
+    for i, (label, outlines) in enumerate(inputs_.items()):
+        results[label] = measure_nesting(outlines, with_pynest2d=(i == 0 and not args.no_pynest2d))
+        r = results[label]
+        print(f"  {label}: SSPQ {r['sspq']['sheets']} sheets {100 * r['sspq']['utilisation']:.1f}% "
+              f"in {r['sspq']['nesting_s']:.2f} s; rows {r['rows']['sheets']}"
+              + (f"; libnest2d {r['pynest2d']['sheets']} in {r['pynest2d']['seconds']:.1f} s"
+                 if "pynest2d" in r else ""), flush=True)
+    info["load_after"] = os.getloadavg()
+    outdir = Path(args.outdir) if args.outdir else ROOT / "out" / "bench"
+    outdir.mkdir(parents=True, exist_ok=True)
+    with open(outdir / "nesting.json", "w") as out:
+        json.dump({"machine": info, "results": results}, out, indent=1)
+    doc = ROOT / "docs" / "benchmarks" / "fabrication.md"
+    write_nesting(doc, results, info)
+    print(f"written {doc} and {outdir / 'nesting.json'}")
+    return 0
 
 
 def main(argv=None):
@@ -296,7 +425,12 @@ def main(argv=None):
     parser.add_argument("--no-solids", action="store_true", help="skip the FreeCAD solids")
     parser.add_argument("--repeats", type=int, default=3)
     parser.add_argument("--outdir", default=None)
+    parser.add_argument("--nesting", action="store_true",
+                        help="only the nesting comparison (the Nesting section)")
+    parser.add_argument("--no-pynest2d", action="store_true")
     args = parser.parse_args(argv)
+    if args.nesting:
+        return run_nesting(args)
     shells = args.shells or (QUICK_SHELLS if args.quick else SHELLS)
     with_libigl = not args.no_libigl and VENV_PYTHON.exists()
     if not args.no_libigl and not with_libigl:

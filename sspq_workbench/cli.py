@@ -3,6 +3,10 @@
 Each command is a `configure_<name>(parser)` that declares its options and a
 `run_<name>(args)` that does the work; `main` wires them up. Errors of the input become one
 line on stderr and exit status 2, never a traceback.
+
+Exit status: 0 done (warnings, such as panels too large for every sheet, are printed as
+lines starting with "warning:"); 2 an error of the input or the options; 3 (`panels` and
+`convert` with --strict) done and every file written, but some panels fit no sheet.
 """
 
 import argparse
@@ -14,6 +18,9 @@ import time
 import numpy as np
 
 from .errors import SSPQError
+
+EXIT_ERROR = 2
+EXIT_OVERSIZE = 3  # with --strict: some panels fit no sheet (the files are written)
 
 
 def configure_sample(parser):
@@ -85,6 +92,7 @@ def _stage_printer():
 def _add_panel_options(parser, inputs):
     """The glass options of `panels` and `convert`: thickness, gap, tolerance, max distance,
     units."""
+    from .cut_sheets import DEFAULT_KERF, DEFAULT_MARGIN, DEFAULT_SHEET
     from .fabrication import MM_PER_UNIT
     from .panels import DEFAULT_GAP, DEFAULT_THICKNESS
     from .planarize import DEFAULT_TOLERANCE, SPAN_PER_SPLIT_DISTANCE
@@ -102,6 +110,37 @@ def _add_panel_options(parser, inputs):
                              f"(default: the span / {SPAN_PER_SPLIT_DISTANCE:g}; inf: never)")
     parser.add_argument("--units", choices=sorted(MM_PER_UNIT), default="mm",
                         help=f"length unit of {inputs} (default: mm); outputs are in mm")
+    parser.add_argument("--sheet", type=float, nargs=2, metavar=("WIDTH", "HEIGHT"),
+                        default=DEFAULT_SHEET,
+                        help="stock glass sheet the panels are nested on, mm (default: "
+                             f"{DEFAULT_SHEET[0]:g} {DEFAULT_SHEET[1]:g})")
+    parser.add_argument("--sheet-margin", type=float, default=DEFAULT_MARGIN,
+                        help=f"trim along the sheet's edges, mm (default: {DEFAULT_MARGIN:g})")
+    parser.add_argument("--kerf", type=float, default=DEFAULT_KERF,
+                        help=f"spacing between panels on a sheet, mm (default: {DEFAULT_KERF:g})")
+    parser.add_argument("--strict", action="store_true",
+                        help=f"exit with status {EXIT_OVERSIZE} when a panel fits no sheet "
+                             "(default: a warning, status 0)")
+
+
+def _sheet_options(args):
+    return {"sheet_size": tuple(args.sheet), "sheet_margin": args.sheet_margin,
+            "kerf": args.kerf}
+
+
+def _report_cut_sheets(summary, args):
+    """Print the cut sheets' line (and a warning for oversize panels); the exit status."""
+    c = summary["cut_sheets"]
+    print(f"cut sheets: {c['sheets']} sheets of {c['sheet_size_mm'][0]:g} x "
+          f"{c['sheet_size_mm'][1]:g} mm, {100 * c['utilisation']:.1f}% glass")
+    if not c["oversize_panels"]:
+        return 0
+    names = c["oversize_panels"]
+    print(f"warning: {len(names)} panels fit no sheet of {c['sheet_size_mm'][0]:g} x "
+          f"{c['sheet_size_mm'][1]:g} mm with {c['margin_mm']:g} mm margins in any "
+          f"orientation and are not on the cut sheets: {', '.join(names[:10])}"
+          f"{', ...' if len(names) > 10 else ''} (listed in report.json, oversize_panels)")
+    return EXIT_OVERSIZE if args.strict else 0
 
 
 def configure_convert(parser):
@@ -126,7 +165,8 @@ def run_convert(args):
     source = args.mesh or bundled_sample_path("dome")
     result = convert(source, args.output, panel_size=args.panel_size, thickness=args.thickness,
                      gap=args.gap, tolerance=args.tolerance, split_distance=args.split_distance,
-                     units=args.units, field=args.field, progress=_stage_printer())
+                     units=args.units, field=args.field, progress=_stage_printer(),
+                     **_sheet_options(args))
     s = result.summary
     checks = s["self_support"]
     print(f"{source}: {s['panels']} panels of about {s['panel_size_mm']:.0f} mm; "
@@ -143,9 +183,10 @@ def run_convert(args):
                            ("panels_as_plates", "panels as rigid plates"))))
     print("time: " + ", ".join(f"{stage} {s['timings_s'][stage]:.2f} s"
                                for stage in ("read", "remesh", "fabricate", "self_support")))
+    status = _report_cut_sheets(s, args)
     print(f"results in {os.path.abspath(args.output)}: "
           + ", ".join(os.path.basename(p) for p in result.files.values()))
-    return 0
+    return status
 
 
 def configure_check(parser):
@@ -334,7 +375,8 @@ def run_panels(args):
     print(f"{args.quads}: {quads.face_count} panels; reference {args.reference}: {len(F)} triangles")
     result = fabricate(quads, V, F, out_dir=args.output, thickness=args.thickness, gap=args.gap,
                        tolerance=args.tolerance, split_distance=args.split_distance,
-                       units=args.units, step=not args.no_step, progress=_stage_printer())
+                       units=args.units, step=not args.no_step, progress=_stage_printer(),
+                       **_sheet_options(args))
     s = result.summary
     print(result.planarization.report_line())
     print(f"{s['within_tolerance']} of {s['panels']} panels within {s['tolerance_mm']:g} mm; "
@@ -345,9 +387,10 @@ def run_panels(args):
         print(f"warning: {s['panels'] - s['within_tolerance']} panels are not within the "
               "tolerance (report.html marks them)")
     print("time: " + ", ".join(f"{k} {v:.2f} s" for k, v in s["timings_s"].items()))
+    status = _report_cut_sheets(s, args)
     print(f"results in {os.path.abspath(args.output)}: "
           + ", ".join(os.path.basename(p) for p in result.files.values()))
-    return 0
+    return status
 
 
 COMMANDS = {
@@ -374,4 +417,4 @@ def main(argv=None):
         return COMMANDS[args.command][1](args)
     except (SSPQError, ValueError, OSError) as exc:
         print(f"error: {exc}", file=sys.stderr)
-        return 2
+        return EXIT_ERROR

@@ -19,8 +19,10 @@ import os
 import time
 from dataclasses import dataclass
 
+from .cut_sheets import DEFAULT_KERF, DEFAULT_MARGIN, DEFAULT_SHEET, check_sheet_options
 from .fabrication import MM_PER_UNIT, fabricate
 from .mesh_arrays import as_triangle_mesh
+from .output_folder import staged_output
 from .panel_report import GLASS_DENSITY, write_report_json
 from .panels import DEFAULT_GAP, DEFAULT_THICKNESS
 from .planarize import DEFAULT_TOLERANCE
@@ -64,6 +66,7 @@ def _read_shell(source):
 
 def convert(source, out_dir, panel_size=None, thickness=DEFAULT_THICKNESS, gap=DEFAULT_GAP,
             tolerance=DEFAULT_TOLERANCE, split_distance=None, units="mm", field="conjugate",
+            sheet_size=DEFAULT_SHEET, sheet_margin=DEFAULT_MARGIN, kerf=DEFAULT_KERF,
             step=True, progress=None):
     """Turn the shell `source` (see _read_shell) into glass panels written to `out_dir`:
     quads.obj, panels.step, report.json, report.csv, report.html, cutsheets.dxf and
@@ -71,11 +74,14 @@ def convert(source, out_dir, panel_size=None, thickness=DEFAULT_THICKNESS, gap=D
     DEFAULT_PANEL_COUNT panels); thickness, gap, tolerance in mm; split_distance (mm): panels
     that cannot be planar with their corners this close to the shell are split into
     triangles (None: the span / 500; see planarize); units: the input's length
-    unit ("mm" or "m"); field: "conjugate" or "principal". Returns a ConvertResult.
-    Raises InvalidMeshError, ParameterisationError, ValueError or FreeCADMissingError with
-    a message that says what to change; nothing is written before the panels exist."""
+    unit ("mm" or "m"); field: "conjugate" or "principal"; sheet_size (w, h), sheet_margin
+    and kerf (mm): the stock glass sheets of the cut sheets (fabricate). Returns a
+    ConvertResult. Raises InvalidMeshError, ParameterisationError, ValueError or
+    FreeCADMissingError with a message that says what to change; the files appear in
+    out_dir all together at the end, and on an error out_dir is as it was."""
     if units not in MM_PER_UNIT:
         raise ValueError(f"units must be one of {', '.join(MM_PER_UNIT)}, got {units!r}")
+    check_sheet_options(sheet_size, sheet_margin, kerf)  # before the work, not after it
     progress = as_progress(progress)
     timings = {}
     with progress.run(STAGES):
@@ -94,20 +100,35 @@ def convert(source, out_dir, panel_size=None, thickness=DEFAULT_THICKNESS, gap=D
 
         progress.stage("fabricate")
         clock = time.perf_counter()
-        fabricated = fabricate(remeshed.quads, V, F, out_dir=out_dir, thickness=thickness,
-                               gap=gap, tolerance=tolerance, split_distance=split_distance,
-                               step=step)
-        timings["fabricate"] = time.perf_counter() - clock
+        with staged_output(out_dir) as staging:
+            fabricated = fabricate(remeshed.quads, V, F, out_dir=staging, thickness=thickness,
+                                   gap=gap, tolerance=tolerance, split_distance=split_distance,
+                                   sheet_size=sheet_size, sheet_margin=sheet_margin, kerf=kerf,
+                                   step=step)
+            timings["fabricate"] = time.perf_counter() - clock
+            summary = _checked_summary(V, F, fabricated, remeshed, panel_size, field,
+                                       thickness, progress, timings)
+            # fabricate wrote the panels' report; add the remesh and the checks to it.
+            write_report_json(fabricated.files["json"], summary, fabricated.panels,
+                              fabricated.joints, fabricated.nodes)
+    files = {key: os.path.join(out_dir, os.path.basename(path))
+             for key, path in fabricated.files.items()}
+    return ConvertResult(remeshed, fabricated, summary, files)
 
-        progress.stage("self_support")
-        clock = time.perf_counter()
-        shell_check = check_self_supporting(V, F, material="shell")
-        panel_checks = {
-            key: check_self_supporting(fabricated.mesh.V, fabricated.mesh.faces(),
-                                       material="glass", thickness=thickness,
-                                       density=GLASS_DENSITY, panel_diagonals=plates)
-            for key, plates in (("panels", False), ("panels_as_plates", True))}
-        timings["self_support"] = time.perf_counter() - clock
+
+def _checked_summary(V, F, fabricated, remeshed, panel_size, field, thickness, progress,
+                     timings):
+    """report.json's contents: the fabrication summary with the remesh measures and the
+    self-support checks of the shell and of the panels."""
+    progress.stage("self_support")
+    clock = time.perf_counter()
+    shell_check = check_self_supporting(V, F, material="shell")
+    panel_checks = {
+        key: check_self_supporting(fabricated.mesh.V, fabricated.mesh.faces(),
+                                   material="glass", thickness=thickness,
+                                   density=GLASS_DENSITY, panel_diagonals=plates)
+        for key, plates in (("panels", False), ("panels_as_plates", True))}
+    timings["self_support"] = time.perf_counter() - clock
 
     summary = dict(fabricated.summary)
     summary["panel_size_mm"] = float(panel_size)
@@ -119,6 +140,4 @@ def convert(source, out_dir, panel_size=None, thickness=DEFAULT_THICKNESS, gap=D
     summary["timings_s"] = dict(fabricated.summary["timings_s"],
                                 **{f"remesh_{k}": v for k, v in remeshed.timings.items()},
                                 **timings)
-    # fabricate wrote the panels' report; add the remesh and the checks to it.
-    write_report_json(fabricated.files["json"], summary, fabricated.panels)
-    return ConvertResult(remeshed, fabricated, summary, dict(fabricated.files))
+    return summary

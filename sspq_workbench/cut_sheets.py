@@ -1,23 +1,39 @@
-"""Cut sheets of the glass panels: each panel laid flat in its plane's frame (its outline as
-from panel_geometry.panel_outlines), packed in rows on glass sheets, and written as DXF and
-SVG. Numpy only; no FreeCAD.
+"""Cut sheets of the glass panels: each panel laid flat (its outline as from
+panel_geometry.panel_outlines), turned to its smallest bounding rectangle, nested on stock
+glass sheets with rotation, and written as DXF and SVG. Numpy only; no FreeCAD.
 
-    layout = layout_cut_sheets(outlines, names)        # rows on 6000 x 3210 mm sheets
+    layout = layout_cut_sheets(outlines, names)        # on 6000 x 3210 mm sheets
+    layout.utilisation, layout.sheet_utilisation, layout.oversize
     write_cut_sheets_dxf("cutsheets.dxf", layout)
     write_cut_sheets_svg("cutsheets.svg", layout)
 
-Packing: panels in id order, left to right in rows, a new row above when the next panel does
-not fit the width, a new sheet when the row does not fit the height; `margin` between
-panels and from the sheet's edges. A panel keeps the orientation of its frame (its first
-edge along x): the outline is the true shape, only translated, so the edge lengths are those
-of the panel.
+Orientation: each outline is turned so that its minimal-area bounding rectangle (rotating
+calipers over its convex hull's edges) is axis-parallel, long side along x; where that
+rectangle fits no sheet in either direction, the smallest bounding rectangle over 1-degree
+steps that does fit is taken. A panel that fits in no orientation is oversize: it is left
+off the sheets and listed (`oversize`), the rest is laid out. The outline is only turned
+and translated (never mirrored: coated glass has a coated side), so the edge lengths are
+those of the panel.
+
+Nesting: the rectangles, each grown by the kerf, are packed sheet by sheet with MaxRects
+(Jylanki, "A thousand ways to pack the bin", 2010): a sheet keeps the list of its maximal
+free rectangles, and the panel placed next is, of the PACK_WINDOW largest panels left that
+fit and both of their 90-degree turns, the one whose short-side leftover in some free
+rectangle is the smallest (best short side fit; the larger panel on ties). A new sheet
+starts when no panel left fits. docs/benchmarks/fabrication.md compares it with
+libnest2d (python3-pynest2d) and the row packer it replaced.
+
+`margin`: the trim along the sheet's edges; `kerf`: the spacing between neighbouring
+panels (cut and break-out). Utilisation: glass area (outlines) / area of the sheets used.
 
 DXF: R12 (AC1009) ASCII, millimetres: every outline a closed POLYLINE on layer PANELS, its
 name a centred TEXT inside it on layer LABELS, each sheet's border a closed POLYLINE and its
-title a TEXT on layer SHEETS; sheet s (0-based) has its lower-left corner at
-(0, -s * (sheet height + SHEET_SPACING)). FreeCAD's importDXF can write DXF headless, but it
-goes through Draft objects in a document; R12 written here needs nothing and every CAD and
-cutting program reads it. SVG: the same drawing, sheets one under the other, lengths in mm.
+title (number and utilisation) a TEXT on layer SHEETS; sheet s (0-based) has its lower-left
+corner at (0, -s * (sheet height + SHEET_SPACING)). Oversize panels are drawn below the
+sheets, under a red title, on layer OVERSIZE (red). FreeCAD's importDXF can write DXF
+headless, but it goes through Draft objects in a document; R12 written here needs nothing
+and every CAD and cutting program reads it. SVG: the same drawing, sheets one under the
+other, lengths in mm.
 """
 
 from dataclasses import dataclass
@@ -26,60 +42,247 @@ import numpy as np
 
 from .panel_geometry import polygon_area
 
-DEFAULT_SHEET = (6000.0, 3210.0)  # mm: a "jumbo" float-glass sheet
-DEFAULT_MARGIN = 20.0             # mm: between panels and from the sheet's edge
+DEFAULT_SHEET = (6000.0, 3210.0)  # mm: a "jumbo" float-glass sheet (EN 572-2 stock size)
+DEFAULT_MARGIN = 20.0             # mm: trim along the sheet's edges
+DEFAULT_KERF = 10.0               # mm: between neighbouring panels on a sheet
 SHEET_SPACING = 500.0             # mm: between sheets in the DXF and SVG drawings
 MAX_TEXT_HEIGHT = 50.0            # mm
+ANGLE_STEP_DEG = 1.0              # orientations tried for a panel whose smallest box fits no sheet
+PACK_WINDOW = 64                  # the largest panels left among which the next one is chosen
 
 
 @dataclass(frozen=True)
 class CutSheetLayout:
-    """Where every panel goes. Per panel: its sheet index, its outline (k, 2) in that
-    sheet's coordinates (mm, origin at the sheet's lower-left corner), the point inside it
-    where its name is written and the text height (mm)."""
+    """Where every panel goes. Per panel: its sheet index (-1: oversize, on no sheet), its
+    outline (k, 2) in that sheet's coordinates (mm, origin at the sheet's lower-left corner;
+    an oversize panel's relative to the lower-left corner of the oversize row), the turn
+    from its frame to the sheet (degrees, counter-clockwise), the point inside it where its
+    name is written, the text height and its area (mm^2)."""
 
     sheet_size: tuple
+    margin: float
+    kerf: float
     names: list
     sheet: np.ndarray
     outlines: list
+    rotation_deg: np.ndarray
     label_points: np.ndarray
     text_heights: np.ndarray
+    areas_mm2: np.ndarray
 
     @property
     def sheet_count(self):
-        return int(self.sheet.max()) + 1 if len(self.sheet) else 0
+        return int(self.sheet.max()) + 1 if len(self.sheet) and self.sheet.max() >= 0 else 0
+
+    @property
+    def oversize(self):
+        """Names of the panels that fit no sheet in any orientation."""
+        return [self.names[f] for f in np.flatnonzero(self.sheet < 0)]
+
+    @property
+    def sheet_utilisation(self):
+        """(sheets,) glass area on each sheet / the sheet's area."""
+        placed = self.sheet >= 0
+        glass = np.bincount(self.sheet[placed], self.areas_mm2[placed],
+                            minlength=self.sheet_count)
+        return glass / (self.sheet_size[0] * self.sheet_size[1])
+
+    @property
+    def utilisation(self):
+        """Glass area on the sheets / the area of all the sheets used (0 without sheets)."""
+        return float(self.sheet_utilisation.mean()) if self.sheet_count else 0.0
+
+    def summary(self):
+        """The layout's figures for report.json (JSON-safe)."""
+        return {"sheet_size_mm": [float(x) for x in self.sheet_size],
+                "margin_mm": float(self.margin), "kerf_mm": float(self.kerf),
+                "sheets": self.sheet_count, "utilisation": self.utilisation,
+                "sheet_utilisation": self.sheet_utilisation.tolist(),
+                "oversize_panels": self.oversize}
 
 
-def layout_cut_sheets(outlines, names, sheet_size=DEFAULT_SHEET, margin=DEFAULT_MARGIN):
-    """Pack the panel outlines ((k, 2) arrays, mm) on sheets; returns a CutSheetLayout.
-    Raises ValueError for a bad sheet size or margin, or a panel that does not fit on a
-    sheet (the message names it and its size)."""
-    width, height = (float(x) for x in sheet_size)
-    margin = float(margin)
+def check_sheet_options(sheet_size, margin, kerf):
+    """(width, height, margin, kerf) as floats; ValueError unless the sheet is two finite
+    lengths > 0, margin and kerf finite lengths >= 0 and the margins leave room (mm)."""
+    try:
+        width, height = (float(x) for x in sheet_size)
+    except (TypeError, ValueError):
+        raise ValueError(f"the sheet size must be two lengths > 0 in mm, got {sheet_size!r}") from None
     if not (np.isfinite(width) and np.isfinite(height) and width > 0 and height > 0):
         raise ValueError(f"the sheet size must be two lengths > 0 in mm, got {sheet_size!r}")
+    margin, kerf = float(margin), float(kerf)
     if not np.isfinite(margin) or margin < 0 or 2 * margin >= min(width, height):
-        raise ValueError(f"the margin must be >= 0 mm and leave room on the sheet, got {margin!r}")
-    sheet, placed = [], []
-    current, x, y, row_height = 0, margin, margin, 0.0
-    for outline, name in zip(outlines, names):
-        lo = outline.min(axis=0)
-        w, h = outline.max(axis=0) - lo
-        if w > width - 2 * margin or h > height - 2 * margin:
-            raise ValueError(f"panel {name} ({w:.0f} x {h:.0f} mm) does not fit on a sheet of "
-                             f"{width:.0f} x {height:.0f} mm with {margin:g} mm margins")
-        if x + w > width - margin:      # next row
-            x, y, row_height = margin, y + row_height + margin, 0.0
-        if y + h > height - margin:     # next sheet
-            current, x, y, row_height = current + 1, margin, margin, 0.0
-        placed.append(outline - lo + (x, y))
-        sheet.append(current)
-        x += w + margin
-        row_height = max(row_height, h)
-    labels = np.array([_label_point(o) for o in placed]).reshape(-1, 2)
-    heights = np.array([min(MAX_TEXT_HEIGHT, 0.12 * np.ptp(o, axis=0).min()) for o in placed])
-    return CutSheetLayout((width, height), list(names), np.array(sheet, dtype=int), placed,
-                          labels, heights)
+        raise ValueError(f"the sheet margin must be >= 0 mm and leave room on the sheet, got {margin!r}")
+    if not np.isfinite(kerf) or kerf < 0:
+        raise ValueError(f"the kerf must be a length in mm >= 0, got {kerf!r}")
+    return width, height, margin, kerf
+
+
+def layout_cut_sheets(outlines, names, sheet_size=DEFAULT_SHEET, margin=DEFAULT_MARGIN,
+                      kerf=DEFAULT_KERF):
+    """Nest the panel outlines ((k, 2) arrays, mm) on sheets of `sheet_size` (see the module
+    docstring); returns a CutSheetLayout. Panels that fit no sheet are listed in its
+    `oversize`, never an error. Raises ValueError for a bad sheet size, margin or kerf."""
+    width, height, margin, kerf = check_sheet_options(sheet_size, margin, kerf)
+    usable = np.array([width - 2 * margin, height - 2 * margin])
+    turns, boxes, fits = panel_orientations(outlines, usable)
+    sheet = np.full(len(outlines), -1, dtype=int)
+    corner = np.zeros((len(outlines), 2))
+    quarter = np.zeros(len(outlines), dtype=bool)
+    placed = np.flatnonzero(fits)
+    if placed.size:
+        sheet[placed], corner[placed], quarter[placed] = maxrects_pack(
+            boxes[placed] + kerf, usable + kerf)
+    corner += margin
+    x = 0.0  # oversize panels in one row, below the sheets
+    for f in np.flatnonzero(~fits):
+        corner[f] = (x, 0.0)
+        x += boxes[f, 0] + SHEET_SPACING
+    laid, rotation = [], []
+    for f, outline in enumerate(outlines):
+        angle = turns[f] + (np.pi / 2 if quarter[f] else 0.0)
+        turned = _rotate(np.asarray(outline, dtype=np.float64), angle)
+        laid.append(turned - turned.min(axis=0) + corner[f])
+        rotation.append(np.degrees(angle) % 360.0)
+    labels = np.array([_label_point(o) for o in laid]).reshape(-1, 2)
+    heights = np.array([min(MAX_TEXT_HEIGHT, 0.12 * np.ptp(o, axis=0).min()) for o in laid])
+    areas = np.array([polygon_area(o) for o in laid])
+    return CutSheetLayout((width, height), margin, kerf, list(names), sheet, laid,
+                          np.array(rotation), labels, heights, areas)
+
+
+def panel_orientations(outlines, usable):
+    """(angles (n,) rad, boxes (n, 2): w >= h of each turned outline's bounding box, fits
+    (n,) bool) for (k, 2) outlines and the usable sheet area (w, h): per outline the turn of
+    its minimal-area bounding rectangle, long side along x, if that fits the usable area in
+    one of its two directions; else the smallest fitting box over ANGLE_STEP_DEG steps;
+    else (fits False) the minimal-area one. The minimal-area rectangle has a side along an
+    edge of the convex hull (Freeman and Shapira 1975); the directions of all corner pairs
+    include those edges."""
+    n = len(outlines)
+    if n == 0:
+        return np.zeros(0), np.zeros((0, 2)), np.zeros(0, dtype=bool)
+    k = max(len(o) for o in outlines)
+    P = np.array([np.vstack([o, np.repeat(o[-1:], k - len(o), axis=0)]) for o in outlines],
+                 dtype=np.float64)  # (n, k, 2), short outlines padded with their last corner
+    i, j = np.triu_indices(k, 1)
+    d = P[:, j] - P[:, i]
+    calipers = -np.arctan2(d[..., 1], d[..., 0])  # (n, pairs)
+    steps = np.broadcast_to(np.radians(np.arange(0.0, 180.0, ANGLE_STEP_DEG)), (n, 180))
+    tolerance = 1e-9 * float(max(usable))
+    result = None
+    for angles in (calipers, steps):
+        c, s = np.cos(angles)[..., None], np.sin(angles)[..., None]
+        x = c * P[:, None, :, 0] - s * P[:, None, :, 1]
+        y = s * P[:, None, :, 0] + c * P[:, None, :, 1]
+        w, h = np.ptp(x, axis=2), np.ptp(y, axis=2)
+        angles = np.where(w < h, angles + np.pi / 2, angles)  # long side along x
+        w, h = np.maximum(w, h), np.minimum(w, h)
+        fits = (w <= max(usable) + tolerance) & (h <= min(usable) + tolerance)
+        area = w * h
+        rows = np.arange(n)
+        if result is None:  # the minimal-area rectangle, or the smallest one that fits
+            best = np.where(fits.any(axis=1), np.argmin(np.where(fits, area, np.inf), axis=1),
+                            np.argmin(area, axis=1))
+            result = [angles[rows, best], np.c_[w[rows, best], h[rows, best]],
+                      fits[rows, best]]
+        else:  # the outlines no calipers' rectangle of which fits: 1-degree steps
+            redo = ~result[2] & fits.any(axis=1)
+            best = np.argmin(np.where(fits, area, np.inf), axis=1)
+            result[0] = np.where(redo, angles[rows, best], result[0])
+            result[1] = np.where(redo[:, None], np.c_[w[rows, best], h[rows, best]], result[1])
+            result[2] = result[2] | redo
+        if result[2].all():
+            break
+    return result[0], result[1], result[2]
+
+
+def maxrects_pack(sizes, bin_size):
+    """Pack rectangles (n, 2: w, h) into bins (w, h), MaxRects with best short side fit chosen
+    over the PACK_WINDOW largest rectangles left that fit (module docstring). Every rectangle must fit the bin in one of
+    its directions. Returns (bin index (n,), lower-left corner (n, 2), turned (n,) bool:
+    placed as (h, w))."""
+    sizes = np.asarray(sizes, dtype=np.float64)
+    n = len(sizes)
+    eps = 1e-9 * float(max(bin_size))
+    sheet, corner, turned = np.full(n, -1), np.zeros((n, 2)), np.zeros(n, dtype=bool)
+    area = sizes[:, 0] * sizes[:, 1]
+    left = np.arange(n)
+    current = -1
+    while left.size:
+        current += 1
+        left = left[np.argsort(-area[left], kind="stable")]  # larger first
+        free = np.array([[0.0, 0.0, bin_size[0], bin_size[1]]])
+        while left.size and free.size:
+            window = left[:PACK_WINDOW]
+            w, h = sizes[window, 0][:, None], sizes[window, 1][:, None]
+            fw, fh = free[None, :, 2] + eps, free[None, :, 3] + eps
+            short = np.empty((2, len(window), len(free)))
+            for k, (a, b) in enumerate(((w, h), (h, w))):
+                da, db = fw - a, fh - b
+                np.minimum(da, db, out=short[k])
+                short[k][(da < 0) | (db < 0)] = np.inf
+            short = short.transpose(1, 2, 0)  # (panel, free rectangle, turned)
+            flat = int(np.argmin(short))  # first in the order: the larger panel on ties
+            if not np.isfinite(short.flat[flat]):
+                fits = _fits(sizes[left], free, eps)
+                if len(window) == len(left) or not fits.any():
+                    break
+                left = np.r_[left[fits], left[~fits]]  # those that still fit to the front
+                continue
+            i, r, k = np.unravel_index(flat, short.shape)
+            f = left[i]
+            pw, ph = (sizes[f, 1], sizes[f, 0]) if k else (sizes[f, 0], sizes[f, 1])
+            sheet[f], corner[f], turned[f] = current, free[r, :2], bool(k)
+            left = np.delete(left, i)
+            free = _split_free(free, free[r, 0], free[r, 1], pw, ph, eps)
+            if left.size and free.size:  # drop free space no panel left can use
+                smallest = sizes[left].min()
+                free = free[np.minimum(free[:, 2], free[:, 3]) >= smallest - eps]
+        if current >= n:
+            raise AssertionError("maxrects_pack: a rectangle does not fit the bin")
+    return sheet, corner, turned
+
+
+def _fits(sizes, free, eps):
+    """(n,) bool: which rectangles (n, 2) fit some free rectangle (m, 4) in some direction."""
+    w, h = sizes[:, :1], sizes[:, 1:]
+    fw, fh = free[None, :, 2], free[None, :, 3]
+    return (((w <= fw + eps) & (h <= fh + eps)) | ((h <= fw + eps) & (w <= fh + eps))).any(axis=1)
+
+
+def _split_free(free, x, y, w, h, eps):
+    """The maximal free rectangles (m, 4: x, y, w, h) left after placing (x, y, w, h): each
+    free rectangle it overlaps gives way to its up to four parts beside the placed one;
+    a part inside another free rectangle is dropped (the rectangles kept whole were
+    maximal and stay so)."""
+    fx, fy, fw, fh = free.T
+    hit = (fx < x + w - eps) & (fx + fw > x + eps) & (fy < y + h - eps) & (fy + fh > y + eps)
+    keep, cut = free[~hit], free[hit]
+    parts = np.repeat(cut[None], 4, axis=0)  # left, right, below, above
+    parts[0, :, 2] = x - cut[:, 0]
+    parts[1, :, 0] = x + w
+    parts[1, :, 2] = cut[:, 0] + cut[:, 2] - (x + w)
+    parts[2, :, 3] = y - cut[:, 1]
+    parts[3, :, 1] = y + h
+    parts[3, :, 3] = cut[:, 1] + cut[:, 3] - (y + h)
+    parts = parts.reshape(-1, 4)
+    parts = parts[(parts[:, 2] > eps) & (parts[:, 3] > eps)]
+    every = np.concatenate([keep, parts])
+    a, b = parts[:, None, :], every[None, :, :]
+    inside = ((a[..., 0] >= b[..., 0] - eps) & (a[..., 1] >= b[..., 1] - eps) &
+              (a[..., 0] + a[..., 2] <= b[..., 0] + b[..., 2] + eps) &
+              (a[..., 1] + a[..., 3] <= b[..., 1] + b[..., 3] + eps))
+    # a part is not inside itself; of two equal parts the later one goes
+    among = inside[:, len(keep):]  # a view: parts inside parts
+    among &= ~((among & among.T) & np.tri(len(parts), k=-1, dtype=bool).T)
+    np.fill_diagonal(among, False)
+    return np.concatenate([keep, parts[~inside.any(axis=1)]])
+
+
+def _rotate(points, angle):
+    c, s = np.cos(angle), np.sin(angle)
+    return points @ np.array([[c, s], [-s, c]])
 
 
 def _label_point(outline):
@@ -119,7 +322,27 @@ def _inside(points, outline):
 
 
 def _sheet_origin(layout, s):
+    """Lower-left corner of sheet s in the drawing; s = -1: of the oversize row, below the
+    sheets."""
+    if s < 0:
+        below = _sheet_origin(layout, max(layout.sheet_count - 1, 0))[1] - SHEET_SPACING
+        return np.array([0.0, below - _oversize_height(layout)])
     return np.array([0.0, -s * (layout.sheet_size[1] + SHEET_SPACING)])
+
+
+def _oversize_height(layout):
+    return max((np.ptp(o[:, 1]) for o, s in zip(layout.outlines, layout.sheet) if s < 0),
+               default=0.0)
+
+
+def _sheet_title(layout, s):
+    return (f"sheet {s + 1} of {layout.sheet_count}: "
+            f"{100 * layout.sheet_utilisation[s]:.1f}% glass")
+
+
+def _oversize_title(layout):
+    return (f"OVERSIZE, on no sheet of {layout.sheet_size[0]:.0f} x {layout.sheet_size[1]:.0f}"
+            f" mm: {', '.join(layout.oversize)}")
 
 
 def _sheet_border(layout):
@@ -131,11 +354,11 @@ def write_cut_sheets_dxf(path, layout):
     """The layout as a DXF R12 drawing (see the module docstring)."""
     out = ["0", "SECTION", "2", "HEADER", "9", "$ACADVER", "1", "AC1009",
            "9", "$INSUNITS", "70", "4"]
-    lo = _sheet_origin(layout, max(layout.sheet_count - 1, 0))
+    lo = _sheet_origin(layout, -1 if layout.oversize else max(layout.sheet_count - 1, 0))
     hi = np.array(layout.sheet_size)
     out += ["9", "$EXTMIN", "10", _num(lo[0]), "20", _num(lo[1]),
             "9", "$EXTMAX", "10", _num(hi[0]), "20", _num(hi[1]), "0", "ENDSEC"]
-    layers = (("SHEETS", 8), ("PANELS", 7), ("LABELS", 1))
+    layers = (("SHEETS", 8), ("PANELS", 7), ("LABELS", 5), ("OVERSIZE", 1))
     out += ["0", "SECTION", "2", "TABLES",
             "0", "TABLE", "2", "LTYPE", "70", "1",
             "0", "LTYPE", "2", "CONTINUOUS", "70", "0", "3", "Solid line", "72", "65",
@@ -147,13 +370,17 @@ def write_cut_sheets_dxf(path, layout):
     for s in range(layout.sheet_count):
         origin = _sheet_origin(layout, s)
         out += _dxf_polyline(_sheet_border(layout) + origin, "SHEETS")
-        out += _dxf_text(origin + (0, layout.sheet_size[1] + 60), 80,
-                         f"sheet {s + 1} of {layout.sheet_count}", "SHEETS", centred=False)
+        out += _dxf_text(origin + (0, layout.sheet_size[1] + 60), 80, _sheet_title(layout, s),
+                         "SHEETS", centred=False)
+    if layout.oversize:
+        out += _dxf_text(_sheet_origin(layout, -1) + (0, _oversize_height(layout) + 60), 80,
+                         _oversize_title(layout), "OVERSIZE", centred=False)
     for f, outline in enumerate(layout.outlines):
         origin = _sheet_origin(layout, layout.sheet[f])
-        out += _dxf_polyline(outline + origin, "PANELS")
+        out += _dxf_polyline(outline + origin, "PANELS" if layout.sheet[f] >= 0 else "OVERSIZE")
         out += _dxf_text(layout.label_points[f] + origin, layout.text_heights[f],
-                         layout.names[f], "LABELS", centred=True)
+                         layout.names[f], "LABELS" if layout.sheet[f] >= 0 else "OVERSIZE",
+                         centred=True)
     out += ["0", "ENDSEC", "0", "EOF"]
     with open(path, "w") as stream:
         stream.write("\n".join(out) + "\n")
@@ -181,29 +408,43 @@ def _dxf_text(point, height, text, layer, centred):
 
 
 def write_cut_sheets_svg(path, layout):
-    """The layout as one SVG drawing in mm, the sheets one under the other."""
+    """The layout as one SVG drawing in mm, the sheets one under the other, the oversize
+    panels (red) below them."""
     w, h = layout.sheet_size
-    total = layout.sheet_count * (h + SHEET_SPACING)
+    rows = range(-1 if layout.oversize else 0, layout.sheet_count)
+    top_of = {s: -(_sheet_origin(layout, s)[1] + (h if s >= 0 else _oversize_height(layout)))
+              for s in rows}  # SVG y of each sheet's top edge
+    first = -h - 250.0
+    last = max(-_sheet_origin(layout, s)[1] for s in rows) + 50.0
+    width = max([w] + [o[:, 0].max() for o, s in zip(layout.outlines, layout.sheet) if s < 0])
 
     def pts(points, s):
-        # SVG's y axis points down: sheet s occupies [s (h + spacing), ... + h].
-        top = s * (h + SHEET_SPACING) + h
-        return " ".join(f"{x:.6f},{top - y:.6f}" for x, y in points)
+        # SVG's y axis points down: y_svg = -y_drawing.
+        origin = _sheet_origin(layout, s)
+        return " ".join(f"{x + origin[0]:.6f},{-(y + origin[1]):.6f}" for x, y in points)
 
-    parts = [f'<svg xmlns="http://www.w3.org/2000/svg" width="{w:.0f}mm" height="{total:.0f}mm" '
-             f'viewBox="0 0 {w:.6f} {total:.6f}">',
+    parts = [f'<svg xmlns="http://www.w3.org/2000/svg" width="{width:.0f}mm" '
+             f'height="{last - first:.0f}mm" viewBox="0 {first:.6f} {width:.6f} '
+             f'{last - first:.6f}">',
              '<style>.sheet{fill:#f4fbff;stroke:#888;stroke-width:4}'
              '.panel{fill:none;stroke:#000;stroke-width:1.5}'
-             'text{font-family:sans-serif;text-anchor:middle;dominant-baseline:central}</style>']
+             '.oversize{fill:#fdd;stroke:#d00;stroke-width:3}'
+             'text{font-family:sans-serif;text-anchor:middle;dominant-baseline:central}'
+             'text.over{fill:#d00}</style>']
     for s in range(layout.sheet_count):
         parts.append(f'<polygon class="sheet" points="{pts(_sheet_border(layout), s)}"/>')
-        parts.append(f'<text x="{w / 2:.1f}" y="{s * (h + SHEET_SPACING) + h + 120:.1f}" '
-                     f'font-size="80">sheet {s + 1} of {layout.sheet_count}</text>')
+        parts.append(f'<text x="{w / 2:.1f}" y="{top_of[s] - 100:.1f}" '
+                     f'font-size="80">{_sheet_title(layout, s)}</text>')
+    if layout.oversize:
+        parts.append(f'<text class="over" x="{w / 2:.1f}" y="{top_of[-1] - 100:.1f}" '
+                     f'font-size="80">{_oversize_title(layout)}</text>')
     for f, outline in enumerate(layout.outlines):
         s = layout.sheet[f]
+        over = ' class="over"' if s < 0 else ""
         x, y = pts(layout.label_points[f:f + 1], s).split(",")
-        parts.append(f'<polygon class="panel" id="{layout.names[f]}" points="{pts(outline, s)}"/>')
-        parts.append(f'<text x="{x}" y="{y}" font-size="{layout.text_heights[f]:.3f}">'
+        parts.append(f'<polygon class="{"panel" if s >= 0 else "oversize"}" '
+                     f'id="{layout.names[f]}" points="{pts(outline, s)}"/>')
+        parts.append(f'<text{over} x="{x}" y="{y}" font-size="{layout.text_heights[f]:.3f}">'
                      f'{layout.names[f]}</text>')
     parts.append("</svg>")
     with open(path, "w") as stream:

@@ -10,9 +10,14 @@ cut sheets, in one call (issue 5). The `panels` command and, after remeshing, `c
     result.files["step"]              # out_dir/panels.step
 
 With out_dir, it writes there: quads.obj (the planarised mesh), panels.step (one named solid
-per panel, needs FreeCAD), report.json, report.csv, report.html, cutsheets.dxf,
-cutsheets.svg. Without out_dir nothing is written and FreeCAD is not needed. Every output
-is in mm whatever `units` the input is given in ("mm" or "m": both quads and reference).
+per panel, needs FreeCAD), report.json, report.csv, joints.csv and nodes.csv (joint_table:
+per edge its length, bevels and dihedral angle, per node its panels and torsion),
+report.html, cutsheets.dxf, cutsheets.svg; all or none of them (output_folder.staged_output: on an error out_dir is as
+it was). Without out_dir nothing is written and FreeCAD is not needed. The panels are
+nested on stock sheets (cut_sheets) in either case: result.layout, and summary["cut_sheets"]
+with the utilisation and the oversize panels (larger than a sheet in every orientation:
+listed, left off the sheets, never an error). Every output is in mm whatever `units` the
+input is given in ("mm" or "m": both quads and reference).
 """
 
 import os
@@ -21,11 +26,15 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from .cut_sheets import DEFAULT_SHEET, layout_cut_sheets, write_cut_sheets_dxf, write_cut_sheets_svg
+from .cut_sheets import (DEFAULT_KERF, DEFAULT_MARGIN, DEFAULT_SHEET, check_sheet_options,
+                         layout_cut_sheets, write_cut_sheets_dxf, write_cut_sheets_svg)
 from .errors import InvalidMeshError
 from .freecad_import import freecad_modules
+from .joint_table import (JOINT_COLUMNS, NODE_COLUMNS, joint_summary, joint_table,
+                          write_table_csv)
 from .mesh_arrays import as_triangle_mesh
-from .panel_geometry import check_gap, panel_names, panel_outlines, panel_planes
+from .output_folder import staged_output
+from .panel_geometry import DEFAULT_BOUNDARY_CUT, check_gap, panel_cuts, panel_planes
 from .panel_report import (GLASS_DENSITY, fabrication_summary, panel_table, write_report_csv,
                            write_report_html, write_report_json)
 from .panels import DEFAULT_GAP, DEFAULT_THICKNESS, check_thickness
@@ -39,17 +48,18 @@ MM_PER_UNIT = {"mm": 1.0, "m": 1000.0}
 # bounding-box diagonal means the two are not the same shell (or not in the same units).
 MAX_START_DISTANCE = 0.05
 STAGES = ("planarize", "measures", "cut_sheets", "solids", "step", "report")
+
 OUTPUT_FILES = {"quads": "quads.obj", "step": "panels.step", "json": "report.json",
-                "csv": "report.csv", "html": "report.html", "dxf": "cutsheets.dxf",
-                "svg": "cutsheets.svg"}
+                "csv": "report.csv", "joints": "joints.csv", "nodes": "nodes.csv",
+                "html": "report.html", "dxf": "cutsheets.dxf", "svg": "cutsheets.svg"}
 
 
 @dataclass(frozen=True)
 class FabricationResult:
     """mesh: the planarised PolygonMesh (mm); panels: the PanelTable; summary: the report's
     summary (dict, JSON-safe, with timings_s); planarization: the Planarization; planes and
-    outlines: the panels' frames and glass outlines; files: what was written (key ->
-    path, keys of OUTPUT_FILES)."""
+    outlines: the panels' frames and glass outlines; cuts: their PanelCuts; joints, nodes:
+    the JointTable and NodeTable (joint_table); layout: the CutSheetLayout of the outlines; files: what was written (key -> path, keys of OUTPUT_FILES)."""
 
     mesh: PolygonMesh
     panels: object
@@ -57,6 +67,10 @@ class FabricationResult:
     planarization: object
     planes: object
     outlines: list
+    cuts: object
+    joints: object
+    nodes: object
+    layout: object
     files: dict = field(default_factory=dict)
 
 
@@ -64,17 +78,23 @@ def fabricate(quads, reference_V, reference_F, out_dir=None, thickness=DEFAULT_T
               gap=DEFAULT_GAP, tolerance=DEFAULT_TOLERANCE, units="mm",
               density=GLASS_DENSITY, max_iterations=DEFAULT_MAX_ITERATIONS,
               weights=PlanarizeWeights(), split_distance=None, sheet_size=DEFAULT_SHEET,
-              step=True, progress=None):
+              sheet_margin=DEFAULT_MARGIN, kerf=DEFAULT_KERF,
+              boundary_cut=DEFAULT_BOUNDARY_CUT, step=True, progress=None):
     """Planarise the PolygonMesh `quads` near the shell (reference_V, reference_F) to
     `tolerance` (mm), make its glass panels (thickness and joint gap in mm, density in
     kg/m^3) and, with out_dir, write the files of the module docstring (the STEP file only
     if `step`). `units`: the length unit of quads and reference ("mm" or "m").
     split_distance (mm): panels that cannot be planar with their corners this close to the
-    shell are split into triangles (planarize; None: the span / 500).
+    shell are split into triangles (planarize; None: the span / 500). sheet_size (w, h),
+    sheet_margin (trim along the sheet's edges) and kerf (between panels), mm: the stock
+    sheets the panels are nested on (cut_sheets). boundary_cut: "normal" or "vertical",
+    how the panels' boundary edges are cut (panel_geometry; joints are always cut on the
+    plane that bisects the two panels).
     `progress`: a progress.Progress (stages STAGES). Returns a FabricationResult.
     Raises InvalidMeshError for unusable meshes or quads that are not on the reference,
     ValueError for a bad parameter (non-positive thickness, negative gap, a gap larger than
-    a panel), FreeCADMissingError when a STEP file is asked for without FreeCAD."""
+    a panel, a bad sheet), FreeCADMissingError when a STEP file is asked for without
+    FreeCAD. With out_dir, nothing is written into it unless every file is."""
     if not isinstance(quads, PolygonMesh):
         raise TypeError(f"quads must be a PolygonMesh, got {type(quads).__name__}")
     if units not in MM_PER_UNIT:
@@ -82,6 +102,7 @@ def fabricate(quads, reference_V, reference_F, out_dir=None, thickness=DEFAULT_T
     thickness = check_thickness(thickness)
     gap = check_gap(gap)
     tolerance = check_positive_length(tolerance, "tolerance")
+    *sheet_size, sheet_margin, kerf = check_sheet_options(sheet_size, sheet_margin, kerf)
     scale = MM_PER_UNIT[units]
     reference_V, reference_F = as_triangle_mesh(reference_V, reference_F)
     reference_V = reference_V * scale
@@ -107,49 +128,67 @@ def fabricate(quads, reference_V, reference_F, out_dir=None, thickness=DEFAULT_T
         progress.stage("measures")
         clock = time.perf_counter()
         planes = panel_planes(after)
-        outlines = panel_outlines(after, planes, gap)
+        cuts = panel_cuts(after, planes, gap, thickness, boundary_cut)
+        outlines = cuts.blank
         distance, boundary_distance = helper.reference_distances(after.V, reference_V,
                                                                  reference_F)
         table = panel_table(before, after, planes, outlines, distance, tolerance)
         summary = fabrication_summary(table, before, after, distance, boundary_distance,
                                       planarization, tolerance, thickness, gap, density)
+        joints, nodes = joint_table(after, cuts, planes, gap)
+        summary["joints"] = joint_summary(joints, nodes)
         timings["measures"] = time.perf_counter() - clock
 
-        if out_dir is not None:
-            os.makedirs(out_dir, exist_ok=True)
-            files = {key: os.path.join(out_dir, name) for key, name in OUTPUT_FILES.items()}
-            if not step:
-                del files["step"]
-            write_polygon_mesh(files["quads"], after)
-            progress.stage("cut_sheets")  # first: a panel too large for a sheet fails early
-            clock = time.perf_counter()
-            layout = layout_cut_sheets(outlines, table.names, sheet_size)
-            write_cut_sheets_dxf(files["dxf"], layout)
-            write_cut_sheets_svg(files["svg"], layout)
-            summary["cut_sheets"] = layout.sheet_count
-            timings["cut_sheets"] = time.perf_counter() - clock
-            if step:
-                from .panel_export import export_step
-                from .panels import panel_solids
-
-                progress.stage("solids")
-                clock = time.perf_counter()
-                solids = panel_solids(planes, outlines, thickness)
-                timings["solids"] = time.perf_counter() - clock
-                progress.stage("step")
-                clock = time.perf_counter()
-                export_step(files["step"], solids, panel_names(after.face_count))
-                timings["step"] = time.perf_counter() - clock
-
-            progress.stage("report")
-            clock = time.perf_counter()
-            summary["timings_s"] = timings
-            write_report_json(files["json"], summary, table)
-            write_report_csv(files["csv"], table)
-            write_report_html(files["html"], summary, table, after)
-            timings["report"] = time.perf_counter() - clock
+        progress.stage("cut_sheets")
+        clock = time.perf_counter()
+        layout = layout_cut_sheets(outlines, table.names, sheet_size, sheet_margin, kerf)
+        summary["cut_sheets"] = layout.summary()
+        timings["cut_sheets"] = time.perf_counter() - clock
         summary["timings_s"] = timings
-    return FabricationResult(after, table, summary, planarization, planes, outlines, files)
+        if out_dir is not None:
+            with staged_output(out_dir) as staging:
+                files = _write_files(staging, after, planes, cuts, layout, table, joints,
+                                     nodes, summary, step, progress)
+            files = {key: os.path.join(out_dir, os.path.basename(path))
+                     for key, path in files.items()}
+    return FabricationResult(after, table, summary, planarization, planes, outlines, cuts,
+                             joints, nodes, layout, files)
+
+
+def _write_files(folder, mesh, planes, cuts, layout, table, joints, nodes, summary, step,
+                 progress):
+    """Write the files of the module docstring into `folder`; returns {key: path}. Adds the
+    time of each stage to summary["timings_s"]."""
+    timings = summary["timings_s"]
+    files = {key: os.path.join(folder, name) for key, name in OUTPUT_FILES.items()}
+    if not step:
+        del files["step"]
+    write_polygon_mesh(files["quads"], mesh)
+    clock = time.perf_counter()
+    write_cut_sheets_dxf(files["dxf"], layout)
+    write_cut_sheets_svg(files["svg"], layout)
+    timings["cut_sheets"] += time.perf_counter() - clock
+    if step:
+        from .panel_export import export_step
+        from .panels import panel_solids
+
+        progress.stage("solids")
+        clock = time.perf_counter()
+        solids = panel_solids(planes, cuts)
+        timings["solids"] = time.perf_counter() - clock
+        progress.stage("step")
+        clock = time.perf_counter()
+        export_step(files["step"], solids, table.names)
+        timings["step"] = time.perf_counter() - clock
+    progress.stage("report")
+    clock = time.perf_counter()
+    write_report_json(files["json"], summary, table, joints, nodes)
+    write_report_csv(files["csv"], table)
+    write_table_csv(files["joints"], joints.records(), JOINT_COLUMNS)
+    write_table_csv(files["nodes"], nodes.records(), NODE_COLUMNS)
+    write_report_html(files["html"], summary, table, mesh)
+    timings["report"] = time.perf_counter() - clock
+    return files
 
 
 def _check_on_reference(distance, reference_V):

@@ -1,8 +1,10 @@
-"""The glass panels of a polygon mesh as planar outlines: one frame per panel, its corners
-laid into the plane, and the outline shrunk for a joint gap. Numpy only.
+"""The glass panels of a polygon mesh: one frame per panel, the cut plane of every panel edge
+(the joints), and each panel's faces and outline. Numpy only.
 
     planes = panel_planes(mesh)                  # best-fit plane and frame of every face
-    outlines = panel_outlines(mesh, planes, gap=6.0)   # (k, 2) corners per panel, mm
+    cuts = panel_cuts(mesh, planes, gap=10.0, thickness=10.0)
+    cuts.bottom[f], cuts.top[f]                  # (k, 2) corners of panel f's two faces
+    outlines = panel_outlines(mesh, planes, gap=10.0, thickness=10.0)   # cuts.blank
     corners = planes.to_3d(f, outlines[f])       # (k, 3) corners of panel f on its plane
     names = panel_names(mesh.face_count)         # "P0000", "P0001", ...
 
@@ -17,10 +19,27 @@ e2 = normal x e1. An outline is counter-clockwise in (e1, e2). The corners of a 
 its mesh corners projected onto its plane: a polygon that is not exactly planar cannot be a
 glass face (nor a FreeCAD face). Lengths in the mesh's unit (mm).
 
-Joint gap: every edge of a panel moves inwards, in the panel's plane, by gap / 2, so two
-coplanar neighbours end up `gap` apart; each corner is where its two moved edges meet, and an
-edge that this turns round (a short edge of a trimmed polygon) is dropped, so an outline can
-have fewer corners than its face.
+Joints: a panel is bounded by its plane (its bottom face), the plane `thickness` above it
+along the normal (its top face) and one cut plane per edge. An edge shared with a
+neighbouring panel is cut on the plane through the edge's midpoint that contains the edge
+and the mean of the two panel normals: the plane that bisects the two panel planes (for
+panels whose planes meet along the edge, exactly the bisector through their intersection).
+Both panels use the same plane, computed from the same numbers, each moved gap / 2 away
+from it to its own side, so neighbouring solids never overlap for any gap >= 0 (at gap 0
+they touch in one face). A boundary edge is cut on the plane through it that contains the
+panel normal (boundary_cut "normal": a square edge) or the vertical, z (boundary_cut
+"vertical": a plumb edge, where the edge is not itself near vertical), moved gap / 2
+inwards. The joint gap is the width of the joint measured normal to the cut plane.
+Each face's corners are where its plane meets the cut planes of two consecutive edges. An
+edge that this turns round on either face (a short edge of a trimmed polygon) is dropped
+from both, as a CAD offset does, so a panel can have fewer corners than its face. The
+panel's outline (its blank, what the cutting table cuts before the edges are ground) is
+per edge the outer of the two faces' edges: the panel projected onto its plane.
+
+Edge angles: the dihedral angle of a joint is the angle between the two panels measured on
+the side their normals point away from (180 degrees: coplanar; below 180 across a ridge, so
+all over a dome whose normals point up); the bevel of a cut face is its angle to the panel
+normal (0: a square edge); a bisecting cut gives each side |180 - dihedral| / 2.
 """
 
 from dataclasses import dataclass
@@ -28,6 +47,12 @@ from dataclasses import dataclass
 import numpy as np
 
 from .errors import InvalidMeshError
+
+BOUNDARY_CUTS = ("normal", "vertical")
+DEFAULT_BOUNDARY_CUT = "normal"
+# A boundary edge closer than this to the vertical (sine of its angle) is cut normal to the
+# panel even with boundary_cut "vertical": no vertical plane contains it stably.
+MIN_VERTICAL_CUT_SINE = 1e-3
 
 
 @dataclass(frozen=True)
@@ -68,28 +93,168 @@ def panel_names(count):
     return [f"P{f:0{width}d}" for f in range(count)]
 
 
-def panel_outlines(mesh, planes, gap=0.0):
-    """Per face, the (k, 2) corners of its glass outline in its frame (mm): the mesh corners
-    projected onto the plane, each edge moved inwards by gap / 2. Raises InvalidMeshError for
-    a face whose outline crosses itself, ValueError for a negative or non-finite gap, or one
-    so large that an edge of some panel would vanish or turn round (the message names the
-    panel and its shortest edge)."""
+@dataclass(frozen=True)
+class PanelCuts:
+    """The cut planes of every panel edge and the panels' faces (module docstring).
+
+    Per corner of the mesh (CSR like mesh.index; corner c of face f is edge c -> c + 1):
+    twin (the corner of the face across that edge, edge_twins; -1 on the boundary),
+    neighbour (that face, -1 on the boundary), cut_normal (unit, outwards
+    from the panel), cut_point (a point of the cut plane before the gap: the edge's
+    midpoint), bevel_deg (the cut plane's angle to the panel normal), dihedral_deg (of the
+    joint; nan on the boundary), length (of the mesh edge, mm).
+    Per face f: edges (the edge ids c - start[f] kept), bottom and top ((len(edges), 2)
+    corners of the two faces in f's frame, counter-clockwise, corner i where kept edges
+    i - 1 and i meet), blank (the outline), thickness."""
+
+    twin: np.ndarray
+    neighbour: np.ndarray
+    cut_normal: np.ndarray
+    cut_point: np.ndarray
+    bevel_deg: np.ndarray
+    dihedral_deg: np.ndarray
+    length: np.ndarray
+    edges: list
+    bottom: list
+    top: list
+    blank: list
+    thickness: float
+
+
+def edge_twins(mesh):
+    """(corners,) per corner c (edge c -> its next corner) the corner of the face across
+    that edge that runs the other way, -1 on the boundary or at an edge of more than two
+    faces."""
+    a = mesh.index
+    b = mesh.index[mesh._next_corner()]
+    key = np.minimum(a, b).astype(np.int64) * len(mesh.V) + np.maximum(a, b)
+    order = np.argsort(key, kind="stable")
+    k = key[order]
+    first = np.r_[True, k[1:] != k[:-1]]
+    count = np.bincount(np.cumsum(first) - 1)
+    lead = np.flatnonzero(first)[count == 2]  # sorted positions of two-face edges
+    twin = np.full(len(a), -1)
+    twin[order[lead]], twin[order[lead + 1]] = order[lead + 1], order[lead]
+    return twin
+
+
+def panel_cuts(mesh, planes, gap=0.0, thickness=0.0, boundary_cut=DEFAULT_BOUNDARY_CUT):
+    """The PanelCuts of the PolygonMesh `mesh` with PanelPlanes `planes`, for a joint gap and
+    a glass thickness in mm (module docstring). Raises InvalidMeshError for a face whose
+    corners cross themselves when laid into its plane, ValueError for a negative or
+    non-finite gap or thickness, an unknown boundary_cut, or a gap so large that a panel
+    would vanish (the message names the panel and its shortest edge)."""
     gap = check_gap(gap)
+    thickness = float(thickness)
+    if not np.isfinite(thickness) or thickness < 0:
+        raise ValueError(f"the glass thickness must be a length in mm >= 0, got {thickness!r}")
+    if boundary_cut not in BOUNDARY_CUTS:
+        raise ValueError(f"boundary_cut must be one of {', '.join(BOUNDARY_CUTS)}, got "
+                         f"{boundary_cut!r}")
     names = panel_names(mesh.face_count)
-    flat = []
+    _check_simple(mesh, planes, names)
+    face = np.repeat(np.arange(mesh.face_count), mesh.corner_counts())
+    a, b = mesh.V[mesh.index], mesh.V[mesh.index[mesh._next_corner()]]
+    length = np.linalg.norm(b - a, axis=1)
+    t = (b - a) / length[:, None]
+    midpoint = 0.5 * (a + b)
+    twin = edge_twins(mesh)
+    inner = twin >= 0
+    neighbour = np.where(inner, face[twin], -1)
+    normal = planes.normal[face]
+    # the plane through the edge that contains `within`: the mean normal at a joint, the
+    # panel normal or the vertical on the boundary
+    within = normal.copy()
+    within[inner] += planes.normal[neighbour[inner]]
+    if boundary_cut == "vertical":
+        plumb = ~inner & (np.linalg.norm(np.cross(t, [0.0, 0.0, 1.0]), axis=1) >
+                          MIN_VERTICAL_CUT_SINE)
+        within[plumb] = (0.0, 0.0, 1.0)
+    m = np.cross(t, within)
+    m /= np.linalg.norm(m, axis=1)[:, None]
+    # outwards from the panel: away from its centroid (t x n points out of a
+    # counter-clockwise face)
+    flip = np.einsum("ij,ij->i", m, np.cross(t, normal)) < 0
+    m[flip] *= -1
+    cos_bevel = np.abs(np.einsum("ij,ij->i", m, normal))
+    bevel = np.degrees(np.arcsin(np.clip(cos_bevel, 0.0, 1.0)))
+    dihedral = np.full(len(a), np.nan)
+    fold = np.einsum("ij,ij->i", normal[inner], planes.normal[neighbour[inner]])
+    # through the glass: 180 - the angle between the normals, the sign from the side the
+    # neighbour's centroid lies on (below the plane: a convex, ridge-like fold)
+    side = np.einsum("ij,ij->i", planes.origin[neighbour[inner]] - midpoint[inner], normal[inner])
+    angle = np.degrees(np.arccos(np.clip(fold, -1.0, 1.0)))
+    dihedral[inner] = 180.0 + np.where(side > 0, angle, -angle)
+    edges, bottom, top, blank = [], [], [], []
+    for f, (s, e) in enumerate(zip(mesh.start[:-1], mesh.start[1:])):
+        kept, faces = _panel_faces(planes, f, m[s:e], midpoint[s:e], gap, thickness, names[f],
+                                   length[s:e])
+        edges.append(kept)
+        bottom.append(faces[0])
+        top.append(faces[1])
+        blank.append(faces[2])
+    return PanelCuts(twin, neighbour, m, midpoint, bevel, dihedral, length, edges, bottom, top,
+                     blank, thickness)
+
+
+def panel_outlines(mesh, planes, gap=0.0, thickness=0.0, boundary_cut=DEFAULT_BOUNDARY_CUT):
+    """Per face, the (k, 2) corners of its glass outline in its frame (mm): panel_cuts'
+    blank. With thickness 0 (or coplanar neighbours and square edges) it is the mesh
+    corners projected onto the plane with each edge moved inwards by gap / 2. Raises as
+    panel_cuts."""
+    return panel_cuts(mesh, planes, gap, thickness, boundary_cut).blank
+
+
+def _check_simple(mesh, planes, names):
+    crossed = []
     for f, (a, b) in enumerate(zip(mesh.start[:-1], mesh.start[1:])):
         P = mesh.V[mesh.index[a:b]] - planes.origin[f]
-        flat.append(np.c_[P @ planes.e1[f], P @ planes.e2[f]])
-    crossed = [names[f] for f, corners in enumerate(flat) if not is_simple_polygon(corners)]
+        if not is_simple_polygon(np.c_[P @ planes.e1[f], P @ planes.e2[f]]):
+            crossed.append(names[f])
     if crossed:
         raise InvalidMeshError(
             f"{len(crossed)} panels cross themselves when laid into their planes ("
             f"{', '.join(crossed[:5])}{', ...' if len(crossed) > 5 else ''}): no glass panel "
             "can have such an outline; where a PQ mesh is far from planar, planarisation can "
             "fold narrow panels")
-    if gap == 0:
-        return flat
-    return [_shrink(corners, gap / 2, names[f]) for f, corners in enumerate(flat)]
+
+
+def _panel_faces(planes, f, m, point, gap, thickness, name, lengths):
+    """(kept edge ids, (bottom, top, blank)) of face f: its cut planes (unit outward normals
+    m (k, 3) through `point` (k, 3)) met with its plane at heights 0 and thickness, each
+    moved gap / 2 inwards, as lines in f's frame."""
+    e1, e2, n, o = planes.e1[f], planes.e2[f], planes.normal[f], planes.origin[f]
+    q = np.c_[m @ e1, m @ e2]     # the lines' normals in the frame (not unit: cos of the bevel)
+    size = np.linalg.norm(q, axis=1)
+    q /= size[:, None]
+    u = np.c_[-q[:, 1], q[:, 0]]  # counter-clockwise along the outline
+    r = (np.einsum("ij,ij->i", m, point - o) - gap / 2) / size
+    lift = (m @ n) / size         # the line's outward shift per mm of height
+    offsets = (r, r - thickness * lift, np.maximum(r, r - thickness * lift))
+    active = list(range(len(m)))
+    while True:
+        polygons = [_meet_lines(q * d[:, None], u, active) for d in offsets]
+        kept = [np.einsum("ij,ij->i", np.roll(p, -1, axis=0) - p, u[active])
+                for p in polygons]
+        worst = np.min(kept, axis=0)
+        i = int(np.argmin(worst))
+        if worst[i] > 1e-9 * lengths.max():
+            break
+        if len(active) == 3:
+            polygons = None
+            break
+        del active[i]
+    if polygons is None or not all(is_simple_polygon(p) for p in polygons):
+        raise ValueError(f"a joint gap of {gap:g} mm is too large for panel {name}: its "
+                         f"outline would vanish (its shortest edge is {lengths.min():.1f} mm)")
+    return np.array(active), polygons
+
+
+def _meet_lines(base, u, active):
+    """Corners of the polygon of the lines (base[i], u[i]), i in `active`: corner j where
+    line active[j - 1] meets line active[j]."""
+    return np.array([_meet(base[a], u[a], base[b], u[b])
+                     for a, b in zip(active[-1:] + active[:-1], active)])
 
 
 def is_simple_polygon(outline):
@@ -132,35 +297,6 @@ def check_gap(gap):
     if not np.isfinite(gap) or gap < 0:
         raise ValueError(f"the joint gap must be a length in mm >= 0, got {gap!r}")
     return gap
-
-
-def _shrink(corners, inset, name):
-    """The outline `corners` (k, 2, counter-clockwise) with every edge moved `inset` to its
-    left. An edge that the move turns round (a short edge between two that converge) is
-    dropped and its neighbours meet instead, as a CAD offset does; ValueError if fewer than
-    three edges are left or the outline would cross itself."""
-    edges = np.roll(corners, -1, axis=0) - corners
-    lengths = np.linalg.norm(edges, axis=1)
-    u = edges / lengths[:, None]
-    inward = np.c_[-u[:, 1], u[:, 0]]
-    base = corners + inset * inward  # a point on each moved edge's line
-    active = list(range(len(corners)))
-    while True:
-        shrunk = np.array([_meet(base[a], u[a], base[b], u[b])
-                           for a, b in zip(active[-1:] + active[:-1], active)])
-        kept = np.einsum("ij,ij->i", np.roll(shrunk, -1, axis=0) - shrunk, u[active])
-        worst = int(np.argmin(kept))
-        if kept[worst] > 1e-9 * lengths.max():
-            break
-        if len(active) == 3:
-            shrunk = None
-            break
-        del active[worst]
-    if shrunk is None or not is_simple_polygon(shrunk):
-        raise ValueError(f"a joint gap of {2 * inset:g} mm is too large for panel {name}: its "
-                         f"outline would vanish (its shortest edge is {lengths.min():.1f} mm, "
-                         f"its size about {np.ptp(corners, axis=0).min():.0f} mm)")
-    return shrunk
 
 
 def _meet(pa, a, pb, b):

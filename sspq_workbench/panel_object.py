@@ -13,8 +13,9 @@ Properties (lengths in mm):
              to Tolerance, so a change of the remesh rebuilds the panels. A shell (a
              Mesh::Feature): the Quads properties are the input PQ mesh, planarised against
              the shell's mesh. Empty: the panels are made from the Quads as they are.
-  Thickness  glass thickness (default 10 mm); JointGap  gap between neighbouring panels
-             (default 0; each panel shrinks by half of it along its edges);
+  Thickness  glass thickness (default 10 mm); JointGap  joint width between neighbouring
+             panels (default 10 mm; each panel edge is cut on the plane that bisects the two
+             panels, half the gap to each side; panel_geometry);
   Tolerance  largest allowed corner distance from a panel's plane (default 0.5 mm);
   SplitDistance  largest corner distance from the shell before a panel is split into triangles
              (default 0: the shell's span / 500; planarize).
@@ -58,8 +59,8 @@ class PanelSet(RecomputedFeature):
                      "surface of the planarisation")
         add_property(obj, "App::PropertyLength", "Thickness", "Panels", "Glass thickness")
         add_property(obj, "App::PropertyLength", "JointGap", "Panels",
-                     "Gap between neighbouring panels; each panel shrinks by half of it along "
-                     "its edges, in its plane")
+                     "Joint width between neighbouring panels; each edge is cut on the plane "
+                     "that bisects the two panels, half of the gap to each side")
         add_property(obj, "App::PropertyLength", "Tolerance", "Panels",
                      "Largest allowed distance of a panel corner from the panel's best-fit "
                      "plane")
@@ -249,7 +250,8 @@ def write_planarity_report(doc, obj, out_dir, progress=None):
 def export_panels(obj, out_dir, progress=None):
     """Write the panel object's solids to out_dir/panels.step (one named solid per panel)
     and its glass outlines, laid flat on sheets, to cutsheets.dxf and cutsheets.svg.
-    Returns {file name: path}. Raises ValueError (a panel larger than a sheet) or OSError."""
+    Returns {file name: path}; panels larger than a sheet are drawn apart, in red (cut_sheets).
+    Raises OSError."""
     import os
 
     from .cut_sheets import layout_cut_sheets, write_cut_sheets_dxf, write_cut_sheets_svg
@@ -260,10 +262,11 @@ def export_panels(obj, out_dir, progress=None):
     progress = as_progress(progress)
     names = list(obj.PanelNames)
     with progress.run(["cut_sheets", "step"]):
-        progress.stage("cut_sheets")   # first: a panel too large for a sheet fails early
+        progress.stage("cut_sheets")
         mesh = output_quads(obj)
         planes = panel_planes(mesh)
-        layout = layout_cut_sheets(panel_outlines(mesh, planes, obj.JointGap.Value), names)
+        layout = layout_cut_sheets(panel_outlines(mesh, planes, obj.JointGap.Value,
+                                                  obj.Thickness.Value), names)
         os.makedirs(out_dir, exist_ok=True)
         paths = {name: os.path.join(out_dir, name) for name in EXPORT_FILES}
         write_cut_sheets_dxf(paths["cutsheets.dxf"], layout)

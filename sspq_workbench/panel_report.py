@@ -216,15 +216,21 @@ def write_report_csv(path, table):
                              for k, v in record.items()})
 
 
-def write_report_json(path, summary, table):
-    """The summary with the per-panel records under "panel_records"."""
+def write_report_json(path, summary, table, joints=None, nodes=None):
+    """The summary with the per-panel records under "panel_records" and, if given, the
+    joint_table's records under "joint_records" and "node_records"."""
+    report = dict(summary, panel_records=table.records())
+    if joints is not None:
+        report["joint_records"] = joints.records()
+    if nodes is not None:
+        report["node_records"] = nodes.records()
     with open(path, "w") as out:
-        json.dump(dict(summary, panel_records=table.records()), out, indent=1)
+        json.dump(report, out, indent=1)
 
 
 def report_figures(summary, table, mesh):
     """The report's images as PNG bytes: (plan view of the panels coloured by deviation,
-    histogram of the deviations)."""
+    histogram of the deviations[, histogram of the bevels if the summary has "joints"])."""
     from matplotlib.backends.backend_agg import FigureCanvasAgg
     from matplotlib.cm import ScalarMappable
     from matplotlib.collections import PolyCollection
@@ -258,8 +264,19 @@ def report_figures(summary, table, mesh):
     ax.set_xlabel("deviation from the best-fit plane (mm)")
     ax.set_ylabel("panels")
     ax.legend()
+    figures = [heat, hist]
+    if "joints" in summary:
+        bevel = Figure(figsize=(7, 3.5), dpi=110, layout="constrained")
+        ax = bevel.add_subplot()
+        h = summary["joints"]["bevel_histogram"]
+        edges = np.array(h["edges_deg"])
+        ax.bar(edges[:-1], h["counts"], width=np.diff(edges), align="edge",
+               color="tab:blue", edgecolor="black")
+        ax.set_xlabel("bevel of the cut faces: angle to the panel normal (degrees)")
+        ax.set_ylabel("panel edges")
+        figures.append(bevel)
     images = []
-    for figure in (heat, hist):
+    for figure in figures:
         buffer = io.BytesIO()
         FigureCanvasAgg(figure).print_png(buffer)
         images.append(buffer.getvalue())
@@ -269,7 +286,7 @@ def report_figures(summary, table, mesh):
 def write_report_html(path, summary, table, mesh):
     """A self-contained page: the summary, the heat map and histogram (embedded PNG), and
     the per-panel table."""
-    heat, hist = report_figures(summary, table, mesh)
+    heat, hist, *bevel = report_figures(summary, table, mesh)
 
     def image(png, alt):
         return (f'<img alt="{alt}" src="data:image/png;base64,'
@@ -300,6 +317,23 @@ def write_report_html(path, summary, table, mesh):
                       f'{summary["gap_mm"]:g} mm)'),
             ("planarisation", f'{summary["planarization"]["iterations"]} iterations, '
                               f'{STOP_REASONS[summary["planarization"]["stop_reason"]]}')]
+    if "cut_sheets" in summary:
+        c = summary["cut_sheets"]
+        rows.append(("cut sheets", f'{c["sheets"]} sheets of {c["sheet_size_mm"][0]:g} x '
+                                   f'{c["sheet_size_mm"][1]:g} mm ({c["margin_mm"]:g} mm margins, '
+                                   f'{c["kerf_mm"]:g} mm kerf), {100 * c["utilisation"]:.1f}% '
+                                   "glass use"))
+        rows.append(("panels larger than a sheet in every orientation (on no sheet)",
+                     f'<span class="oversize">{len(c["oversize_panels"])}: '
+                     f'{html.escape(" ".join(c["oversize_panels"]))}</span>'
+                     if c["oversize_panels"] else "none"))
+    if "joints" in summary:
+        j = summary["joints"]
+        rows.append(("joints", f'{j["joints"]} between panels, {j["boundary_edges"]} boundary '
+                               f'edges; joint gap {j["gap_mm"]:g} mm; length '
+                               f'{_span(j["length_mm"], "mm")}; bevel {_span(j["bevel_deg"], "deg")}'
+                               f'; dihedral angle {_span(j["dihedral_deg"], "deg")}; node torsion '
+                               f'max {j["max_node_torsion_deg"]:.3g} deg (joints.csv, nodes.csv)'))
     if "timings_s" in summary:
         rows.append(("time", ", ".join(f"{k} {v:.2f} s" for k, v in summary["timings_s"].items())))
     summary_html = "\n".join(f"<tr><th>{html.escape(str(k))}</th><td>{v}</td></tr>"
@@ -313,11 +347,12 @@ def write_report_html(path, summary, table, mesh):
 <html lang="en"><head><meta charset="utf-8"><title>SSPQ glass panels</title>
 <style>body{{font-family:sans-serif;margin:2em}} table{{border-collapse:collapse}}
 th,td{{border:1px solid #bbb;padding:2px 6px;text-align:right}} th{{background:#eee}}
-tr.over td{{background:#fcd}} img{{max-width:100%}}</style></head><body>
+tr.over td{{background:#fcd}} img{{max-width:100%}} .oversize{{color:#d00;font-weight:bold}}</style></head><body>
 <h1>Glass panels: planarity report</h1>
 <table>{summary_html}</table>
 <h2>Deviation per panel</h2>{image(heat, "heat map")}
 <h2>Histogram</h2>{image(hist, "histogram")}
+{"".join(f'<h2>Bevels of the panel edges</h2>{image(png, "bevel histogram")}' for png in bevel)}
 <h2>Panels</h2><p>Deviation: largest distance of a corner from the panel's least-squares
 plane; ratio: deviation / longest diagonal; distance: largest distance of a corner from the
 input surface. Lengths in mm, areas in m<sup>2</sup>.</p>
@@ -327,6 +362,10 @@ input surface. Lengths in mm, areas in m<sup>2</sup>.</p>
 """
     with open(path, "w") as out:
         out.write(page)
+
+
+def _span(pair, unit):
+    return "n/a" if pair is None else f"{pair[0]:.4g} to {pair[1]:.4g} {unit}"
 
 
 def _fmt(value):

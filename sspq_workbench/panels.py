@@ -1,30 +1,36 @@
 """Glass panel solids in FreeCAD (non-GUI): shapes, the panel document object's factory,
 colours by deviation and the report spreadsheet.
 
-    solids = panel_solids(planes, outlines, thickness=10.0)   # Part.Solid per panel
+    solids = panel_solids(planes, panel_cuts(mesh, planes, gap, thickness))  # Part.Solid per panel
     obj = make_panels(doc, quads, source=shell_object, thickness=10, gap=0, tolerance=0.5)
     sheet = make_report_spreadsheet(doc, table, summary)
     color_panels_by_deviation(obj)        # only when FreeCAD.GuiUp
 
-A panel is its outline (panel_geometry.panel_outlines: the corners projected onto the
-panel's best-fit plane, shrunk by half the joint gap) made a planar face, extruded by the
-glass thickness along the panel normal: the fitted plane is the glass's inner face, the
-glass lies on the side the normal points to (counter-clockwise corners: for the sample
-shells, above). Solid f is panel f (panel_geometry.panel_names); the compound holds them in
-that order, and each solid's faces are its bottom, its top and its sides, k + 2 faces for an
-outline of k corners. Lengths in mm.
+A panel is the solid between its bottom face, on the panel's best-fit plane, and its top
+face, the glass thickness above it along the panel normal, bounded by the cut plane of each
+edge (panel_geometry.panel_cuts: joints cut on the plane that bisects the two panels, half
+the joint gap to each side, so neighbours never overlap): the glass lies on the side the
+normal points to (counter-clockwise corners: for the sample shells, above). Solid f is panel
+f (panel_geometry.panel_names); the compound holds them in that order, and each solid's
+faces are its bottom, its top and its sides, k + 2 planar faces for k kept edges. Lengths
+in mm.
 """
 
 import numpy as np
 
 from .errors import InvalidMeshError
 from .freecad_import import freecad_modules
-from .panel_geometry import panel_names, panel_outlines, panel_planes
+from .panel_geometry import panel_cuts, panel_names, panel_planes
 from .panel_report import deviation_colors
 from .planarize import check_positive_length
 
 DEFAULT_THICKNESS = 10.0  # mm
-DEFAULT_GAP = 0.0         # mm
+# mm: the width of a sealed joint between glass panels. A sealant joint should not be
+# narrower than 6 mm (1/4 in): narrower ones are hard to fill and take up almost no movement
+# (E. Allen, P. Rand, "Architectural Detailing", Wiley, chapter on sealant joints; ASTM C1193
+# is the standard guide to sealant joints). 10 mm adds the glass's cutting (+-1 to 2 mm per
+# edge) and setting tolerances to that least width.
+DEFAULT_GAP = 10.0
 
 
 def check_thickness(thickness):
@@ -32,24 +38,30 @@ def check_thickness(thickness):
     return check_positive_length(thickness, "the glass thickness")
 
 
-def panel_solids(planes, outlines, thickness=DEFAULT_THICKNESS):
-    """One Part.Solid per panel: the outline (k, 2) in the frame of PanelPlanes `planes`,
-    extruded by `thickness` (mm) along the panel normal. The outlines are simple polygons
-    (panel_outlines checks), so the prisms are valid by construction; OCCT's full isValid
-    check would take 0.9 ms a panel, three times the rest. Raises ValueError for a bad
-    thickness, InvalidMeshError if FreeCAD cannot make a face of a panel."""
+def panel_solids(planes, cuts):
+    """One Part.Solid per panel from PanelPlanes `planes` and their PanelCuts `cuts`: the
+    bottom and top faces and one planar side face per kept edge (the four corners of a side
+    lie on that edge's cut plane). The faces are simple polygons (panel_cuts checks), so the
+    solids are valid by construction; OCCT's full isValid check would cost more than the
+    rest. Raises InvalidMeshError if FreeCAD cannot make a face of a panel."""
     FreeCAD, Part = freecad_modules("FreeCAD", "Part")
-    thickness = check_thickness(thickness)
-    names = panel_names(len(outlines))
+    names = panel_names(len(cuts.bottom))
     solids = []
-    for f, outline in enumerate(outlines):
-        points = [FreeCAD.Vector(*p) for p in planes.to_3d(f, outline).tolist()]
+    for f, (bottom, top) in enumerate(zip(cuts.bottom, cuts.top)):
+        lift = cuts.thickness * planes.normal[f]
+        low = [FreeCAD.Vector(*p) for p in planes.to_3d(f, bottom).tolist()]
+        high = [FreeCAD.Vector(*p) for p in (planes.to_3d(f, top) + lift).tolist()]
+        k = len(low)
+        loops = [low[::-1], high] + [[low[i], low[(i + 1) % k], high[(i + 1) % k], high[i]]
+                                     for i in range(k)]
         try:
-            face = Part.Face(Part.makePolygon(points + points[:1]))
-            solid = face.extrude(FreeCAD.Vector(*(thickness * planes.normal[f]).tolist()))
+            shell = Part.Shell([Part.Face(Part.makePolygon(loop + loop[:1])) for loop in loops])
+            solid = Part.Solid(shell)
         except Part.OCCError as exc:
-            raise InvalidMeshError(f"panel {names[f]}: FreeCAD cannot make its face ({exc}); "
+            raise InvalidMeshError(f"panel {names[f]}: FreeCAD cannot make its faces ({exc}); "
                                    "is its outline self-intersecting?") from None
+        if solid.Volume < 0:
+            solid.reverse()
         solids.append(solid)
     return solids
 
@@ -80,11 +92,12 @@ def make_panels(doc, quads, source=None, thickness=DEFAULT_THICKNESS, gap=DEFAUL
 
 
 def build_panel_shape(quads, thickness, gap):
-    """(compound of the panel solids, PanelPlanes) of the PolygonMesh `quads`."""
+    """(compound of the panel solids, PanelPlanes) of the PolygonMesh `quads` (boundary
+    edges cut normal to the panels)."""
     _, Part = freecad_modules("FreeCAD", "Part")
     planes = panel_planes(quads)
-    outlines = panel_outlines(quads, planes, gap)
-    return Part.makeCompound(panel_solids(planes, outlines, thickness)), planes
+    cuts = panel_cuts(quads, planes, gap, thickness)
+    return Part.makeCompound(panel_solids(planes, cuts)), planes
 
 
 def face_colors(deviation, tolerance, faces_per_panel):

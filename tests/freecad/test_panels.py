@@ -11,7 +11,8 @@ from lifted_quad_grids import grid_triangles, lifted_quad_grid, perturb, quad_gr
 from sspq_workbench.fabrication import fabricate
 from sspq_workbench.freecad_mesh import add_mesh_object
 from sspq_workbench.panel_export import ASSEMBLY_NAME, export_step, step_product_names
-from sspq_workbench.panel_geometry import panel_names, panel_outlines, panel_planes
+from sspq_workbench.panel_geometry import (panel_cuts, panel_names, panel_outlines, panel_planes,
+                                           polygon_area)
 from sspq_workbench.panel_object import PROXY_TYPE, input_quads, output_quads
 from sspq_workbench.panels import face_colors, make_panels, make_report_spreadsheet, panel_solids
 from sspq_workbench.planarize import planarize
@@ -42,13 +43,17 @@ def test_step_has_one_valid_named_solid_per_panel(freecad, dome_case, tmp_path):
     assert step_product_names(step) == [ASSEMBLY_NAME] + names
     shape = Part.read(str(step))
     assert len(shape.Solids) == result.mesh.face_count
-    for solid, outline in zip(shape.Solids, result.outlines):
+    cuts = result.cuts
+    for f, (solid, outline) in enumerate(zip(shape.Solids, result.outlines)):
         assert solid.isValid()
         assert len(solid.Faces) == len(outline) + 2
         assert all(face.Surface.TypeId == "Part::GeomPlane" for face in solid.Faces)
         assert solid_thickness(solid) == pytest.approx(12.0, rel=1e-6)
-        area = 0.5 * abs(np.cross(outline, np.roll(outline, -1, axis=0)).sum())
-        assert solid.Volume == pytest.approx(area * 12.0, rel=1e-6)
+        # a prismatoid: V = h / 6 (A_bottom + 4 A_middle + A_top)
+        bottom, top = cuts.bottom[f], cuts.top[f]
+        areas = [polygon_area(p) for p in (bottom, (bottom + top) / 2, top)]
+        assert solid.Volume == pytest.approx(12.0 / 6 * (areas[0] + 4 * areas[1] + areas[2]),
+                                             rel=1e-6)
     summary = json.loads((tmp_path / "report.json").read_text())
     assert "solids" in summary["timings_s"] and "step" in summary["timings_s"]
 
@@ -56,17 +61,44 @@ def test_step_has_one_valid_named_solid_per_panel(freecad, dome_case, tmp_path):
 def test_panel_solids_lie_on_the_panel_planes(freecad, dome_case):
     quads, V, F = dome_case
     planes = panel_planes(quads)
-    outlines = panel_outlines(quads, planes, gap=0.0)
-    solids = panel_solids(planes, outlines, thickness=8.0)
+    solids = panel_solids(planes, panel_cuts(quads, planes, gap=0.0, thickness=8.0))
     for f, solid in enumerate(solids):
         bottom = min(solid.Faces, key=lambda face: face.CenterOfMass.dot(
             freecad.Vector(*planes.normal[f])))
         for vertex in bottom.Vertexes:
             p = np.array([vertex.X, vertex.Y, vertex.Z])
             assert abs((p - planes.origin[f]) @ planes.normal[f]) < 1e-9
-        # The glass lies on the side the normal points to.
+        # The glass lies on the side the normal points to (the bevels move the centre of
+        # mass off mid-thickness by far less than the thickness).
         assert (np.array(solid.CenterOfMass) - planes.origin[f]) @ planes.normal[f] == \
-            pytest.approx(4.0, rel=1e-6)
+            pytest.approx(4.0, rel=0.05)
+
+
+@pytest.mark.parametrize("gap", [0.0, 10.0])
+def test_neighbouring_panel_solids_never_overlap(freecad, dome_case, gap):
+    # OCCT's boolean common of every pair of neighbouring solids has no volume, on the
+    # dome's panels (folded 3 to 6 degrees at the joints) with 40 mm glass and on two
+    # panels folded 30 degrees.
+    quads, V, F = dome_case
+    for mesh in (quads, folded_pair(30.0)):
+        planes = panel_planes(mesh)
+        cuts = panel_cuts(mesh, planes, gap=gap, thickness=40.0)
+        solids = panel_solids(planes, cuts)
+        pairs = {tuple(sorted((f, g))) for f, g in zip(
+            np.repeat(np.arange(mesh.face_count), mesh.corner_counts()), cuts.neighbour)
+            if g >= 0}
+        assert len(pairs) >= 1
+        for f, g in sorted(pairs):
+            assert solids[f].common(solids[g]).Volume < 1e-6, (f, g)
+            if gap > 0:
+                assert solids[f].distToShape(solids[g])[0] >= gap * 0.999
+
+
+def folded_pair(fold_deg):
+    drop = 1000.0 * np.tan(np.radians(fold_deg))
+    V = np.array([[0, 0, 0], [1000, 0, 0], [1000, 800, 0], [0, 800, 0],
+                  [2000, 0, -drop], [2000, 800, -drop]], float)
+    return sspq.PolygonMesh.from_faces(V, [[0, 1, 2, 3], [1, 4, 5, 2]])
 
 
 def test_panel_object_recomputes_and_survives_save(freecad, doc, dome_case, tmp_path):
@@ -95,7 +127,8 @@ def test_panel_object_recomputes_and_survives_save(freecad, doc, dome_case, tmp_
     volume = obj.Shape.Volume
     obj.Thickness = 20.0
     doc.recompute()
-    assert obj.Shape.Volume == pytest.approx(2 * volume, rel=1e-9)
+    # about twice the glass: the bevelled edges (a few degrees on this dome) add 0.14%
+    assert obj.Shape.Volume == pytest.approx(2 * volume, rel=1e-2)
     obj.Tolerance = 0.2
     doc.recompute()
     assert max(obj.Deviation) <= 0.2

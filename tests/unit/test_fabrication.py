@@ -7,6 +7,7 @@ parsed here, planes by SVD, rings from the faces), not against the code that wro
 import csv
 import json
 import math
+import os
 import re
 
 import numpy as np
@@ -19,7 +20,9 @@ from sspq_workbench.cut_sheets import layout_cut_sheets, write_cut_sheets_dxf, w
 from sspq_workbench.errors import FreeCADMissingError, InvalidMeshError
 from sspq_workbench.fabrication import fabricate
 from sspq_workbench.freecad_import import freecad_modules
-from sspq_workbench.panel_geometry import panel_names, panel_outlines, panel_planes, polygon_area
+from sspq_workbench.joint_table import joint_table
+from sspq_workbench.panel_geometry import (panel_cuts, panel_names, panel_outlines, panel_planes,
+                                           polygon_area)
 from sspq_workbench.planarize import planarize
 
 
@@ -143,7 +146,8 @@ def dome():
 def dome_result(dome, tmp_path_factory):
     quads, V, F = dome
     out = tmp_path_factory.mktemp("dome_panels")
-    result = fabricate(quads, V, F, out_dir=out, tolerance=0.5, thickness=12, step=False)
+    result = fabricate(quads, V, F, out_dir=out, tolerance=0.5, thickness=12, gap=0.0,
+                       step=False)
     return result, out
 
 
@@ -361,7 +365,7 @@ def test_report_matches_a_recomputation_from_quads_obj(dome_result):
         deviation, normal = plane_deviation(P)
         deviations.append(deviation)
         area_vector = 0.5 * np.cross(P, np.roll(P, -1, axis=0)).sum(axis=0)
-        areas.append(abs(area_vector @ normal) * 1e-6)  # gap 0: the projected polygon
+        areas.append(abs(area_vector @ normal) * 1e-6)  # gap 0: about the projected polygon
         k = len(face)
         pairs = [(i, j) for i in range(k) for j in range(i + 2, k) if (j - i) != k - 1]
         diagonals.append(max(np.linalg.norm(P[i] - P[j]) for i, j in pairs) if pairs
@@ -370,7 +374,12 @@ def test_report_matches_a_recomputation_from_quads_obj(dome_result):
     deviations, areas, diagonals = map(np.array, (deviations, areas, diagonals))
     got = {key: np.array([r[key] for r in records]) for key in records[0]}
     np.testing.assert_allclose(got["deviation_after_mm"], deviations, rtol=1e-6, atol=1e-9)
-    np.testing.assert_allclose(got["area_m2"], areas, rtol=1e-9)
+    # At gap 0 the joints are cut on planes through the mesh edges, which lie within the
+    # deviation (< 0.5 mm) of the panel planes, and the outline is the larger of the glass's
+    # two faces: along a ridge the top one, thickness x tan(bevel) wider per edge.
+    perimeters = np.array([edge_lengths(V[face]).sum() for face in faces]) * 1e-3
+    overhang = 12.0 * np.tan(np.radians(summary["joints"]["bevel_deg"][1]))
+    assert (np.abs(got["area_m2"] - areas) <= perimeters * (0.5 + overhang) * 1e-3).all()
     np.testing.assert_allclose(got["longest_diagonal_mm"], diagonals, rtol=1e-12)
     np.testing.assert_allclose(got["deviation_ratio_after"], deviations / diagonals, rtol=1e-6,
                                atol=1e-12)
@@ -378,8 +387,9 @@ def test_report_matches_a_recomputation_from_quads_obj(dome_result):
     assert summary["max_deviation_mm"] == pytest.approx(deviations.max(), rel=1e-6)
     assert summary["gamma"] == pytest.approx(gamma_of(V, faces), rel=1e-9)
     assert summary["phi"] == pytest.approx(phi_of(V, faces), rel=1e-9)
-    assert summary["glass_area_m2"] == pytest.approx(areas.sum(), rel=1e-9)
-    assert summary["glass_mass_kg"] == pytest.approx(areas.sum() * 0.012 * 2500, rel=1e-9)
+    assert summary["glass_area_m2"] == pytest.approx(got["area_m2"].sum(), rel=1e-9)
+    assert summary["glass_mass_kg"] == pytest.approx(got["area_m2"].sum() * 0.012 * 2500,
+                                                     rel=1e-9)
     assert sum(summary["histogram"]["counts"]) == len(faces)
     # The input was noisy (deviation 1.5 mm noise): planarisation did something.
     assert summary["max_deviation_before_mm"] > 1.0 > 0.5 >= summary["max_deviation_mm"]
@@ -393,7 +403,7 @@ def test_report_matches_a_recomputation_from_quads_obj(dome_result):
     np.testing.assert_allclose([float(r["deviation_after_mm"]) for r in rows], deviations,
                                rtol=1e-6, atol=1e-9)
     html = (out / "report.html").read_text()
-    assert html.count("data:image/png;base64,") == 2 and "<script" not in html
+    assert html.count("data:image/png;base64,") == 3 and "<script" not in html  # + bevels
 
 
 def test_distances_in_the_report_match_a_flat_reference(tmp_path):
@@ -414,14 +424,9 @@ def test_distances_in_the_report_match_a_flat_reference(tmp_path):
 # --- cut sheets ----------------------------------------------------------------------------
 
 def test_cut_sheet_outlines_have_the_panels_edge_lengths(dome_result):
+    # Nesting only turns and moves an outline: its edge lengths are those of the panel.
     result, out = dome_result
-    V, faces = read_obj(out / "quads.obj")
-    expected = {}
-    for name, face in zip(result.panels.names, faces):
-        P = V[face]
-        C = P - P.mean(axis=0)
-        normal = np.linalg.svd(C)[2][-1]
-        expected[name] = edge_lengths(C - np.outer(C @ normal, normal))  # projected corners
+    expected = {name: edge_lengths(o) for name, o in zip(result.panels.names, result.outlines)}
 
     polylines, texts = dxf_entities(out / "cutsheets.dxf")
     panel_texts = [(p, t) for p, t in texts if t in expected]
@@ -439,23 +444,263 @@ def test_cut_sheet_outlines_have_the_panels_edge_lengths(dome_result):
         np.testing.assert_allclose(edge_lengths(P), expected[name], rtol=1e-6)
 
 
-def test_cut_sheets_pack_in_rows_without_overlap(tmp_path):
-    squares = [np.array([[0, 0], [s, 0], [s, s], [0, s]], float) for s in [1000] * 7 + [2000] * 3]
-    names = [f"S{i}" for i in range(len(squares))]
-    layout = layout_cut_sheets(squares, names, sheet_size=(4000, 3000), margin=50)
-    assert layout.sheet_count >= 2
+def assert_nested(layout, outlines):
+    """Every placed outline is its panel's turned and moved (same edge lengths and area),
+    inside the sheet's margins, and the panels' bounding boxes on a sheet are a kerf apart."""
+    width, height = layout.sheet_size
+    lo_ok, hi_ok = layout.margin - 1e-6, np.array([width, height]) - layout.margin + 1e-6
+    for f, placed in enumerate(layout.outlines):
+        np.testing.assert_allclose(edge_lengths(placed), edge_lengths(outlines[f]), rtol=1e-9)
+        assert polygon_area(placed) == pytest.approx(polygon_area(outlines[f]), rel=1e-9)
+        if layout.sheet[f] >= 0:
+            assert (placed.min(axis=0) >= lo_ok).all() and (placed.max(axis=0) <= hi_ok).all()
     for s in range(layout.sheet_count):
-        boxes = [(o.min(axis=0), o.max(axis=0)) for o, k in zip(layout.outlines, layout.sheet) if k == s]
-        for lo, hi in boxes:
-            assert (lo >= 50 - 1e-9).all() and (hi <= np.array([4000, 3000]) - 50 + 1e-9).all()
+        boxes = [(o.min(axis=0), o.max(axis=0)) for o, k in zip(layout.outlines, layout.sheet)
+                 if k == s]
         for i, (lo, hi) in enumerate(boxes):
             for lo2, hi2 in boxes[i + 1:]:
-                assert (hi <= lo2 + 1e-9).any() or (hi2 <= lo + 1e-9).any()
-    with pytest.raises(ValueError, match=r"panel big \(5000 x 5000 mm\) does not fit"):
-        layout_cut_sheets([squares[0] * 5], ["big"], sheet_size=(4000, 3000))
+                assert (hi + layout.kerf <= lo2 + 1e-6).any() or (hi2 + layout.kerf <= lo + 1e-6).any()
+
+
+def rectangle(w, h, turn_deg=0.0):
+    c, s = np.cos(np.radians(turn_deg)), np.sin(np.radians(turn_deg))
+    return np.array([[0, 0], [w, 0], [w, h], [0, h]], float) @ np.array([[c, s], [-s, c]])
+
+
+def test_nesting_packs_squares_without_overlap(tmp_path):
+    squares = [rectangle(s, s) for s in [1000] * 7 + [2000] * 3]
+    names = [f"S{i}" for i in range(len(squares))]
+    layout = layout_cut_sheets(squares, names, sheet_size=(4100, 3100), margin=50, kerf=0)
+    assert_nested(layout, squares)
+    # 3 x 4 + 7 x 1 = 19 m^2 on 4 x 3 m usable: two sheets (2 large and 4 small on one)
+    assert layout.sheet_count == 2 and not layout.oversize
+    assert layout.utilisation == pytest.approx(19e6 / (2 * 4100 * 3100))
+    # with a 20 mm kerf two large squares no longer fit side by side: one a sheet, and
+    # two small ones beside it (4 sheets: the fewest)
+    layout = layout_cut_sheets(squares, names, sheet_size=(4100, 3100), margin=50, kerf=20)
+    assert_nested(layout, squares)
+    assert layout.sheet_count == 4
     write_cut_sheets_dxf(tmp_path / "s.dxf", layout)
     polylines, texts = dxf_entities(tmp_path / "s.dxf")
     assert len(polylines) == 10 and {t for _, t in texts} >= set(names)
+    assert any(t.startswith("sheet 1 of 4: ") and t.endswith("% glass") for _, t in texts)
+
+
+def test_a_panel_that_fits_only_rotated_is_placed():
+    # 3000 x 5000 mm, given upright and turned 30 degrees in its frame: only lying down
+    # (5000 along the sheet's 6000) does it fit 6000 x 3210 with 20 mm margins.
+    for turn in (0.0, 30.0):
+        panel = rectangle(3000, 5000, turn)
+        layout = layout_cut_sheets([panel], ["P0"])
+        assert layout.sheet.tolist() == [0] and not layout.oversize
+        np.testing.assert_allclose(np.ptp(layout.outlines[0], axis=0), [5000, 3000], atol=1e-6)
+        assert_nested(layout, [panel])
+
+
+def test_panels_turn_to_their_smallest_box():
+    # Squares of 1500 mm turned 45 degrees: 2121 mm boxes as given, 1500 mm turned back; a
+    # 6000 x 3210 sheet holds 2 x 3 of the 1500 mm boxes with 20 mm margins and 10 mm kerf.
+    panels = [rectangle(1500, 1500, 45.0) for _ in range(6)]
+    layout = layout_cut_sheets(panels, [f"P{i}" for i in range(6)])
+    assert layout.sheet_count == 1
+    for placed in layout.outlines:
+        np.testing.assert_allclose(np.ptp(placed, axis=0), [1500, 1500], atol=1e-6)
+    assert_nested(layout, panels)
+
+
+def test_an_oversize_panel_is_listed_and_the_rest_nested(tmp_path):
+    # 7000 x 500 mm fits no 6000 x 3210 sheet however turned (the usable area is 5960 x
+    # 3170 mm; its box is wider or taller at every angle); 3100 x 5900 fits lying down.
+    panels = [rectangle(800, 600)] * 4 + [rectangle(7000, 500), rectangle(3100, 5900)]
+    names = [f"P{i}" for i in range(len(panels))]
+    layout = layout_cut_sheets(panels, names)
+    assert layout.oversize == ["P4"]
+    assert layout.sheet[4] == -1 and (layout.sheet[[0, 1, 2, 3, 5]] >= 0).all()
+    assert_nested(layout, panels)
+    write_cut_sheets_dxf(tmp_path / "s.dxf", layout)
+    text = (tmp_path / "s.dxf").read_text()
+    assert "OVERSIZE, on no sheet of 6000 x 3210 mm: P4" in text
+    polylines, texts = dxf_entities(tmp_path / "s.dxf")
+    assert len(polylines) == 5  # P4 is drawn on layer OVERSIZE, not PANELS
+    write_cut_sheets_svg(tmp_path / "s.svg", layout)
+    assert re.search(r'<polygon class="oversize" id="P4"', (tmp_path / "s.svg").read_text())
+
+
+@pytest.mark.parametrize("options, message", [
+    ({"sheet_size": (0, 3000)}, "sheet size must be two lengths > 0"),
+    ({"sheet_size": (4000,)}, "sheet size must be two lengths > 0"),
+    ({"margin": 1605}, "margin must be >= 0 mm and leave room"),
+    ({"kerf": -1}, "kerf must be a length in mm >= 0"),
+])
+def test_bad_sheet_options_raise_clear_errors(options, message):
+    with pytest.raises(ValueError, match=message):
+        layout_cut_sheets([rectangle(100, 100)], ["P0"], **options)
+
+
+# --- joints, edges and nodes --------------------------------------------------------------
+
+def folded_pair(fold_deg, width=1000.0):
+    """Two 1000 x width mm panels sharing the edge x = 1000, the second sloping down by
+    fold_deg: their dihedral angle, below, is 180 - fold_deg."""
+    drop = 1000.0 * np.tan(np.radians(fold_deg))
+    V = np.array([[0, 0, 0], [1000, 0, 0], [1000, width, 0], [0, width, 0],
+                  [2000, 0, -drop], [2000, width, -drop]], float)
+    return sspq.PolygonMesh.from_faces(V, [[0, 1, 2, 3], [1, 4, 5, 2]])
+
+
+@pytest.mark.parametrize("fold", [0.0, 20.0, 45.0])
+def test_bevels_of_two_panels_at_a_known_dihedral_angle(fold):
+    mesh = folded_pair(fold)
+    planes = panel_planes(mesh)
+    cuts = panel_cuts(mesh, planes, gap=10.0, thickness=12.0)
+    joints, nodes = joint_table(mesh, cuts, planes, 10.0)
+    inner = np.flatnonzero(joints.panel_b >= 0)
+    assert len(inner) == 1 and len(joints.panel_a) == 7
+    e = inner[0]
+    assert joints.dihedral_deg[e] == pytest.approx(180.0 - fold, abs=1e-9)
+    assert joints.bevel_a_deg[e] == pytest.approx(fold / 2, abs=1e-9)
+    assert joints.bevel_b_deg[e] == pytest.approx(fold / 2, abs=1e-9)
+    assert joints.length_mm[e] == pytest.approx(1000.0)
+    boundary = np.flatnonzero(joints.panel_b < 0)
+    np.testing.assert_allclose(joints.bevel_a_deg[boundary], 0.0, atol=1e-9)  # square edges
+    # On the bisecting cut both panels end gap / 2 from it: measured along the panels, their
+    # bottom edges at the joint are gap / 2 / cos(fold / 2) from the fold line.
+    half = np.radians(fold / 2)
+    bottom = planes.to_3d(0, cuts.bottom[0])
+    assert bottom[:, 0].max() == pytest.approx(1000 - 5.0 / np.cos(half), abs=1e-9)
+    # The node axis of the two fold nodes is the mean normal: it lies in the cut plane.
+    at_fold = np.isin(nodes.ids, [1, 2])
+    np.testing.assert_array_equal(nodes.panels[at_fold], [2, 2])
+    np.testing.assert_allclose(nodes.torsion_deg, 0.0, atol=1e-9)
+    records = joints.records()
+    assert records[e]["panel_b"] == "P1" and records[boundary[0]]["dihedral_deg"] is None
+
+
+def test_neighbouring_panels_stay_apart_on_the_bisecting_plane():
+    # Every point of panel 0's top and bottom faces lies on its side of the cut plane, at
+    # least gap / 2 from it, and panel 1's on the other side: the solids cannot overlap.
+    mesh = folded_pair(30.0)
+    planes = panel_planes(mesh)
+    for gap in (0.0, 10.0):
+        cuts = panel_cuts(mesh, planes, gap=gap, thickness=20.0)
+        c = np.flatnonzero(cuts.neighbour == 1)[0]
+        m, p = cuts.cut_normal[c], cuts.cut_point[c]
+        for f, sign in ((0, 1.0), (1, -1.0)):
+            points = np.r_[planes.to_3d(f, cuts.bottom[f]),
+                           planes.to_3d(f, cuts.top[f]) + 20.0 * planes.normal[f]]
+            assert (sign * (points - p) @ m <= -gap / 2 + 1e-9).all()
+
+
+def test_vertical_boundary_cut():
+    mesh = folded_pair(30.0)
+    planes = panel_planes(mesh)
+    cuts = panel_cuts(mesh, planes, thickness=10.0, boundary_cut="vertical")
+    boundary = cuts.twin < 0
+    np.testing.assert_allclose(cuts.cut_normal[boundary][:, 2], 0.0, atol=1e-12)
+    # on the sloping panel a plumb cut is tilted by the slope against its normal
+    sloped = boundary & (np.repeat([0, 1], 4) == 1)
+    assert np.any(np.isclose(cuts.bevel_deg[sloped], 30.0))
+    with pytest.raises(ValueError, match="boundary_cut must be one of normal, vertical"):
+        panel_cuts(mesh, planes, boundary_cut="sideways")
+
+
+def test_joint_and_node_files(dome_result):
+    result, out = dome_result
+    rows = list(csv.DictReader(open(out / "joints.csv")))
+    summary = json.loads((out / "report.json").read_text())
+    assert len(rows) == len(summary["joint_records"]) == summary["joints"]["joints"] + \
+        summary["joints"]["boundary_edges"]
+    V, faces = read_obj(out / "quads.obj")
+    edges = {frozenset((f[c], f[(c + 1) % len(f)])) for f in faces for c in range(len(f))}
+    assert len(rows) == len(edges)
+    for row in rows:
+        a, b = int(row["vertex_a"]), int(row["vertex_b"])
+        assert float(row["length_mm"]) == pytest.approx(np.linalg.norm(V[a] - V[b]), rel=1e-6)
+        if row["panel_b"]:
+            # bisecting cut: equal bevels, half the fold
+            fold = 180.0 - float(row["dihedral_deg"])
+            assert float(row["bevel_a_deg"]) == pytest.approx(abs(fold) / 2, abs=0.05)
+            assert float(row["bevel_b_deg"]) == pytest.approx(abs(fold) / 2, abs=0.05)
+    nodes = list(csv.DictReader(open(out / "nodes.csv")))
+    assert len(nodes) == len({v for f in faces for v in f})
+    assert "bevel histogram" in (out / "report.html").read_text()
+
+
+# --- atomic output, options on the command line ---------------------------------------------
+
+def test_output_is_all_or_nothing(tmp_path, monkeypatch):
+    from sspq_workbench import fabrication
+
+    quads, V, F = small_case()
+    target = tmp_path / "out"
+
+    def fail(*args, **kwargs):
+        raise OSError("disk full (test)")
+
+    monkeypatch.setattr(fabrication, "write_report_html", fail)  # the last file written
+    with pytest.raises(OSError, match="disk full"):
+        fabricate(quads, V, F, out_dir=target, step=False)
+    assert not target.exists() and list(tmp_path.iterdir()) == []
+    target.mkdir()
+    (target / "report.json").write_text("old")
+    (target / "notes.txt").write_text("mine")
+    with pytest.raises(OSError, match="disk full"):
+        fabricate(quads, V, F, out_dir=target, step=False)
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["out"]
+    assert sorted(p.name for p in target.iterdir()) == ["notes.txt", "report.json"]
+    assert (target / "report.json").read_text() == "old"
+    monkeypatch.undo()
+    result = fabricate(quads, V, F, out_dir=target, step=False)
+    assert (target / "notes.txt").read_text() == "mine"
+    assert sorted(p.name for p in target.iterdir()) == sorted(
+        ["notes.txt"] + [os.path.basename(p) for p in result.files.values()])
+    assert all(os.path.dirname(p) == str(target) for p in result.files.values())
+
+
+def test_sheet_options_on_the_command_line_reach_the_cut_sheets(tmp_path, capsys):
+    from sspq_workbench.cli import EXIT_OVERSIZE, main
+    from sspq_workbench.polygon_mesh import write_polygon_mesh
+
+    quads, V, F = small_case()  # nine 200 mm panels
+    write_polygon_mesh(str(tmp_path / "q.obj"), quads)
+    sspq.write_mesh(str(tmp_path / "ref.obj"), V, F)
+    args = ["panels", str(tmp_path / "q.obj"), "--reference", str(tmp_path / "ref.obj"),
+            "--no-step", "--sheet", "700", "450", "--sheet-margin", "15", "--kerf", "5"]
+    assert main(args + ["-o", str(tmp_path / "a")]) == 0
+    frames = [p for p in dxf_polylines(tmp_path / "a" / "cutsheets.dxf", "SHEETS")]
+    assert frames and all(np.allclose(np.ptp(p, axis=0), [700, 450]) for p in frames)
+    report = json.loads((tmp_path / "a" / "report.json").read_text())
+    assert report["cut_sheets"]["sheet_size_mm"] == [700, 450]
+    assert (report["cut_sheets"]["margin_mm"], report["cut_sheets"]["kerf_mm"]) == (15, 5)
+    assert report["cut_sheets"]["oversize_panels"] == []
+    # on 150 mm sheets every panel is oversize: listed, a warning, 0 or EXIT_OVERSIZE
+    small = ["--sheet", "150", "150", "--sheet-margin", "10"]
+    args = args[:5] + ["--no-step"]
+    capsys.readouterr()
+    assert main(args + small + ["-o", str(tmp_path / "b")]) == 0
+    assert "warning: 9 panels fit no sheet of 150 x 150 mm" in capsys.readouterr().out
+    assert main(args + small + ["--strict", "-o", str(tmp_path / "c")]) == EXIT_OVERSIZE
+    report = json.loads((tmp_path / "c" / "report.json").read_text())
+    assert len(report["cut_sheets"]["oversize_panels"]) == 9
+    assert "OVERSIZE" in (tmp_path / "c" / "cutsheets.dxf").read_text()
+
+
+def dxf_polylines(path, layer):
+    """Vertex lists of the DXF's POLYLINEs on `layer`."""
+    lines = [line.strip() for line in open(path)]
+    pairs = list(zip(lines[0::2], lines[1::2]))
+    out, i = [], 0
+    while i < len(pairs):
+        if pairs[i] == ("0", "POLYLINE") and pairs[i + 1] == ("8", layer):
+            points = []
+            while pairs[i] != ("0", "SEQEND"):
+                if pairs[i] == ("0", "VERTEX"):
+                    group = dict(pairs[i + 1:i + 5])
+                    points.append((float(group["10"]), float(group["20"])))
+                i += 1
+            out.append(np.array(points))
+        i += 1
+    return out
 
 
 # --- bad inputs ----------------------------------------------------------------------------
