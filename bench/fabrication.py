@@ -430,6 +430,11 @@ def main(argv=None):
     parser.add_argument("--no-pynest2d", action="store_true")
     args = parser.parse_args(argv)
     if args.nesting:
+        try:
+            import pynest2d  # noqa: F401
+        except ImportError:
+            print("python3-pynest2d is missing (apt-get install python3-pynest2d): libnest2d skipped")
+            args.no_pynest2d = True
         return run_nesting(args)
     shells = args.shells or (QUICK_SHELLS if args.quick else SHELLS)
     with_libigl = not args.no_libigl and VENV_PYTHON.exists()

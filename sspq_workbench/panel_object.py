@@ -19,6 +19,9 @@ Properties (lengths in mm):
   Tolerance  largest allowed corner distance from a panel's plane (default 0.5 mm);
   SplitDistance  largest corner distance from the shell before a panel is split into triangles
              (default 0: the shell's span / 500; planarize).
+  BoundaryCut  how boundary edges are cut: "normal" (square to the panel) or "vertical".
+  SheetWidth, SheetHeight, SheetMargin, Kerf  the stock glass sheets the cut sheets nest
+             the panels on (cut_sheets; default 6000 x 3210 mm, 20 mm margin, 10 mm kerf).
   InputVertices, FaceStart, FaceCorners  the input PQ mesh (PolygonMesh in CSR form).
   Outputs: Vertices, PanelStart, PanelCorners (the planarised mesh: the input's faces, some
   maybe split into triangles, see SplitDistance), Deviation (mm per panel, after
@@ -36,8 +39,10 @@ commands call):
     paths = export_panels(panels, "out/export")   # panels.step, cutsheets.dxf, .svg
 """
 
+from .cut_sheets import DEFAULT_KERF, DEFAULT_MARGIN, DEFAULT_SHEET
 from .errors import SSPQError
 from .feature_proxy import RESULT, RecomputedFeature, add_property
+from .panel_geometry import BOUNDARY_CUTS, DEFAULT_BOUNDARY_CUT
 from .panels import DEFAULT_GAP, DEFAULT_THICKNESS
 from .planarize import DEFAULT_TOLERANCE
 from .remesh_object import is_remesh, remesh_quads, store_polygon_mesh, stored_polygon_mesh
@@ -68,6 +73,16 @@ class PanelSet(RecomputedFeature):
                      "Largest distance of a panel corner from the shell: panels that cannot "
                      "be planar that close to it, or not within the tolerance at all, are split "
                      "into triangles (0: the shell's span / 500)")
+        add_property(obj, "App::PropertyEnumeration", "BoundaryCut", "Panels",
+                     "How the boundary edges are cut: normal (square to the panel) or "
+                     "vertical; joints are cut on the plane that bisects the two panels",
+                     value=list(BOUNDARY_CUTS), default=DEFAULT_BOUNDARY_CUT)
+        for name, doc, default in (
+                ("SheetWidth", "Width of the stock glass sheet", DEFAULT_SHEET[0]),
+                ("SheetHeight", "Height of the stock glass sheet", DEFAULT_SHEET[1]),
+                ("SheetMargin", "Trim along the sheet's edges", DEFAULT_MARGIN),
+                ("Kerf", "Spacing between panels on a sheet", DEFAULT_KERF)):
+            add_property(obj, "App::PropertyLength", name, "Cut sheets", doc, default=default)
         add_property(obj, "App::PropertyVectorList", "InputVertices", "Quads",
                      "Vertices of the input PQ mesh")
         add_property(obj, "App::PropertyIntegerList", "FaceStart", "Quads",
@@ -133,7 +148,8 @@ def rebuild_panels(obj, progress=None):
         else:
             mesh, status = quads, "no Source shell: panels made from the input quads as they are"
         progress.stage("solids")
-        shape, planes = build_panel_shape(mesh, obj.Thickness.Value, obj.JointGap.Value)
+        shape, planes = build_panel_shape(mesh, obj.Thickness.Value, obj.JointGap.Value,
+                                          obj.BoundaryCut)
         progress.check()
     obj.Status = status
     obj.Shape = shape
@@ -168,10 +184,14 @@ def is_panels(obj):
 
 
 def make_panels(doc, remesh_obj, thickness=DEFAULT_THICKNESS, gap=DEFAULT_GAP,
-                tolerance=DEFAULT_TOLERANCE, split_distance=None, name="Panels"):
+                tolerance=DEFAULT_TOLERANCE, split_distance=None,
+                boundary_cut=DEFAULT_BOUNDARY_CUT, sheet_width=DEFAULT_SHEET[0],
+                sheet_height=DEFAULT_SHEET[1], sheet_margin=DEFAULT_MARGIN, kerf=DEFAULT_KERF,
+                name="Panels"):
     """Add the glass panels of the remesh object `remesh_obj` (remesh_object.make_remesh)
     to `doc`, linked to it, and recompute them; returns the panel object. Lengths in mm;
-    split_distance None or 0: the shell's span / 500 (planarize).
+    split_distance None or 0: the shell's span / 500 (planarize); boundary_cut and the
+    sheet: the properties of the module docstring.
     Raises SSPQError when remesh_obj is not a remesh object with a
     panel mesh, ValueError or InvalidMeshError for bad parameters (the object is removed
     again); the caller opens and commits the undo transaction."""
@@ -186,7 +206,9 @@ def make_panels(doc, remesh_obj, thickness=DEFAULT_THICKNESS, gap=DEFAULT_GAP,
     try:
         obj = panels.make_panels(
             doc, remesh_quads(remesh_obj), source=remesh_obj, thickness=thickness, gap=gap,
-            tolerance=tolerance, split_distance=split_distance, name=name)
+            tolerance=tolerance, split_distance=split_distance, boundary_cut=boundary_cut,
+            sheet_size=(sheet_width, sheet_height), sheet_margin=sheet_margin, kerf=kerf,
+            name=name)
     except BaseException:
         for added in {o.Name for o in doc.Objects} - before:
             doc.removeObject(added)
@@ -215,7 +237,14 @@ def planarity_report(obj):
     reference_V, reference_F = mesh_to_arrays(shell)
     return fabricate(input_quads(obj), reference_V, reference_F,
                      thickness=obj.Thickness.Value, gap=obj.JointGap.Value,
-                     tolerance=obj.Tolerance.Value, split_distance=split_distance(obj))
+                     tolerance=obj.Tolerance.Value, split_distance=split_distance(obj),
+                     boundary_cut=obj.BoundaryCut, **sheet_options(obj))
+
+
+def sheet_options(obj):
+    """The panel object's stock sheet as fabricate's keyword arguments."""
+    return {"sheet_size": (obj.SheetWidth.Value, obj.SheetHeight.Value),
+            "sheet_margin": obj.SheetMargin.Value, "kerf": obj.Kerf.Value}
 
 
 def write_planarity_report(doc, obj, out_dir, progress=None):
@@ -265,8 +294,11 @@ def export_panels(obj, out_dir, progress=None):
         progress.stage("cut_sheets")
         mesh = output_quads(obj)
         planes = panel_planes(mesh)
-        layout = layout_cut_sheets(panel_outlines(mesh, planes, obj.JointGap.Value,
-                                                  obj.Thickness.Value), names)
+        outlines = panel_outlines(mesh, planes, obj.JointGap.Value, obj.Thickness.Value,
+                                  obj.BoundaryCut)
+        options = sheet_options(obj)
+        layout = layout_cut_sheets(outlines, names, options["sheet_size"],
+                                   options["sheet_margin"], options["kerf"])
         os.makedirs(out_dir, exist_ok=True)
         paths = {name: os.path.join(out_dir, name) for name in EXPORT_FILES}
         write_cut_sheets_dxf(paths["cutsheets.dxf"], layout)

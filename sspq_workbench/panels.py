@@ -20,7 +20,8 @@ import numpy as np
 
 from .errors import InvalidMeshError
 from .freecad_import import freecad_modules
-from .panel_geometry import panel_cuts, panel_names, panel_planes
+from .cut_sheets import DEFAULT_KERF, DEFAULT_MARGIN, DEFAULT_SHEET, check_sheet_options
+from .panel_geometry import DEFAULT_BOUNDARY_CUT, panel_cuts, panel_names, panel_planes
 from .panel_report import deviation_colors
 from .planarize import check_positive_length
 
@@ -67,16 +68,20 @@ def panel_solids(planes, cuts):
 
 
 def make_panels(doc, quads, source=None, thickness=DEFAULT_THICKNESS, gap=DEFAULT_GAP,
-                tolerance=None, split_distance=None, name="Panels"):
+                tolerance=None, split_distance=None, boundary_cut=DEFAULT_BOUNDARY_CUT,
+                sheet_size=DEFAULT_SHEET, sheet_margin=DEFAULT_MARGIN, kerf=DEFAULT_KERF,
+                name="Panels"):
     """Add a panel object (panel_object.PanelSet) for the PolygonMesh `quads` (mm) to the
     document `doc` and recompute it. `source`: the shell (a Mesh::Feature) the panels are
     for; with it the object planarises `quads` against the shell's mesh to its Tolerance on
     every recompute, without it the panels are made from `quads` as they are. split_distance:
-    see planarize (None or 0: the shell's span / 500). Returns the object; its Shape is the
-    compound of the panel solids."""
+    see planarize (None or 0: the shell's span / 500). boundary_cut, sheet_size,
+    sheet_margin, kerf: see panel_object's properties. Returns the object; its Shape is the
+    compound of the panel solids. Raises ValueError for bad sheet options."""
     from .panel_object import PanelSet, set_quads
     from .planarize import DEFAULT_TOLERANCE
 
+    sheet = check_sheet_options(sheet_size, sheet_margin, kerf)
     obj = doc.addObject("Part::FeaturePython", name)
     PanelSet(obj)
     set_quads(obj, quads)
@@ -85,18 +90,19 @@ def make_panels(doc, quads, source=None, thickness=DEFAULT_THICKNESS, gap=DEFAUL
     obj.JointGap = float(gap)
     obj.Tolerance = DEFAULT_TOLERANCE if tolerance is None else float(tolerance)
     obj.SplitDistance = float(split_distance or 0.0)
+    obj.BoundaryCut = boundary_cut
+    obj.SheetWidth, obj.SheetHeight, obj.SheetMargin, obj.Kerf = sheet
     doc.recompute()
     if "Invalid" in obj.State or obj.Status.startswith("error:"):
         raise InvalidMeshError(f"{obj.Label}: {obj.Status}")
     return obj
 
 
-def build_panel_shape(quads, thickness, gap):
-    """(compound of the panel solids, PanelPlanes) of the PolygonMesh `quads` (boundary
-    edges cut normal to the panels)."""
+def build_panel_shape(quads, thickness, gap, boundary_cut=DEFAULT_BOUNDARY_CUT):
+    """(compound of the panel solids, PanelPlanes) of the PolygonMesh `quads`."""
     _, Part = freecad_modules("FreeCAD", "Part")
     planes = panel_planes(quads)
-    cuts = panel_cuts(quads, planes, gap, thickness)
+    cuts = panel_cuts(quads, planes, gap, thickness, boundary_cut)
     return Part.makeCompound(panel_solids(planes, cuts)), planes
 
 

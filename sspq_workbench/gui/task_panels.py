@@ -9,7 +9,8 @@ Each panel makes a stage's parametric object from its input, or edits an existin
   count, shell area / h^2; field mode; eps; smoothing strength = alignment;
   remesh_object.make_remesh);
 - PanelsTaskPanel: the glass panels of a PQ mesh (thickness, joint gap, planarity
-  tolerance, split distance (0: the span / 500); panel_object.make_panels).
+  tolerance, split distance (0: the span / 500), boundary cut; the stock sheet of the cut
+  sheets: width, height, margin, kerf; panel_object.make_panels).
 Lengths are shown and stored in mm, FreeCAD's internal unit.
 
 The panel opens an undo transaction when it is shown; OK runs the stage with FreeCAD's
@@ -267,11 +268,21 @@ class PanelsTaskPanel(ParametricStagePanel):
     window_title = "SSPQ glass panels"
     properties = {"thickness": ("thicknessBox", "Thickness"), "gap": ("gapBox", "JointGap"),
                   "tolerance": ("toleranceBox", "Tolerance"),
-                  "split_distance": ("splitDistanceBox", "SplitDistance")}
+                  "split_distance": ("splitDistanceBox", "SplitDistance"),
+                  "boundary_cut": ("boundaryCutBox", "BoundaryCut"),
+                  "sheet_width": ("sheetWidthBox", "SheetWidth"),
+                  "sheet_height": ("sheetHeightBox", "SheetHeight"),
+                  "sheet_margin": ("sheetMarginBox", "SheetMargin"),
+                  "kerf": ("kerfBox", "Kerf")}
+    choices = {"boundaryCutBox": panel_object.BOUNDARY_CUTS}
 
     def defaults(self):
         return {"thickness": panel_object.DEFAULT_THICKNESS, "gap": panel_object.DEFAULT_GAP,
-                "tolerance": panel_object.DEFAULT_TOLERANCE, "split_distance": 0.0}
+                "tolerance": panel_object.DEFAULT_TOLERANCE, "split_distance": 0.0,
+                "boundary_cut": panel_object.DEFAULT_BOUNDARY_CUT,
+                "sheet_width": panel_object.DEFAULT_SHEET[0],
+                "sheet_height": panel_object.DEFAULT_SHEET[1],
+                "sheet_margin": panel_object.DEFAULT_MARGIN, "kerf": panel_object.DEFAULT_KERF}
 
     def describe(self):
         source = self.input_obj if self.edited_obj is None else self.edited_obj.Source

@@ -214,3 +214,19 @@ def test_export_step_names_every_solid(freecad, tmp_path):
     export_step(tmp_path / "boxes.step", boxes, ["first", "second", "it's"])
     assert step_product_names(tmp_path / "boxes.step") == [ASSEMBLY_NAME, "first", "second", "it's"]
     assert freecad.listDocuments() == {} or ASSEMBLY_NAME not in freecad.listDocuments()
+
+
+def test_panel_object_sheet_options_reach_the_cut_sheets(freecad, doc, tmp_path):
+    from sspq_workbench.panel_object import export_panels
+
+    quads = quad_grid(4, 3, 2400, 1800)  # twelve 600 mm panels
+    obj = make_panels(doc, quads, thickness=8.0, boundary_cut="vertical",
+                      sheet_size=(1500, 1300), sheet_margin=25, kerf=5)
+    assert (obj.SheetWidth.Value, obj.SheetHeight.Value, obj.SheetMargin.Value,
+            obj.Kerf.Value, obj.BoundaryCut) == (1500, 1300, 25, 5, "vertical")
+    paths = export_panels(obj, str(tmp_path))
+    text = open(paths["cutsheets.dxf"]).read()
+    # 590 mm blanks (10 mm gap): 2 x 2 on a 1450 x 1250 mm usable sheet, 3 sheets
+    assert "sheet 3 of 3: " in text and "sheet 4 of" not in text
+    with pytest.raises(ValueError, match="kerf must be a length in mm >= 0"):
+        make_panels(doc, quads, kerf=-1)
