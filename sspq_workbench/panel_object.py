@@ -34,8 +34,9 @@ and in one line of the Report view.
 
 Reports and files of a panel object (what the workbench's Planarity report and Export
 commands call):
-    result, paths, sheet = write_planarity_report(doc, panels, "out/report")
-        # report.json, report.csv, report.html and a spreadsheet; result.summary, ...
+    result, paths, sheets = write_planarity_report(doc, panels, "out/report")
+        # report.json, .csv, .html, joints.csv, nodes.csv and two spreadsheets (panels;
+        # joints and nodes); result.summary, ...
     paths = export_panels(panels, "out/export")   # panels.step, cutsheets.dxf, .svg
 """
 
@@ -220,7 +221,7 @@ def make_panels(doc, remesh_obj, thickness=DEFAULT_THICKNESS, gap=DEFAULT_GAP,
     return obj
 
 
-REPORT_FILES = ("report.json", "report.csv", "report.html")
+REPORT_FILES = ("report.json", "report.csv", "joints.csv", "nodes.csv", "report.html")
 EXPORT_FILES = ("panels.step", "cutsheets.dxf", "cutsheets.svg")
 
 
@@ -248,15 +249,17 @@ def sheet_options(obj):
 
 
 def write_planarity_report(doc, obj, out_dir, progress=None):
-    """Write report.json, report.csv and report.html of the panel object `obj` into
-    `out_dir` (made if missing), add the per-panel table to `doc` as a spreadsheet and
-    colour the panels by deviation. Returns (FabricationResult, {file name: path},
-    spreadsheet). Raises SSPQError, ValueError or OSError; the caller opens and commits the
-    undo transaction."""
+    """Write REPORT_FILES of the panel object `obj` into `out_dir` (all or none; made if
+    missing), add the per-panel table and the joint and node tables to `doc` as two
+    spreadsheets and colour the panels by deviation. Returns (FabricationResult,
+    {file name: path}, (panel spreadsheet, joint spreadsheet)). Raises SSPQError, ValueError
+    or OSError; the caller opens and commits the undo transaction."""
     import os
 
+    from .joint_table import JOINT_COLUMNS, NODE_COLUMNS, write_table_csv
+    from .output_folder import staged_output
     from .panel_report import write_report_csv, write_report_html, write_report_json
-    from .panels import color_panels_by_deviation, make_report_spreadsheet
+    from .panels import color_panels_by_deviation, make_joint_spreadsheet, make_report_spreadsheet
     from .progress import as_progress
 
     progress = as_progress(progress)
@@ -264,16 +267,22 @@ def write_planarity_report(doc, obj, out_dir, progress=None):
         progress.stage("planarize")
         result = planarity_report(obj)
         progress.stage("files")
-        os.makedirs(out_dir, exist_ok=True)
+        with staged_output(out_dir) as staging:
+            staged = {name: os.path.join(staging, name) for name in REPORT_FILES}
+            write_report_json(staged["report.json"], result.summary, result.panels,
+                              result.joints, result.nodes)
+            write_report_csv(staged["report.csv"], result.panels)
+            write_table_csv(staged["joints.csv"], result.joints.records(), JOINT_COLUMNS)
+            write_table_csv(staged["nodes.csv"], result.nodes.records(), NODE_COLUMNS)
+            write_report_html(staged["report.html"], result.summary, result.panels, result.mesh)
         paths = {name: os.path.join(out_dir, name) for name in REPORT_FILES}
-        write_report_json(paths["report.json"], result.summary, result.panels)
-        write_report_csv(paths["report.csv"], result.panels)
-        write_report_html(paths["report.html"], result.summary, result.panels, result.mesh)
         progress.stage("spreadsheet")
         sheet = make_report_spreadsheet(doc, result.panels, result.summary)
         sheet.Label = f"{obj.Label}: planarity report"
+        joint_sheet = make_joint_spreadsheet(doc, result.joints, result.nodes)
+        joint_sheet.Label = f"{obj.Label}: joints and nodes"
         color_panels_by_deviation(obj)
-    return result, paths, sheet
+    return result, paths, (sheet, joint_sheet)
 
 
 def export_panels(obj, out_dir, progress=None):

@@ -4,6 +4,7 @@ colours by deviation and the report spreadsheet.
     solids = panel_solids(planes, panel_cuts(mesh, planes, gap, thickness))  # Part.Solid per panel
     obj = make_panels(doc, quads, source=shell_object, thickness=10, gap=0, tolerance=0.5)
     sheet = make_report_spreadsheet(doc, table, summary)
+    joint_sheet = make_joint_spreadsheet(doc, joints, nodes)  # joint_table
     color_panels_by_deviation(obj)        # only when FreeCAD.GuiUp
 
 A panel is the solid between its bottom face, on the panel's best-fit plane, and its top
@@ -131,24 +132,55 @@ def make_report_spreadsheet(doc, table, summary, name="PanelReport"):
     from .panel_report import CSV_COLUMNS
 
     sheet = doc.addObject("Spreadsheet::Sheet", name)
-    letters = [chr(ord("A") + i) for i in range(len(CSV_COLUMNS))]
-    for letter, column in zip(letters, CSV_COLUMNS):
-        sheet.set(f"{letter}1", column)
-    for row, record in enumerate(table.records(), start=2):
-        for letter, column in zip(letters, CSV_COLUMNS):
-            value = record[column]
-            text = f"{value:.9g}" if isinstance(value, float) else str(value)
-            # A leading apostrophe keeps names and booleans as text.
-            sheet.set(f"{letter}{row}", text if isinstance(value, (int, float)) and
-                      not isinstance(value, bool) else "'" + text)
-    summary_column = chr(ord("A") + len(CSV_COLUMNS) + 1)
-    value_column = chr(ord(summary_column) + 1)
+    _fill_columns(sheet, 0, CSV_COLUMNS, table.records())
+    summary_column = _column_letters(len(CSV_COLUMNS) + 1)
+    value_column = _column_letters(len(CSV_COLUMNS) + 2)
     rows = [(k, v) for k, v in summary.items() if isinstance(v, (int, float, str)) and v is not None]
     rows += [(f"time {k} (s)", v) for k, v in summary.get("timings_s", {}).items()]
     for row, (key, value) in enumerate(rows, start=1):
         sheet.set(f"{summary_column}{row}", "'" + str(key))
-        sheet.set(f"{value_column}{row}", f"{value:.9g}" if isinstance(value, float) else
-                  (str(value) if isinstance(value, int) else "'" + str(value)))
+        sheet.set(f"{value_column}{row}", _cell(value))
     doc.recompute()
     return sheet
 
+
+def make_joint_spreadsheet(doc, joints, nodes, name="JointReport"):
+    """A Spreadsheet::Sheet with one row per joint (the columns of joints.csv) and, after an
+    empty column, one row per node (nodes.csv); returns it."""
+    from .joint_table import JOINT_COLUMNS, NODE_COLUMNS
+
+    sheet = doc.addObject("Spreadsheet::Sheet", name)
+    _fill_columns(sheet, 0, JOINT_COLUMNS, joints.records())
+    _fill_columns(sheet, len(JOINT_COLUMNS) + 1, NODE_COLUMNS, nodes.records())
+    doc.recompute()
+    return sheet
+
+
+def _column_letters(i):
+    """Spreadsheet column name of the 0-based column i: A, ..., Z, AA, AB, ..."""
+    letters = ""
+    i += 1
+    while i:
+        i, r = divmod(i - 1, 26)
+        letters = chr(ord("A") + r) + letters
+    return letters
+
+
+def _cell(value):
+    """A value as spreadsheet cell text; a leading apostrophe keeps names and booleans as
+    text, None an empty cell."""
+    if value is None:
+        return ""
+    if isinstance(value, bool) or not isinstance(value, (int, float)):
+        return "'" + str(value)
+    return f"{value:.9g}" if isinstance(value, float) else str(value)
+
+
+def _fill_columns(sheet, first, columns, records):
+    """Headers in row 1 and one record per row below, from the 0-based column `first`."""
+    letters = [_column_letters(first + i) for i in range(len(columns))]
+    for letter, column in zip(letters, columns):
+        sheet.set(f"{letter}1", column)
+    for row, record in enumerate(records, start=2):
+        for letter, column in zip(letters, columns):
+            sheet.set(f"{letter}{row}", _cell(record[column]))

@@ -346,14 +346,14 @@ class PlanarityReportCommand(_PanelFilesCommand):
             lambda: write_planarity_report(doc, panels, folder, progress))
         if written is None:
             return
-        result, paths, sheet = written
+        result, paths, (sheet, joint_sheet) = written
         summary = result.summary
         FreeCAD.Console.PrintMessage(
             f"Planarity report of {panels.Label}: {summary['within_tolerance']} of "
             f"{summary['panels']} panels within {summary['tolerance_mm']:g} mm, largest "
             f"deviation {summary['max_deviation_mm']:.3g} mm; colours green (flat) to red "
-            f"(the tolerance), magenta above it; {', '.join(paths)} in {folder}, table in "
-            f"{sheet.Label}\n")
+            f"(the tolerance), magenta above it; {', '.join(paths)} in {folder}, tables in "
+            f"{sheet.Label} and {joint_sheet.Label}\n")
 
 
 class ExportCommand(_PanelFilesCommand):

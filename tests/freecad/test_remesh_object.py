@@ -161,7 +161,8 @@ def test_report_and_export_of_the_panels(freecad, doc, dome, tmp_path):
 
     panels = make_panels(doc, make_remesh(doc, dome, panel_size=1000.0), gap=4.0)
     count = len(panels.Shape.Solids)
-    result, paths, sheet = write_planarity_report(doc, panels, str(tmp_path / "report"))
+    result, paths, (sheet, joint_sheet) = write_planarity_report(doc, panels,
+                                                                 str(tmp_path / "report"))
     # The report planarises the same quads against the same shell: the object's panels.
     np.testing.assert_allclose(result.panels.deviation_after_mm, panels.Deviation, atol=1e-9)
     summary = json.loads((tmp_path / "report" / "report.json").read_text())
@@ -170,6 +171,11 @@ def test_report_and_export_of_the_panels(freecad, doc, dome, tmp_path):
         assert [r["name"] for r in csv.DictReader(stream)] == list(panels.PanelNames)
     assert "<h1>Glass panels: planarity report</h1>" in open(paths["report.html"]).read()
     assert sheet.TypeId == "Spreadsheet::Sheet" and sheet.get("B2") == panels.PanelNames[0]
+    with open(tmp_path / "report" / "joints.csv") as stream:
+        joints = list(csv.DictReader(stream))
+    assert len(joints) == len(result.joints.records()) > count
+    assert joint_sheet.get("A1") == "id" and joint_sheet.get("B2") == joints[0]["panel_a"]
+    assert float(joint_sheet.get("F2")) == pytest.approx(float(joints[0]["length_mm"]))
 
     paths = export_panels(panels, str(tmp_path / "export"))
     assert step_product_names(paths["panels.step"]) == [ASSEMBLY_NAME] + list(panels.PanelNames)

@@ -345,8 +345,9 @@ def check_report_and_export(doc, panels, work_dir):
     check(page.startswith("<!DOCTYPE html>") and "<h1>Glass panels: planarity report</h1>"
           in page and page.count("<tr") >= count, "report.html holds the summary and the table")
     sheets = doc.findObjects("Spreadsheet::Sheet")
-    check(len(sheets) == sheets_before + 1 and sheets[-1].get("B2") == panels.PanelNames[0]
-          and sheets[-1].get("A1") == "id", "the table is in a new spreadsheet")
+    check(len(sheets) == sheets_before + 2 and sheets[-2].get("B2") == panels.PanelNames[0]
+          and sheets[-2].get("A1") == "id" and sheets[-1].get("B1") == "panel_a",
+          "the panel table and the joint and node table are in two new spreadsheets")
     check(doc.UndoNames[0] == "Planarity report", "the report is one undo step")
     check(len(report_lines(f"Planarity report of {panels.Label}: ")) == 1,
           "the report printed its summary line with the colour legend")
