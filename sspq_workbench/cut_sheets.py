@@ -144,7 +144,7 @@ def layout_cut_sheets(outlines, names, sheet_size=DEFAULT_SHEET, margin=DEFAULT_
         turned = _rotate(np.asarray(outline, dtype=np.float64), angle)
         laid.append(turned - turned.min(axis=0) + corner[f])
         rotation.append(np.degrees(angle) % 360.0)
-    labels = np.array([_label_point(o) for o in laid]).reshape(-1, 2)
+    labels = label_points(laid)
     heights = np.array([min(MAX_TEXT_HEIGHT, 0.12 * np.ptp(o, axis=0).min()) for o in laid])
     areas = np.array([polygon_area(o) for o in laid])
     return CutSheetLayout((width, height), margin, kerf, list(names), sheet, laid,
@@ -162,9 +162,8 @@ def panel_orientations(outlines, usable):
     n = len(outlines)
     if n == 0:
         return np.zeros(0), np.zeros((0, 2)), np.zeros(0, dtype=bool)
-    k = max(len(o) for o in outlines)
-    P = np.array([np.vstack([o, np.repeat(o[-1:], k - len(o), axis=0)]) for o in outlines],
-                 dtype=np.float64)  # (n, k, 2), short outlines padded with their last corner
+    P = _padded(outlines)  # (n, k, 2), short outlines padded with their last corner
+    k = P.shape[1]
     i, j = np.triu_indices(k, 1)
     d = P[:, j] - P[:, i]
     calipers = -np.arctan2(d[..., 1], d[..., 0])  # (n, pairs)
@@ -285,40 +284,47 @@ def _rotate(points, angle):
     return points @ np.array([[c, s], [-s, c]])
 
 
-def _label_point(outline):
-    """A point well inside the outline: of the centroid and a 9 x 9 grid over the bounding
-    box, the inside one farthest from the edges."""
-    lo, hi = outline.min(axis=0), outline.max(axis=0)
+def label_points(outlines):
+    """(n, 2) a point well inside each outline: of its centroid and a 9 x 9 grid over its
+    bounding box, the inside one farthest from its edges. Vectorised over the outlines
+    (padded to the largest corner count with their last corner: an edge of length 0)."""
+    if not outlines:
+        return np.zeros((0, 2))
+    P = _padded(outlines)                                   # (n, k, 2)
+    lo, hi = P.min(axis=1), P.max(axis=1)
     t = np.linspace(0.1, 0.9, 9)
-    grid = np.array([(lo[0] + a * (hi[0] - lo[0]), lo[1] + b * (hi[1] - lo[1]))
-                     for a in t for b in t])
-    candidates = np.vstack([_centroid(outline), grid])
-    a, b = outline, np.roll(outline, -1, axis=0)
+    u = np.stack(np.meshgrid(t, t, indexing="ij"), axis=-1).reshape(-1, 2)   # (81, 2)
+    grid = lo[:, None] + u[None] * (hi - lo)[:, None]
+    candidates = np.concatenate([_centroids(P)[:, None], grid], axis=1)     # (n, 82, 2)
+    a, b = P, np.roll(P, -1, axis=1)
     e = b - a
-    s = np.clip(np.einsum("pek,ek->pe", candidates[:, None] - a[None], e) /
-                np.einsum("ek,ek->e", e, e), 0, 1)
-    clearance = np.linalg.norm(candidates[:, None] - (a[None] + s[..., None] * e[None]),
-                               axis=2).min(axis=1)
-    clearance[~_inside(candidates, outline)] = -1
-    return candidates[np.argmax(clearance)]
-
-
-def _centroid(outline):
-    x, y = outline[:, 0], outline[:, 1]
-    xn, yn = np.roll(x, -1), np.roll(y, -1)
-    cross = x * yn - xn * y
-    area = polygon_area(outline)
-    return np.array([((x + xn) * cross).sum(), ((y + yn) * cross).sum()]) / (6 * area)
-
-
-def _inside(points, outline):
-    """(p,) bool: crossing-number test of each point against the closed outline."""
-    a, b = outline, np.roll(outline, -1, axis=0)
-    px, py = points[:, None, 0], points[:, None, 1]
-    straddles = (a[:, 1] > py) != (b[:, 1] > py)
+    ee = np.einsum("nek,nek->ne", e, e)
+    d = candidates[:, :, None] - a[:, None]                                 # (n, 82, k, 2)
     with np.errstate(divide="ignore", invalid="ignore"):
-        x_cross = a[:, 0] + (py - a[:, 1]) * (b[:, 0] - a[:, 0]) / (b[:, 1] - a[:, 1])
-    return (np.count_nonzero(straddles & (px < x_cross), axis=1) % 2) == 1
+        s = np.clip(np.nan_to_num(np.einsum("npek,nek->npe", d, e) / ee[:, None]), 0, 1)
+    clearance = np.linalg.norm(d - s[..., None] * e[:, None], axis=3).min(axis=2)
+    py, px = candidates[..., 1:2], candidates[..., 0:1]
+    ay, by, ax, bx = a[:, None, :, 1], b[:, None, :, 1], a[:, None, :, 0], b[:, None, :, 0]
+    straddles = (ay > py) != (by > py)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        x_cross = ax + (py - ay) * (bx - ax) / (by - ay)
+    inside = (np.count_nonzero(straddles & (px < x_cross), axis=2) % 2) == 1
+    clearance[~inside] = -1
+    return candidates[np.arange(len(P)), np.argmax(clearance, axis=1)]
+
+
+def _padded(outlines):
+    k = max(len(o) for o in outlines)
+    return np.array([np.vstack([o, np.repeat(o[-1:], k - len(o), axis=0)]) for o in outlines],
+                    dtype=np.float64)
+
+
+def _centroids(P):
+    x, y = P[..., 0], P[..., 1]
+    xn, yn = np.roll(x, -1, axis=1), np.roll(y, -1, axis=1)
+    cross = x * yn - xn * y
+    area = cross.sum(axis=1) / 2
+    return np.c_[((x + xn) * cross).sum(axis=1), ((y + yn) * cross).sum(axis=1)] / (6 * area[:, None])
 
 
 def _sheet_origin(layout, s):

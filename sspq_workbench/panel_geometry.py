@@ -103,7 +103,8 @@ class PanelCuts:
     from the panel), cut_point (a point of the cut plane before the gap: the edge's
     midpoint), bevel_deg (the cut plane's angle to the panel normal), dihedral_deg (of the
     joint; nan on the boundary), length (of the mesh edge, mm).
-    Per face f: edges (the edge ids c - start[f] kept), bottom and top ((len(edges), 2)
+    Per face f: first_corner[f] (mesh.start[f]), edges (the edge ids c - start[f] kept),
+    bottom and top ((len(edges), 2)
     corners of the two faces in f's frame, counter-clockwise, corner i where kept edges
     i - 1 and i meet), blank (the outline), thickness."""
 
@@ -114,6 +115,7 @@ class PanelCuts:
     bevel_deg: np.ndarray
     dihedral_deg: np.ndarray
     length: np.ndarray
+    first_corner: np.ndarray
     edges: list
     bottom: list
     top: list
@@ -193,8 +195,8 @@ def panel_cuts(mesh, planes, gap=0.0, thickness=0.0, boundary_cut=DEFAULT_BOUNDA
         bottom.append(faces[0])
         top.append(faces[1])
         blank.append(faces[2])
-    return PanelCuts(twin, neighbour, m, midpoint, bevel, dihedral, length, edges, bottom, top,
-                     blank, thickness)
+    return PanelCuts(twin, neighbour, m, midpoint, bevel, dihedral, length,
+                     mesh.start[:-1].copy(), edges, bottom, top, blank, thickness)
 
 
 def panel_outlines(mesh, planes, gap=0.0, thickness=0.0, boundary_cut=DEFAULT_BOUNDARY_CUT):

@@ -42,28 +42,34 @@ def check_thickness(thickness):
 
 def panel_solids(planes, cuts):
     """One Part.Solid per panel from PanelPlanes `planes` and their PanelCuts `cuts`: the
-    bottom and top faces and one planar side face per kept edge (the four corners of a side
-    lie on that edge's cut plane). The faces are simple polygons (panel_cuts checks), so the
+    bottom and top faces and one side face per kept edge, each on its own plane (the
+    panel's, or the edge's cut plane, normal outwards), bounded by line segments shared
+    between neighbouring faces. The faces are simple polygons (panel_cuts checks), so the
     solids are valid by construction; OCCT's full isValid check would cost more than the
     rest. Raises InvalidMeshError if FreeCAD cannot make a face of a panel."""
     FreeCAD, Part = freecad_modules("FreeCAD", "Part")
+    Vector = FreeCAD.Vector
     names = panel_names(len(cuts.bottom))
     solids = []
     for f, (bottom, top) in enumerate(zip(cuts.bottom, cuts.top)):
-        lift = cuts.thickness * planes.normal[f]
-        low = [FreeCAD.Vector(*p) for p in planes.to_3d(f, bottom).tolist()]
-        high = [FreeCAD.Vector(*p) for p in (planes.to_3d(f, top) + lift).tolist()]
+        normal = planes.normal[f]
+        low = [Vector(*p) for p in planes.to_3d(f, bottom).tolist()]
+        high = [Vector(*p) for p in (planes.to_3d(f, top) + cuts.thickness * normal).tolist()]
         k = len(low)
-        loops = [low[::-1], high] + [[low[i], low[(i + 1) % k], high[(i + 1) % k], high[i]]
-                                     for i in range(k)]
+        around_low = [Part.LineSegment(low[i], low[(i + 1) % k]).toShape() for i in range(k)]
+        around_high = [Part.LineSegment(high[i], high[(i + 1) % k]).toShape() for i in range(k)]
+        up = [Part.LineSegment(low[i], high[i]).toShape() for i in range(k)]
+        sides = cuts.cut_normal[cuts.first_corner[f] + cuts.edges[f]]
         try:
-            shell = Part.Shell([Part.Face(Part.makePolygon(loop + loop[:1])) for loop in loops])
-            solid = Part.Solid(shell)
+            faces = [Part.Face(Part.Plane(low[0], Vector(*(-normal))), Part.Wire(around_low)),
+                     Part.Face(Part.Plane(high[0], Vector(*normal)), Part.Wire(around_high))]
+            faces += [Part.Face(Part.Plane(low[i], Vector(*sides[i])),
+                                Part.Wire([around_low[i], up[(i + 1) % k], around_high[i], up[i]]))
+                      for i in range(k)]
+            solid = Part.Solid(Part.Shell(faces))
         except Part.OCCError as exc:
             raise InvalidMeshError(f"panel {names[f]}: FreeCAD cannot make its faces ({exc}); "
                                    "is its outline self-intersecting?") from None
-        if solid.Volume < 0:
-            solid.reverse()
         solids.append(solid)
     return solids
 
