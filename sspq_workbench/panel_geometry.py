@@ -50,9 +50,11 @@ from .errors import InvalidMeshError
 
 BOUNDARY_CUTS = ("normal", "vertical")
 DEFAULT_BOUNDARY_CUT = "normal"
-# A boundary edge closer than this to the vertical (sine of its angle) is cut normal to the
-# panel even with boundary_cut "vertical": no vertical plane contains it stably.
+# With boundary_cut "vertical", a boundary edge is still cut normal to the panel where no
+# vertical plane through it is a usable cut: the edge within this sine of the vertical, or
+# the plumb plane more than MAX_VERTICAL_CUT_BEVEL_DEG off the panel normal (a steep panel).
 MIN_VERTICAL_CUT_SINE = 1e-3
+MAX_VERTICAL_CUT_BEVEL_DEG = 60.0
 
 
 @dataclass(frozen=True)
@@ -169,21 +171,25 @@ def panel_cuts(mesh, planes, gap=0.0, thickness=0.0, boundary_cut=DEFAULT_BOUNDA
     within = normal.copy()
     within[inner] += planes.normal[neighbour[inner]]
     if boundary_cut == "vertical":
-        plumb = ~inner & (np.linalg.norm(np.cross(t, [0.0, 0.0, 1.0]), axis=1) >
-                          MIN_VERTICAL_CUT_SINE)
-        within[plumb] = (0.0, 0.0, 1.0)
+        vertical = np.array([0.0, 0.0, 1.0])
+        across = np.cross(t, vertical)
+        size = np.linalg.norm(across, axis=1)
+        with np.errstate(divide="ignore", invalid="ignore"):
+            tilt = np.abs(np.einsum("ij,ij->i", across, normal)) / size
+        plumb = (~inner & (size > MIN_VERTICAL_CUT_SINE) &
+                 (tilt < np.sin(np.radians(MAX_VERTICAL_CUT_BEVEL_DEG))))
+        within[plumb] = vertical
     m = np.cross(t, within)
     m /= np.linalg.norm(m, axis=1)[:, None]
-    # outwards from the panel: away from its centroid (t x n points out of a
-    # counter-clockwise face)
+    # outwards from the panel: t x n points out of a counter-clockwise face
     flip = np.einsum("ij,ij->i", m, np.cross(t, normal)) < 0
     m[flip] *= -1
     cos_bevel = np.abs(np.einsum("ij,ij->i", m, normal))
     bevel = np.degrees(np.arcsin(np.clip(cos_bevel, 0.0, 1.0)))
     dihedral = np.full(len(a), np.nan)
     fold = np.einsum("ij,ij->i", normal[inner], planes.normal[neighbour[inner]])
-    # through the glass: 180 - the angle between the normals, the sign from the side the
-    # neighbour's centroid lies on (below the plane: a convex, ridge-like fold)
+    # on the side away from the normals: 180 minus the angle between them across a ridge
+    # (the neighbour's centroid below this panel's plane), plus it across a valley
     side = np.einsum("ij,ij->i", planes.origin[neighbour[inner]] - midpoint[inner], normal[inner])
     angle = np.degrees(np.arccos(np.clip(fold, -1.0, 1.0)))
     dihedral[inner] = 180.0 + np.where(side > 0, angle, -angle)

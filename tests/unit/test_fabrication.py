@@ -602,6 +602,13 @@ def test_vertical_boundary_cut():
     assert np.any(np.isclose(cuts.bevel_deg[sloped], 30.0))
     with pytest.raises(ValueError, match="boundary_cut must be one of normal, vertical"):
         panel_cuts(mesh, planes, boundary_cut="sideways")
+    # a wall panel: the plumb plane through its top and bottom edges is the panel's own plane,
+    # so every edge is cut square to it
+    wall = sspq.PolygonMesh.from_faces(
+        np.array([[0, 0, 0], [1000, 0, 0], [1000, 0, 800], [0, 0, 800]], float), [[0, 1, 2, 3]])
+    cuts = panel_cuts(wall, panel_planes(wall), gap=10.0, thickness=10.0, boundary_cut="vertical")
+    np.testing.assert_allclose(cuts.bevel_deg, 0.0, atol=1e-9)
+    assert polygon_area(cuts.blank[0]) == pytest.approx(990 * 790)
 
 
 def test_joint_and_node_files(dome_result):
