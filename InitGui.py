@@ -20,10 +20,14 @@ class SSPQWorkbench(Workbench):  # noqa: F821  (Workbench is provided by FreeCAD
                                  "SSPQWorkbench.svg")
 
     def Initialize(self):
-        from sspq_workbench.gui import commands
+        import FreeCADGui
+
+        from sspq_workbench import preferences
+        from sspq_workbench.gui import commands, task_panels
 
         self.appendToolbar("SSPQ", commands.TOOLBAR)
         self.appendMenu("SSPQ", commands.MENU)
+        FreeCADGui.addPreferencePage(task_panels.ui_path(preferences.PAGE_UI), "SSPQ")
 
     def GetClassName(self):
         return "Gui::PythonWorkbench"

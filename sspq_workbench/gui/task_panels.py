@@ -10,7 +10,8 @@ Each panel makes a stage's parametric object from its input, or edits an existin
   remesh_object.make_remesh);
 - PanelsTaskPanel: the glass panels of a PQ mesh (thickness, joint gap, planarity
   tolerance, split distance (0: the span / 500), boundary cut; the stock sheet of the cut
-  sheets: width, height, margin, kerf; panel_object.make_panels).
+  sheets: width, height, margin, kerf; panel_object.make_panels). The joint gap, boundary
+  cut and sheet start from the preferences page (sspq_workbench.preferences).
 Lengths are shown and stored in mm, FreeCAD's internal unit.
 
 The panel opens an undo transaction when it is shown; OK runs the stage with FreeCAD's
@@ -26,7 +27,7 @@ import FreeCAD
 import FreeCADGui
 
 import sspq_workbench
-from sspq_workbench import field_object, panel_object, remesh_object
+from sspq_workbench import field_object, panel_object, preferences, remesh_object
 from sspq_workbench.conjugate_field import MODES
 from sspq_workbench.curvature import METHODS as CURVATURE_METHODS
 from sspq_workbench.gui.progress import FreeCADProgress
@@ -277,12 +278,9 @@ class PanelsTaskPanel(ParametricStagePanel):
     choices = {"boundaryCutBox": panel_object.BOUNDARY_CUTS}
 
     def defaults(self):
-        return {"thickness": panel_object.DEFAULT_THICKNESS, "gap": panel_object.DEFAULT_GAP,
+        return {"thickness": panel_object.DEFAULT_THICKNESS,
                 "tolerance": panel_object.DEFAULT_TOLERANCE, "split_distance": 0.0,
-                "boundary_cut": panel_object.DEFAULT_BOUNDARY_CUT,
-                "sheet_width": panel_object.DEFAULT_SHEET[0],
-                "sheet_height": panel_object.DEFAULT_SHEET[1],
-                "sheet_margin": panel_object.DEFAULT_MARGIN, "kerf": panel_object.DEFAULT_KERF}
+                **preferences.panel_defaults()}  # gap, boundary cut, sheet
 
     def describe(self):
         source = self.input_obj if self.edited_obj is None else self.edited_obj.Source

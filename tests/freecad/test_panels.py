@@ -230,3 +230,34 @@ def test_panel_object_sheet_options_reach_the_cut_sheets(freecad, doc, tmp_path)
     assert "sheet 3 of 3: " in text and "sheet 4 of" not in text
     with pytest.raises(ValueError, match="kerf must be a length in mm >= 0"):
         make_panels(doc, quads, kerf=-1)
+
+
+def test_preferences_give_the_task_panel_defaults(freecad):
+    from sspq_workbench import preferences
+
+    group = freecad.ParamGet(preferences.PREFERENCES_PATH)
+    saved = {name: group.GetFloat(name, -1.0) for name, _ in preferences.LENGTHS.values()}
+    saved_cut = group.GetInt(preferences.BOUNDARY_CUT, -1)
+    try:
+        for name, _ in preferences.LENGTHS.values():
+            group.RemFloat(name)
+        group.RemInt(preferences.BOUNDARY_CUT)
+        assert preferences.panel_defaults() == {
+            "gap": 10.0, "boundary_cut": "normal", "sheet_width": 6000.0,
+            "sheet_height": 3210.0, "sheet_margin": 20.0, "kerf": 10.0}
+        group.SetFloat("SheetWidth", 4500.0)
+        group.SetFloat("JointGap", 12.0)
+        group.SetInt(preferences.BOUNDARY_CUT, 1)
+        values = preferences.panel_defaults()
+        assert (values["sheet_width"], values["gap"], values["boundary_cut"]) == \
+            (4500.0, 12.0, "vertical")
+    finally:  # the user's preferences as they were
+        for name, value in saved.items():
+            if value == -1.0:
+                group.RemFloat(name)
+            else:
+                group.SetFloat(name, value)
+        if saved_cut == -1:
+            group.RemInt(preferences.BOUNDARY_CUT)
+        else:
+            group.SetInt(preferences.BOUNDARY_CUT, saved_cut)
