@@ -664,6 +664,24 @@ def test_output_is_all_or_nothing(tmp_path, monkeypatch):
     assert all(os.path.dirname(p) == str(target) for p in result.files.values())
 
 
+def test_convert_writes_nothing_when_its_last_step_fails(tmp_path, monkeypatch):
+    import importlib
+
+    from sspq_workbench.samples import bundled_sample_path
+
+    # the module: sspq_workbench.convert is the function of that name
+    convert_module = importlib.import_module("sspq_workbench.convert")
+    def fail(*args, **kwargs):
+        raise OSError("disk full (test)")
+
+    # convert's last file: report.json again, with the remesh and the self-support checks
+    monkeypatch.setattr(convert_module, "write_report_json", fail)
+    with pytest.raises(OSError, match="disk full"):
+        sspq.convert(bundled_sample_path("dome"), tmp_path / "out", panel_size=1500.0,
+                     step=False)
+    assert list(tmp_path.iterdir()) == []
+
+
 def test_sheet_options_on_the_command_line_reach_the_cut_sheets(tmp_path, capsys):
     from sspq_workbench.cli import EXIT_OVERSIZE, main
     from sspq_workbench.polygon_mesh import write_polygon_mesh
