@@ -22,7 +22,7 @@ class SSPQWorkbench(Workbench):  # noqa: F821  (Workbench is provided by FreeCAD
     def Initialize(self):
         import FreeCADGui
 
-        from sspq_workbench import preferences
+        from sspq_workbench.freecad import preferences
         from sspq_workbench.gui import commands, task_panels
 
         self.appendToolbar("SSPQ", commands.TOOLBAR)
@@ -34,3 +34,11 @@ class SSPQWorkbench(Workbench):  # noqa: F821  (Workbench is provided by FreeCAD
 
 
 FreeCADGui.addWorkbench(SSPQWorkbench())  # noqa: F821  (FreeCADGui is provided by FreeCAD)
+
+# Importing sspq_workbench.gui registers the view providers of SSPQ's document objects
+# (sspq_workbench.freecad.view_providers); at start, so that objects made from the Python
+# console before the workbench is first activated get them too.
+try:
+    import sspq_workbench.gui  # noqa: F401
+except Exception as exc:  # the workbench still lists and reports the problem when activated
+    FreeCAD.Console.PrintError(f"SSPQ: the workbench's GUI did not load: {exc}\n")  # noqa: F821

@@ -11,7 +11,7 @@ Each panel makes a stage's parametric object from its input, or edits an existin
 - PanelsTaskPanel: the glass panels of a PQ mesh (thickness, joint gap, planarity
   tolerance, split distance (0: the span / 500), boundary cut; the stock sheet of the cut
   sheets: width, height, margin, kerf; panel_object.make_panels). The joint gap, boundary
-  cut and sheet start from the preferences page (sspq_workbench.preferences).
+  cut and sheet start from the preferences page (sspq_workbench.freecad.preferences).
 Lengths are shown and stored in mm, FreeCAD's internal unit.
 
 The panel opens an undo transaction when it is shown; OK runs the stage with FreeCAD's
@@ -27,9 +27,9 @@ import FreeCAD
 import FreeCADGui
 
 import sspq_workbench
-from sspq_workbench import field_object, panel_object, preferences, remesh_object
-from sspq_workbench.conjugate_field import MODES
-from sspq_workbench.curvature import METHODS as CURVATURE_METHODS
+from sspq_workbench.curvature.curvature import METHODS as CURVATURE_METHODS
+from sspq_workbench.field.conjugate_field import MODES
+from sspq_workbench.freecad import field_object, panel_object, preferences, remesh_object
 from sspq_workbench.gui.progress import FreeCADProgress
 from sspq_workbench.gui.transactions import ANTICIPATED, abort, report_error
 

@@ -8,14 +8,15 @@ import pytest
 
 import sspq_workbench as sspq
 from lifted_quad_grids import grid_triangles, lifted_quad_grid, perturb, quad_grid
-from sspq_workbench.fabrication import fabricate
-from sspq_workbench.freecad_mesh import add_mesh_object
-from sspq_workbench.panel_export import ASSEMBLY_NAME, export_step, step_product_names
-from sspq_workbench.panel_geometry import (panel_cuts, panel_names, panel_outlines, panel_planes,
-                                           polygon_area)
-from sspq_workbench.panel_object import PROXY_TYPE, input_quads, output_quads
-from sspq_workbench.panels import face_colors, make_panels, make_report_spreadsheet, panel_solids
-from sspq_workbench.planarize import planarize
+from sspq_workbench.fabrication.fabrication import fabricate
+from sspq_workbench.fabrication.panel_export import ASSEMBLY_NAME, export_step, step_product_names
+from sspq_workbench.fabrication.panel_geometry import (panel_cuts, panel_names, panel_outlines,
+                                                       panel_planes, polygon_area)
+from sspq_workbench.fabrication.panel_solids import panel_solids
+from sspq_workbench.fabrication.planarize import planarize
+from sspq_workbench.freecad.panel_object import PROXY_TYPE, input_quads, output_quads
+from sspq_workbench.freecad.panels import face_colors, make_panels, make_report_spreadsheet
+from sspq_workbench.mesh.freecad_mesh import add_mesh_object
 
 
 @pytest.fixture(scope="module")
@@ -217,7 +218,7 @@ def test_export_step_names_every_solid(freecad, tmp_path):
 
 
 def test_panel_object_sheet_options_reach_the_cut_sheets(freecad, doc, tmp_path):
-    from sspq_workbench.panel_object import export_panels
+    from sspq_workbench.freecad.panel_object import export_panels
 
     quads = quad_grid(4, 3, 2400, 1800)  # twelve 600 mm panels
     obj = make_panels(doc, quads, thickness=8.0, boundary_cut="vertical",
@@ -233,7 +234,7 @@ def test_panel_object_sheet_options_reach_the_cut_sheets(freecad, doc, tmp_path)
 
 
 def test_preferences_give_the_task_panel_defaults(freecad):
-    from sspq_workbench import preferences
+    from sspq_workbench.freecad import preferences
 
     group = freecad.ParamGet(preferences.PREFERENCES_PATH)
     saved = {name: group.GetFloat(name, -1.0) for name, _ in preferences.LENGTHS.values()}

@@ -16,14 +16,14 @@ import pytest
 import sspq_workbench as sspq
 from lifted_quad_grids import grid_triangles, lifted_quad_grid, perturb, quad_grid
 from sspq_workbench._native import helper
-from sspq_workbench.cut_sheets import layout_cut_sheets, write_cut_sheets_dxf, write_cut_sheets_svg
+from sspq_workbench.fabrication.cut_sheets import layout_cut_sheets, write_cut_sheets_dxf, write_cut_sheets_svg
 from sspq_workbench.errors import FreeCADMissingError, InvalidMeshError
-from sspq_workbench.fabrication import fabricate
-from sspq_workbench.freecad_import import freecad_modules
-from sspq_workbench.joint_table import joint_table
-from sspq_workbench.panel_geometry import (panel_cuts, panel_names, panel_outlines, panel_planes,
-                                           polygon_area)
-from sspq_workbench.planarize import planarize
+from sspq_workbench.fabrication.fabrication import fabricate
+from sspq_workbench.fabrication.freecad_import import freecad_modules
+from sspq_workbench.fabrication.joint_table import joint_table
+from sspq_workbench.fabrication.panel_geometry import (panel_cuts, panel_names, panel_outlines,
+                                                       panel_planes, polygon_area)
+from sspq_workbench.fabrication.planarize import planarize
 
 
 # --- independent recomputation helpers ---------------------------------------------------
@@ -277,7 +277,7 @@ def test_a_quad_is_split_along_the_diagonal_on_the_surface():
     # The reference is the quad folded along its diagonal 0-2: that diagonal lies on it, the
     # other one 50 mm off; likewise for a non-convex hexagon, ear clipping keeps every
     # triangle inside the polygon.
-    from sspq_workbench.panel_splitting import split_into_triangles
+    from sspq_workbench.fabrication.panel_splitting import split_into_triangles
     V = np.array([[0.0, 0, 0], [1000, 0, 100], [1000, 1000, 0], [0, 1000, 100]])
     quad = sspq.PolygonMesh.from_faces(V, [[0, 1, 2, 3]])
     mesh, split_from = split_into_triangles(quad, [0], V, np.array([[0, 1, 2], [0, 2, 3]]))
@@ -636,8 +636,9 @@ def test_joint_and_node_files(dome_result):
 # --- atomic output, options on the command line ---------------------------------------------
 
 def test_output_is_all_or_nothing(tmp_path, monkeypatch):
-    from sspq_workbench import fabrication
+    import importlib
 
+    fabrication = importlib.import_module("sspq_workbench.fabrication.fabrication")
     quads, V, F = small_case()
     target = tmp_path / "out"
 
@@ -684,7 +685,7 @@ def test_convert_writes_nothing_when_its_last_step_fails(tmp_path, monkeypatch):
 
 def test_sheet_options_on_the_command_line_reach_the_cut_sheets(tmp_path, capsys):
     from sspq_workbench.cli import EXIT_OVERSIZE, main
-    from sspq_workbench.polygon_mesh import write_polygon_mesh
+    from sspq_workbench.mesh.polygon_mesh import write_polygon_mesh
 
     quads, V, F = small_case()  # nine 200 mm panels
     write_polygon_mesh(str(tmp_path / "q.obj"), quads)

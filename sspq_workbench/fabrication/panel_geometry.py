@@ -1,0 +1,317 @@
+"""The glass panels of a polygon mesh: one frame per panel, the cut plane of every panel edge
+(the joints), and each panel's faces and outline. Numpy only.
+
+    planes = panel_planes(mesh)                  # best-fit plane and frame of every face
+    cuts = panel_cuts(mesh, planes, gap=10.0, thickness=10.0)
+    cuts.bottom[f], cuts.top[f]                  # (k, 2) corners of panel f's two faces
+    outlines = panel_outlines(mesh, planes, gap=10.0, thickness=10.0)   # cuts.blank
+    corners = planes.to_3d(f, outlines[f])       # (k, 3) corners of panel f on its plane
+    names = panel_names(mesh.face_count)         # "P0000", "P0001", ...
+
+Panel ids: a panel's id is the index of its face in the PQ mesh (0-based, the order of the
+mesh file), its name "P" and the id zero-padded to the width of the largest id; the same
+in the reports, the STEP file and the cut sheets.
+
+Frame of face f: origin the centroid of its corners, normal the least-squares plane's
+normal oriented along the face's vector area (counter-clockwise corners: for the sample
+shells, upwards), e1 the face's first edge (corner 0 to corner 1) projected into the plane,
+e2 = normal x e1. An outline is counter-clockwise in (e1, e2). The corners of a panel are
+its mesh corners projected onto its plane: a polygon that is not exactly planar cannot be a
+glass face (nor a FreeCAD face). Lengths in the mesh's unit (mm).
+
+Joints: a panel is bounded by its plane (its bottom face), the plane `thickness` above it
+along the normal (its top face) and one cut plane per edge. An edge shared with a
+neighbouring panel is cut on the plane through the edge's midpoint that contains the edge
+and the mean of the two panel normals: the plane that bisects the two panel planes (for
+panels whose planes meet along the edge, exactly the bisector through their intersection).
+Both panels use the same plane, computed from the same numbers, each moved gap / 2 away
+from it to its own side, so neighbouring solids never overlap for any gap >= 0 (at gap 0
+they touch in one face). A boundary edge is cut on the plane through it that contains the
+panel normal (boundary_cut "normal": a square edge) or the vertical, z (boundary_cut
+"vertical": a plumb edge, where the edge is not itself near vertical), moved gap / 2
+inwards. The joint gap is the width of the joint measured normal to the cut plane.
+Each face's corners are where its plane meets the cut planes of two consecutive edges. An
+edge that this turns round on either face (a short edge of a trimmed polygon) is dropped
+from both, as a CAD offset does, so a panel can have fewer corners than its face. The
+panel's outline (its blank, what the cutting table cuts before the edges are ground) is
+per edge the outer of the two faces' edges: the panel projected onto its plane.
+
+Edge angles: the dihedral angle of a joint is the angle between the two panels measured on
+the side their normals point away from (180 degrees: coplanar; below 180 across a ridge, so
+all over a dome whose normals point up); the bevel of a cut face is its angle to the panel
+normal (0: a square edge); a bisecting cut gives each side |180 - dihedral| / 2.
+"""
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from ..errors import InvalidMeshError
+
+BOUNDARY_CUTS = ("normal", "vertical")
+DEFAULT_BOUNDARY_CUT = "normal"
+# With boundary_cut "vertical", a boundary edge is still cut normal to the panel where no
+# vertical plane through it is a usable cut: the edge within this sine of the vertical, or
+# the plumb plane more than MAX_VERTICAL_CUT_BEVEL_DEG off the panel normal (a steep panel).
+MIN_VERTICAL_CUT_SINE = 1e-3
+MAX_VERTICAL_CUT_BEVEL_DEG = 60.0
+
+
+@dataclass(frozen=True)
+class PanelPlanes:
+    """Per face (m rows): origin (centroid), unit normal, in-plane unit axes e1, e2, and the
+    deviation (largest corner distance from the plane), all in the mesh's unit."""
+
+    origin: np.ndarray
+    normal: np.ndarray
+    e1: np.ndarray
+    e2: np.ndarray
+    deviation: np.ndarray
+
+    def to_3d(self, f, outline):
+        """(k, 3) points of the (k, 2) outline given in the frame of face f."""
+        outline = np.asarray(outline, dtype=np.float64)
+        return self.origin[f] + outline[:, :1] * self.e1[f] + outline[:, 1:2] * self.e2[f]
+
+
+def panel_planes(mesh):
+    """The PanelPlanes of the PolygonMesh `mesh`. Raises InvalidMeshError for an invalid
+    mesh or a degenerate face (collinear corners)."""
+    from .._native import helper
+    origin, normal, deviation = helper.polygon_planes(mesh.V, mesh.start, mesh.index)
+    first = mesh.V[mesh.index[mesh.start[:-1] + 1]] - mesh.V[mesh.index[mesh.start[:-1]]]
+    e1 = first - np.einsum("ij,ij->i", first, normal)[:, None] * normal
+    length = np.linalg.norm(e1, axis=1)
+    if np.any(length <= 0):
+        f = int(np.flatnonzero(length <= 0)[0])
+        raise InvalidMeshError(f"face {f} has its first edge along its normal or of length 0")
+    e1 /= length[:, None]
+    return PanelPlanes(origin, normal, e1, np.cross(normal, e1), deviation)
+
+
+def panel_names(count):
+    """Names of `count` panels: "P" and the face index, zero-padded to equal width."""
+    width = len(str(max(count - 1, 0)))
+    return [f"P{f:0{width}d}" for f in range(count)]
+
+
+@dataclass(frozen=True)
+class PanelCuts:
+    """The cut planes of every panel edge and the panels' faces (module docstring).
+
+    Per corner of the mesh (CSR like mesh.index; corner c of face f is edge c -> c + 1):
+    twin (the corner of the face across that edge, edge_twins; -1 on the boundary),
+    neighbour (that face, -1 on the boundary), cut_normal (unit, outwards
+    from the panel), cut_point (a point of the cut plane before the gap: the edge's
+    midpoint), bevel_deg (the cut plane's angle to the panel normal), dihedral_deg (of the
+    joint; nan on the boundary), length (of the mesh edge, mm).
+    Per face f: first_corner[f] (mesh.start[f]), edges (the edge ids c - start[f] kept),
+    bottom and top ((len(edges), 2)
+    corners of the two faces in f's frame, counter-clockwise, corner i where kept edges
+    i - 1 and i meet), blank (the outline), thickness."""
+
+    twin: np.ndarray
+    neighbour: np.ndarray
+    cut_normal: np.ndarray
+    cut_point: np.ndarray
+    bevel_deg: np.ndarray
+    dihedral_deg: np.ndarray
+    length: np.ndarray
+    first_corner: np.ndarray
+    edges: list
+    bottom: list
+    top: list
+    blank: list
+    thickness: float
+
+
+def edge_twins(mesh):
+    """(corners,) per corner c (edge c -> its next corner) the corner of the face across
+    that edge that runs the other way, -1 on the boundary or at an edge of more than two
+    faces."""
+    a = mesh.index
+    b = mesh.index[mesh._next_corner()]
+    key = np.minimum(a, b).astype(np.int64) * len(mesh.V) + np.maximum(a, b)
+    order = np.argsort(key, kind="stable")
+    k = key[order]
+    first = np.r_[True, k[1:] != k[:-1]]
+    count = np.bincount(np.cumsum(first) - 1)
+    lead = np.flatnonzero(first)[count == 2]  # sorted positions of two-face edges
+    twin = np.full(len(a), -1)
+    twin[order[lead]], twin[order[lead + 1]] = order[lead + 1], order[lead]
+    return twin
+
+
+def panel_cuts(mesh, planes, gap=0.0, thickness=0.0, boundary_cut=DEFAULT_BOUNDARY_CUT):
+    """The PanelCuts of the PolygonMesh `mesh` with PanelPlanes `planes`, for a joint gap and
+    a glass thickness in mm (module docstring). Raises InvalidMeshError for a face whose
+    corners cross themselves when laid into its plane, ValueError for a negative or
+    non-finite gap or thickness, an unknown boundary_cut, or a gap so large that a panel
+    would vanish (the message names the panel and its shortest edge)."""
+    gap = check_gap(gap)
+    thickness = float(thickness)
+    if not np.isfinite(thickness) or thickness < 0:
+        raise ValueError(f"the glass thickness must be a length in mm >= 0, got {thickness!r}")
+    if boundary_cut not in BOUNDARY_CUTS:
+        raise ValueError(f"boundary_cut must be one of {', '.join(BOUNDARY_CUTS)}, got "
+                         f"{boundary_cut!r}")
+    names = panel_names(mesh.face_count)
+    _check_simple(mesh, planes, names)
+    face = np.repeat(np.arange(mesh.face_count), mesh.corner_counts())
+    a, b = mesh.V[mesh.index], mesh.V[mesh.index[mesh._next_corner()]]
+    length = np.linalg.norm(b - a, axis=1)
+    t = (b - a) / length[:, None]
+    midpoint = 0.5 * (a + b)
+    twin = edge_twins(mesh)
+    inner = twin >= 0
+    neighbour = np.where(inner, face[twin], -1)
+    normal = planes.normal[face]
+    # the plane through the edge that contains `within`: the mean normal at a joint, the
+    # panel normal or the vertical on the boundary
+    within = normal.copy()
+    within[inner] += planes.normal[neighbour[inner]]
+    if boundary_cut == "vertical":
+        vertical = np.array([0.0, 0.0, 1.0])
+        across = np.cross(t, vertical)
+        size = np.linalg.norm(across, axis=1)
+        with np.errstate(divide="ignore", invalid="ignore"):
+            tilt = np.abs(np.einsum("ij,ij->i", across, normal)) / size
+        plumb = (~inner & (size > MIN_VERTICAL_CUT_SINE) &
+                 (tilt < np.sin(np.radians(MAX_VERTICAL_CUT_BEVEL_DEG))))
+        within[plumb] = vertical
+    m = np.cross(t, within)
+    m /= np.linalg.norm(m, axis=1)[:, None]
+    # outwards from the panel: t x n points out of a counter-clockwise face
+    flip = np.einsum("ij,ij->i", m, np.cross(t, normal)) < 0
+    m[flip] *= -1
+    cos_bevel = np.abs(np.einsum("ij,ij->i", m, normal))
+    bevel = np.degrees(np.arcsin(np.clip(cos_bevel, 0.0, 1.0)))
+    dihedral = np.full(len(a), np.nan)
+    fold = np.einsum("ij,ij->i", normal[inner], planes.normal[neighbour[inner]])
+    # on the side away from the normals: 180 minus the angle between them across a ridge
+    # (the neighbour's centroid below this panel's plane), plus it across a valley
+    side = np.einsum("ij,ij->i", planes.origin[neighbour[inner]] - midpoint[inner], normal[inner])
+    angle = np.degrees(np.arccos(np.clip(fold, -1.0, 1.0)))
+    dihedral[inner] = 180.0 + np.where(side > 0, angle, -angle)
+    edges, bottom, top, blank = [], [], [], []
+    for f, (s, e) in enumerate(zip(mesh.start[:-1], mesh.start[1:])):
+        kept, faces = _panel_faces(planes, f, m[s:e], midpoint[s:e], gap, thickness, names[f],
+                                   length[s:e])
+        edges.append(kept)
+        bottom.append(faces[0])
+        top.append(faces[1])
+        blank.append(faces[2])
+    return PanelCuts(twin, neighbour, m, midpoint, bevel, dihedral, length,
+                     mesh.start[:-1].copy(), edges, bottom, top, blank, thickness)
+
+
+def panel_outlines(mesh, planes, gap=0.0, thickness=0.0, boundary_cut=DEFAULT_BOUNDARY_CUT):
+    """Per face, the (k, 2) corners of its glass outline in its frame (mm): panel_cuts'
+    blank. With thickness 0 (or coplanar neighbours and square edges) it is the mesh
+    corners projected onto the plane with each edge moved inwards by gap / 2. Raises as
+    panel_cuts."""
+    return panel_cuts(mesh, planes, gap, thickness, boundary_cut).blank
+
+
+def _check_simple(mesh, planes, names):
+    crossed = []
+    for f, (a, b) in enumerate(zip(mesh.start[:-1], mesh.start[1:])):
+        P = mesh.V[mesh.index[a:b]] - planes.origin[f]
+        if not is_simple_polygon(np.c_[P @ planes.e1[f], P @ planes.e2[f]]):
+            crossed.append(names[f])
+    if crossed:
+        raise InvalidMeshError(
+            f"{len(crossed)} panels cross themselves when laid into their planes ("
+            f"{', '.join(crossed[:5])}{', ...' if len(crossed) > 5 else ''}): no glass panel "
+            "can have such an outline; where a PQ mesh is far from planar, planarisation can "
+            "fold narrow panels")
+
+
+def _panel_faces(planes, f, m, point, gap, thickness, name, lengths):
+    """(kept edge ids, (bottom, top, blank)) of face f: its cut planes (unit outward normals
+    m (k, 3) through `point` (k, 3)) met with its plane at heights 0 and thickness, each
+    moved gap / 2 inwards, as lines in f's frame."""
+    e1, e2, n, o = planes.e1[f], planes.e2[f], planes.normal[f], planes.origin[f]
+    q = np.c_[m @ e1, m @ e2]     # the lines' normals in the frame (not unit: cos of the bevel)
+    size = np.linalg.norm(q, axis=1)
+    q /= size[:, None]
+    u = np.c_[-q[:, 1], q[:, 0]]  # counter-clockwise along the outline
+    r = (np.einsum("ij,ij->i", m, point - o) - gap / 2) / size
+    lift = (m @ n) / size         # the line's outward shift per mm of height
+    offsets = (r, r - thickness * lift, np.maximum(r, r - thickness * lift))
+    active = list(range(len(m)))
+    while True:
+        polygons = [_meet_lines(q * d[:, None], u, active) for d in offsets]
+        kept = [np.einsum("ij,ij->i", np.roll(p, -1, axis=0) - p, u[active])
+                for p in polygons]
+        worst = np.min(kept, axis=0)
+        i = int(np.argmin(worst))
+        if worst[i] > 1e-9 * lengths.max():
+            break
+        if len(active) == 3:
+            polygons = None
+            break
+        del active[i]
+    if polygons is None or not all(is_simple_polygon(p) for p in polygons):
+        raise ValueError(f"a joint gap of {gap:g} mm is too large for panel {name}: its "
+                         f"outline would vanish (its shortest edge is {lengths.min():.1f} mm)")
+    return np.array(active), polygons
+
+
+def _meet_lines(base, u, active):
+    """Corners of the polygon of the lines (base[i], u[i]), i in `active`: corner j where
+    line active[j - 1] meets line active[j]."""
+    return np.array([_meet(base[a], u[a], base[b], u[b])
+                     for a, b in zip(active[-1:] + active[:-1], active)])
+
+
+def is_simple_polygon(outline):
+    """True if no two non-neighbouring edges of the closed (k, 2) outline meet and it turns
+    counter-clockwise."""
+    a = outline
+    b = np.roll(outline, -1, axis=0)
+    k = len(a)
+    i, j = np.triu_indices(k, 2)
+    keep = (j - i) != k - 1
+    i, j = i[keep], j[keep]
+
+    def side(p, q, r):
+        return (q[..., 0] - p[..., 0]) * (r[..., 1] - p[..., 1]) - \
+               (q[..., 1] - p[..., 1]) * (r[..., 0] - p[..., 0])
+
+    crosses = ((side(a[i], b[i], a[j]) * side(a[i], b[i], b[j]) <= 0) &
+               (side(a[j], b[j], a[i]) * side(a[j], b[j], b[i]) <= 0))
+    return not crosses.any() and polygon_area(outline) > 0
+
+
+def polygon_area(outline):
+    """Area of a (k, 2) counter-clockwise outline (shoelace)."""
+    x, y = outline[:, 0], outline[:, 1]
+    return 0.5 * float(np.dot(x, np.roll(y, -1)) - np.dot(y, np.roll(x, -1)))
+
+
+def edge_lengths(points):
+    """(k,) lengths of the closed polygon's edges, corner c to corner c + 1; points (k, 2)
+    or (k, 3)."""
+    return np.linalg.norm(np.roll(points, -1, axis=0) - points, axis=1)
+
+
+def check_gap(gap):
+    """gap as a float; ValueError unless it is a finite length >= 0 (mm)."""
+    try:
+        gap = float(gap)
+    except (TypeError, ValueError):
+        raise ValueError(f"the joint gap must be a length in mm >= 0, got {gap!r}") from None
+    if not np.isfinite(gap) or gap < 0:
+        raise ValueError(f"the joint gap must be a length in mm >= 0, got {gap!r}")
+    return gap
+
+
+def _meet(pa, a, pb, b):
+    """Where the line through pa along a meets the line through pb along b (pb if they are
+    parallel: the two edges continue each other)."""
+    cross = a[0] * b[1] - a[1] * b[0]
+    if abs(cross) < 1e-9:
+        return pb
+    d = pb - pa
+    return pa + (d[0] * b[1] - d[1] * b[0]) / cross * a
