@@ -307,8 +307,9 @@ def check_edit_and_undo(doc, remesh_obj, panels):
     volume = panels.Shape.Volume
     panel.form.thicknessBox.setValue(24.0)
     click_task_button(OK)
-    check(abs(panels.Shape.Volume / volume - 2.0) < 1e-6 and doc.UndoNames[0] == "Build panels",
-          f"OK with twice the thickness doubles the glass volume "
+    # about twice: the joints' bevelled faces make the volume grow a little faster (0.17%)
+    check(abs(panels.Shape.Volume / volume - 2.0) < 2e-2 and doc.UndoNames[0] == "Build panels",
+          f"OK with twice the thickness about doubles the glass volume "
           f"({panels.Shape.Volume / volume:.4f})")
 
 
