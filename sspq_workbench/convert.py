@@ -21,11 +21,14 @@ import os
 import time
 from dataclasses import dataclass
 
+from .fabrication.cut_sheets import (DEFAULT_KERF, DEFAULT_MARGIN, DEFAULT_SHEET,
+                                      check_sheet_options)
 from .fabrication.fabrication import MM_PER_UNIT, fabricate
-from .mesh.mesh_arrays import as_triangle_mesh
+from .fabrication.output_folder import staged_output
 from .fabrication.panel_report import GLASS_DENSITY, write_report_json
 from .fabrication.panel_solids import DEFAULT_GAP, DEFAULT_THICKNESS
 from .fabrication.planarize import DEFAULT_TOLERANCE
+from .mesh.mesh_arrays import as_triangle_mesh
 from .mesh.polygon_mesh import PolygonMesh
 from .progress import as_progress
 from .remesh.remesh import remesh
@@ -66,7 +69,8 @@ def _read_shell(source):
 
 def convert(source, out_dir, panel_size=None, thickness=DEFAULT_THICKNESS, gap=DEFAULT_GAP,
             tolerance=DEFAULT_TOLERANCE, split_distance=None, units="mm", field="conjugate",
-            surface="smooth", step=True, progress=None):
+            surface="smooth", sheet_size=DEFAULT_SHEET, sheet_margin=DEFAULT_MARGIN,
+            kerf=DEFAULT_KERF, step=True, progress=None):
     """Turn the shell `source` (see _read_shell) into glass panels written to `out_dir`:
     quads.obj, panels.step, report.json, report.csv, report.html, cutsheets.dxf and
     cutsheets.svg, all in mm. panel_size: target panel edge length in mm (default: about
@@ -74,11 +78,14 @@ def convert(source, out_dir, panel_size=None, thickness=DEFAULT_THICKNESS, gap=D
     that cannot be planar with their corners this close to the shell are split into
     triangles (None: the span / 500; see planarize); units: the input's length
     unit ("mm" or "m"); field: "conjugate" or "principal"; surface: "smooth" or "facets"
-    (the reference surface, see sspq_workbench.remesh). Returns a ConvertResult.
-    Raises InvalidMeshError, ParameterisationError, ValueError or FreeCADMissingError with
-    a message that says what to change; nothing is written before the panels exist."""
+    (the reference surface, see sspq_workbench.remesh); sheet_size (w, h), sheet_margin and
+    kerf (mm): the stock glass sheets of the cut sheets (fabricate). Returns a
+    ConvertResult. Raises InvalidMeshError, ParameterisationError, ValueError or
+    FreeCADMissingError with a message that says what to change; the files appear in
+    out_dir all together at the end, and on an error out_dir is as it was."""
     if units not in MM_PER_UNIT:
         raise ValueError(f"units must be one of {', '.join(MM_PER_UNIT)}, got {units!r}")
+    check_sheet_options(sheet_size, sheet_margin, kerf)  # before the work, not after it
     progress = as_progress(progress)
     timings = {}
     with progress.run(STAGES):
@@ -97,20 +104,35 @@ def convert(source, out_dir, panel_size=None, thickness=DEFAULT_THICKNESS, gap=D
 
         progress.stage("fabricate")
         clock = time.perf_counter()
-        fabricated = fabricate(remeshed.quads, V, F, out_dir=out_dir, thickness=thickness,
-                               gap=gap, tolerance=tolerance, split_distance=split_distance,
-                               step=step, surface=remeshed.reference)
-        timings["fabricate"] = time.perf_counter() - clock
+        with staged_output(out_dir) as staging:
+            fabricated = fabricate(remeshed.quads, V, F, out_dir=staging, thickness=thickness,
+                                   gap=gap, tolerance=tolerance, split_distance=split_distance,
+                                   sheet_size=sheet_size, sheet_margin=sheet_margin, kerf=kerf,
+                                   step=step, surface=remeshed.reference)
+            timings["fabricate"] = time.perf_counter() - clock
+            summary = _checked_summary(V, F, fabricated, remeshed, panel_size, field,
+                                       thickness, progress, timings)
+            # fabricate wrote the panels' report; add the remesh and the checks to it.
+            write_report_json(fabricated.files["json"], summary, fabricated.panels,
+                              fabricated.joints, fabricated.nodes)
+    files = {key: os.path.join(out_dir, os.path.basename(path))
+             for key, path in fabricated.files.items()}
+    return ConvertResult(remeshed, fabricated, summary, files)
 
-        progress.stage("self_support")
-        clock = time.perf_counter()
-        shell_check = check_self_supporting(V, F, material="shell")
-        panel_checks = {
-            key: check_self_supporting(fabricated.mesh.V, fabricated.mesh.faces(),
-                                       material="glass", thickness=thickness,
-                                       density=GLASS_DENSITY, panel_diagonals=plates)
-            for key, plates in (("panels", False), ("panels_as_plates", True))}
-        timings["self_support"] = time.perf_counter() - clock
+
+def _checked_summary(V, F, fabricated, remeshed, panel_size, field, thickness, progress,
+                     timings):
+    """report.json's contents: the fabrication summary with the remesh measures and the
+    self-support checks of the shell and of the panels."""
+    progress.stage("self_support")
+    clock = time.perf_counter()
+    shell_check = check_self_supporting(V, F, material="shell")
+    panel_checks = {
+        key: check_self_supporting(fabricated.mesh.V, fabricated.mesh.faces(),
+                                   material="glass", thickness=thickness,
+                                   density=GLASS_DENSITY, panel_diagonals=plates)
+        for key, plates in (("panels", False), ("panels_as_plates", True))}
+    timings["self_support"] = time.perf_counter() - clock
 
     summary = dict(fabricated.summary)
     summary["panel_size_mm"] = float(panel_size)
@@ -122,6 +144,4 @@ def convert(source, out_dir, panel_size=None, thickness=DEFAULT_THICKNESS, gap=D
     summary["timings_s"] = dict(fabricated.summary["timings_s"],
                                 **{f"remesh_{k}": v for k, v in remeshed.timings.items()},
                                 **timings)
-    # fabricate wrote the panels' report; add the remesh and the checks to it.
-    write_report_json(fabricated.files["json"], summary, fabricated.panels)
-    return ConvertResult(remeshed, fabricated, summary, dict(fabricated.files))
+    return summary

@@ -14,11 +14,15 @@ Properties (lengths in mm):
              Mesh::Feature): the Quads properties are the input PQ mesh, planarised against
              the shell. The reference surface is the remesh's (its Surface property, for its
              PanelSize), or for a shell the smooth one (reference_surface). Empty: the panels are made from the Quads as they are.
-  Thickness  glass thickness (default 10 mm); JointGap  gap between neighbouring panels
-             (default 0; each panel shrinks by half of it along its edges);
+  Thickness  glass thickness (default 10 mm); JointGap  joint width between neighbouring
+             panels (default 10 mm; each panel edge is cut on the plane that bisects the two
+             panels, half the gap to each side; panel_geometry);
   Tolerance  largest allowed corner distance from a panel's plane (default 0.5 mm);
   SplitDistance  largest corner distance from the shell before a panel is split into triangles
              (default 0: the shell's span / 500; planarize).
+  BoundaryCut  how boundary edges are cut: "normal" (square to the panel) or "vertical".
+  SheetWidth, SheetHeight, SheetMargin, Kerf  the stock glass sheets the cut sheets nest
+             the panels on (cut_sheets; default 6000 x 3210 mm, 20 mm margin, 10 mm kerf).
   InputVertices, FaceStart, FaceCorners  the input PQ mesh (PolygonMesh in CSR form).
   Outputs: Vertices, PanelStart, PanelCorners (the planarised mesh: the input's faces, some
   maybe split into triangles, see SplitDistance), Deviation (mm per panel, after
@@ -31,18 +35,21 @@ and in one line of the Report view.
 
 Reports and files of a panel object (what the workbench's Planarity report and Export
 commands call):
-    result, paths, sheet = write_planarity_report(doc, panels, "out/report")
-        # report.json, report.csv, report.html and a spreadsheet; result.summary, ...
+    result, paths, sheets = write_planarity_report(doc, panels, "out/report")
+        # report.json, .csv, .html, joints.csv, nodes.csv and two spreadsheets (panels;
+        # joints and nodes); result.summary, ...
     paths = export_panels(panels, "out/export")   # panels.step, cutsheets.dxf, .svg
 """
 
 import numpy as np
 
 from ..errors import SSPQError
-from . import view_providers
-from .feature_proxy import RESULT, RecomputedFeature, add_property
+from ..fabrication.cut_sheets import DEFAULT_KERF, DEFAULT_MARGIN, DEFAULT_SHEET
+from ..fabrication.panel_geometry import BOUNDARY_CUTS, DEFAULT_BOUNDARY_CUT
 from ..fabrication.panel_solids import DEFAULT_GAP, DEFAULT_THICKNESS
 from ..fabrication.planarize import DEFAULT_TOLERANCE
+from . import view_providers
+from .feature_proxy import RESULT, RecomputedFeature, add_property
 from .remesh_object import is_remesh, remesh_quads, store_polygon_mesh, stored_polygon_mesh
 
 PROXY_TYPE = "SSPQ::PanelSet"
@@ -62,8 +69,8 @@ class PanelSet(RecomputedFeature):
                      "surface of the planarisation")
         add_property(obj, "App::PropertyLength", "Thickness", "Panels", "Glass thickness")
         add_property(obj, "App::PropertyLength", "JointGap", "Panels",
-                     "Gap between neighbouring panels; each panel shrinks by half of it along "
-                     "its edges, in its plane")
+                     "Joint width between neighbouring panels; each edge is cut on the plane "
+                     "that bisects the two panels, half of the gap to each side")
         add_property(obj, "App::PropertyLength", "Tolerance", "Panels",
                      "Largest allowed distance of a panel corner from the panel's best-fit "
                      "plane")
@@ -71,6 +78,16 @@ class PanelSet(RecomputedFeature):
                      "Largest distance of a panel corner from the shell: panels that cannot "
                      "be planar that close to it, or not within the tolerance at all, are split "
                      "into triangles (0: the shell's span / 500)")
+        add_property(obj, "App::PropertyEnumeration", "BoundaryCut", "Panels",
+                     "How the boundary edges are cut: normal (square to the panel) or "
+                     "vertical; joints are cut on the plane that bisects the two panels",
+                     value=list(BOUNDARY_CUTS), default=DEFAULT_BOUNDARY_CUT)
+        for name, doc, default in (
+                ("SheetWidth", "Width of the stock glass sheet", DEFAULT_SHEET[0]),
+                ("SheetHeight", "Height of the stock glass sheet", DEFAULT_SHEET[1]),
+                ("SheetMargin", "Trim along the sheet's edges", DEFAULT_MARGIN),
+                ("Kerf", "Spacing between panels on a sheet", DEFAULT_KERF)):
+            add_property(obj, "App::PropertyLength", name, "Cut sheets", doc, default=default)
         add_property(obj, "App::PropertyVectorList", "InputVertices", "Quads",
                      "Vertices of the input PQ mesh")
         add_property(obj, "App::PropertyIntegerList", "FaceStart", "Quads",
@@ -150,7 +167,8 @@ def rebuild_panels(obj, progress=None):
         else:
             mesh, status = quads, "no Source shell: panels made from the input quads as they are"
         progress.stage("solids")
-        shape, planes = build_panel_shape(mesh, obj.Thickness.Value, obj.JointGap.Value)
+        shape, planes = build_panel_shape(mesh, obj.Thickness.Value, obj.JointGap.Value,
+                                          obj.BoundaryCut)
         progress.check()
     obj.Status = status
     obj.Shape = shape
@@ -185,10 +203,14 @@ def is_panels(obj):
 
 
 def make_panels(doc, remesh_obj, thickness=DEFAULT_THICKNESS, gap=DEFAULT_GAP,
-                tolerance=DEFAULT_TOLERANCE, split_distance=None, name="Panels"):
+                tolerance=DEFAULT_TOLERANCE, split_distance=None,
+                boundary_cut=DEFAULT_BOUNDARY_CUT, sheet_width=DEFAULT_SHEET[0],
+                sheet_height=DEFAULT_SHEET[1], sheet_margin=DEFAULT_MARGIN, kerf=DEFAULT_KERF,
+                name="Panels"):
     """Add the glass panels of the remesh object `remesh_obj` (remesh_object.make_remesh)
     to `doc`, linked to it, and recompute them; returns the panel object. Lengths in mm;
-    split_distance None or 0: the shell's span / 500 (planarize).
+    split_distance None or 0: the shell's span / 500 (planarize); boundary_cut and the
+    sheet: the properties of the module docstring.
     Raises SSPQError when remesh_obj is not a remesh object with a
     panel mesh, ValueError or InvalidMeshError for bad parameters (the object is removed
     again); the caller opens and commits the undo transaction."""
@@ -201,7 +223,9 @@ def make_panels(doc, remesh_obj, thickness=DEFAULT_THICKNESS, gap=DEFAULT_GAP,
     try:
         obj = panels.make_panels(
             doc, remesh_quads(remesh_obj), source=remesh_obj, thickness=thickness, gap=gap,
-            tolerance=tolerance, split_distance=split_distance, name=name)
+            tolerance=tolerance, split_distance=split_distance, boundary_cut=boundary_cut,
+            sheet_size=(sheet_width, sheet_height), sheet_margin=sheet_margin, kerf=kerf,
+            name=name)
     except BaseException:
         for added in {o.Name for o in doc.Objects} - before:
             doc.removeObject(added)
@@ -211,7 +235,7 @@ def make_panels(doc, remesh_obj, thickness=DEFAULT_THICKNESS, gap=DEFAULT_GAP,
     return obj
 
 
-REPORT_FILES = ("report.json", "report.csv", "report.html")
+REPORT_FILES = ("report.json", "report.csv", "joints.csv", "nodes.csv", "report.html")
 EXPORT_FILES = ("panels.step", "cutsheets.dxf", "cutsheets.svg")
 
 
@@ -228,42 +252,58 @@ def planarity_report(obj):
     return fabricate(quads, reference.input_V, reference.input_F,
                      thickness=obj.Thickness.Value, gap=obj.JointGap.Value,
                      tolerance=obj.Tolerance.Value, split_distance=split_distance(obj),
-                     surface=reference)
+                     boundary_cut=obj.BoundaryCut, surface=reference,
+                     **sheet_options(obj))
+
+
+def sheet_options(obj):
+    """The panel object's stock sheet as fabricate's keyword arguments."""
+    return {"sheet_size": (obj.SheetWidth.Value, obj.SheetHeight.Value),
+            "sheet_margin": obj.SheetMargin.Value, "kerf": obj.Kerf.Value}
 
 
 def write_planarity_report(doc, obj, out_dir, progress=None):
-    """Write report.json, report.csv and report.html of the panel object `obj` into
-    `out_dir` (made if missing), add the per-panel table to `doc` as a spreadsheet and
-    colour the panels by deviation. Returns (FabricationResult, {file name: path},
-    spreadsheet). Raises SSPQError, ValueError or OSError; the caller opens and commits the
-    undo transaction."""
+    """Write REPORT_FILES of the panel object `obj` into `out_dir` (all or none; made if
+    missing), add the per-panel table and the joint and node tables to `doc` as two
+    spreadsheets and colour the panels by deviation. Returns (FabricationResult,
+    {file name: path}, (panel spreadsheet, joint spreadsheet)). Raises SSPQError, ValueError
+    or OSError; the caller opens and commits the undo transaction."""
     import os
 
+    from ..fabrication.joint_table import JOINT_COLUMNS, NODE_COLUMNS, write_table_csv
+    from ..fabrication.output_folder import staged_output
     from ..fabrication.panel_report import write_report_csv, write_report_html, write_report_json
-    from .panels import color_panels_by_deviation, make_report_spreadsheet
     from ..progress import as_progress
+    from .panels import color_panels_by_deviation, make_joint_spreadsheet, make_report_spreadsheet
 
     progress = as_progress(progress)
     with progress.run(["planarize", "files", "spreadsheet"]):
         progress.stage("planarize")
         result = planarity_report(obj)
         progress.stage("files")
-        os.makedirs(out_dir, exist_ok=True)
+        with staged_output(out_dir) as staging:
+            staged = {name: os.path.join(staging, name) for name in REPORT_FILES}
+            write_report_json(staged["report.json"], result.summary, result.panels,
+                              result.joints, result.nodes)
+            write_report_csv(staged["report.csv"], result.panels)
+            write_table_csv(staged["joints.csv"], result.joints.records(), JOINT_COLUMNS)
+            write_table_csv(staged["nodes.csv"], result.nodes.records(), NODE_COLUMNS)
+            write_report_html(staged["report.html"], result.summary, result.panels, result.mesh)
         paths = {name: os.path.join(out_dir, name) for name in REPORT_FILES}
-        write_report_json(paths["report.json"], result.summary, result.panels)
-        write_report_csv(paths["report.csv"], result.panels)
-        write_report_html(paths["report.html"], result.summary, result.panels, result.mesh)
         progress.stage("spreadsheet")
         sheet = make_report_spreadsheet(doc, result.panels, result.summary)
         sheet.Label = f"{obj.Label}: planarity report"
+        joint_sheet = make_joint_spreadsheet(doc, result.joints, result.nodes)
+        joint_sheet.Label = f"{obj.Label}: joints and nodes"
         color_panels_by_deviation(obj)
-    return result, paths, sheet
+    return result, paths, (sheet, joint_sheet)
 
 
 def export_panels(obj, out_dir, progress=None):
     """Write the panel object's solids to out_dir/panels.step (one named solid per panel)
     and its glass outlines, laid flat on sheets, to cutsheets.dxf and cutsheets.svg.
-    Returns {file name: path}. Raises ValueError (a panel larger than a sheet) or OSError."""
+    Returns {file name: path}; panels larger than a sheet are drawn apart, in red (cut_sheets).
+    Raises OSError."""
     import os
 
     from ..fabrication.cut_sheets import layout_cut_sheets, write_cut_sheets_dxf, write_cut_sheets_svg
@@ -274,10 +314,14 @@ def export_panels(obj, out_dir, progress=None):
     progress = as_progress(progress)
     names = list(obj.PanelNames)
     with progress.run(["cut_sheets", "step"]):
-        progress.stage("cut_sheets")   # first: a panel too large for a sheet fails early
+        progress.stage("cut_sheets")
         mesh = output_quads(obj)
         planes = panel_planes(mesh)
-        layout = layout_cut_sheets(panel_outlines(mesh, planes, obj.JointGap.Value), names)
+        outlines = panel_outlines(mesh, planes, obj.JointGap.Value, obj.Thickness.Value,
+                                  obj.BoundaryCut)
+        options = sheet_options(obj)
+        layout = layout_cut_sheets(outlines, names, options["sheet_size"],
+                                   options["sheet_margin"], options["kerf"])
         os.makedirs(out_dir, exist_ok=True)
         paths = {name: os.path.join(out_dir, name) for name in EXPORT_FILES}
         write_cut_sheets_dxf(paths["cutsheets.dxf"], layout)

@@ -9,7 +9,9 @@ Each panel makes a stage's parametric object from its input, or edits an existin
   count, shell area / h^2; field mode; eps; smoothing strength = alignment; reference
   surface, smooth or facets; remesh_object.make_remesh);
 - PanelsTaskPanel: the glass panels of a PQ mesh (thickness, joint gap, planarity
-  tolerance, split distance (0: the span / 500); panel_object.make_panels).
+  tolerance, split distance (0: the span / 500), boundary cut; the stock sheet of the cut
+  sheets: width, height, margin, kerf; panel_object.make_panels). The joint gap, boundary
+  cut and sheet start from the preferences page (sspq_workbench.freecad.preferences).
 Lengths are shown and stored in mm, FreeCAD's internal unit.
 
 The panel opens an undo transaction when it is shown; OK runs the stage with FreeCAD's
@@ -25,12 +27,12 @@ import FreeCAD
 import FreeCADGui
 
 import sspq_workbench
-from sspq_workbench.freecad import field_object, panel_object, remesh_object
-from sspq_workbench.field.conjugate_field import MODES
 from sspq_workbench.curvature.curvature import METHODS as CURVATURE_METHODS
-from sspq_workbench.mesh.reference_surface import SURFACES
+from sspq_workbench.field.conjugate_field import MODES
+from sspq_workbench.freecad import field_object, panel_object, preferences, remesh_object
 from sspq_workbench.gui.progress import FreeCADProgress
 from sspq_workbench.gui.transactions import ANTICIPATED, abort, report_error
+from sspq_workbench.mesh.reference_surface import SURFACES
 
 UI_DIR = os.path.join(
     os.path.dirname(os.path.dirname(os.path.abspath(sspq_workbench.__file__))),
@@ -269,11 +271,18 @@ class PanelsTaskPanel(ParametricStagePanel):
     window_title = "SSPQ glass panels"
     properties = {"thickness": ("thicknessBox", "Thickness"), "gap": ("gapBox", "JointGap"),
                   "tolerance": ("toleranceBox", "Tolerance"),
-                  "split_distance": ("splitDistanceBox", "SplitDistance")}
+                  "split_distance": ("splitDistanceBox", "SplitDistance"),
+                  "boundary_cut": ("boundaryCutBox", "BoundaryCut"),
+                  "sheet_width": ("sheetWidthBox", "SheetWidth"),
+                  "sheet_height": ("sheetHeightBox", "SheetHeight"),
+                  "sheet_margin": ("sheetMarginBox", "SheetMargin"),
+                  "kerf": ("kerfBox", "Kerf")}
+    choices = {"boundaryCutBox": panel_object.BOUNDARY_CUTS}
 
     def defaults(self):
-        return {"thickness": panel_object.DEFAULT_THICKNESS, "gap": panel_object.DEFAULT_GAP,
-                "tolerance": panel_object.DEFAULT_TOLERANCE, "split_distance": 0.0}
+        return {"thickness": panel_object.DEFAULT_THICKNESS,
+                "tolerance": panel_object.DEFAULT_TOLERANCE, "split_distance": 0.0,
+                **preferences.panel_defaults()}  # gap, boundary cut, sheet
 
     def describe(self):
         source = self.input_obj if self.edited_obj is None else self.edited_obj.Source

@@ -9,13 +9,14 @@ import pytest
 import sspq_workbench as sspq
 from lifted_quad_grids import grid_triangles, lifted_quad_grid, perturb, quad_grid
 from sspq_workbench.fabrication.fabrication import fabricate
-from sspq_workbench.mesh.freecad_mesh import add_mesh_object
 from sspq_workbench.fabrication.panel_export import ASSEMBLY_NAME, export_step, step_product_names
-from sspq_workbench.fabrication.panel_geometry import panel_names, panel_outlines, panel_planes
-from sspq_workbench.freecad.panel_object import PROXY_TYPE, input_quads, output_quads
+from sspq_workbench.fabrication.panel_geometry import (panel_cuts, panel_names, panel_outlines,
+                                                       panel_planes, polygon_area)
 from sspq_workbench.fabrication.panel_solids import panel_solids
-from sspq_workbench.freecad.panels import face_colors, make_panels, make_report_spreadsheet
 from sspq_workbench.fabrication.planarize import planarize
+from sspq_workbench.freecad.panel_object import PROXY_TYPE, input_quads, output_quads
+from sspq_workbench.freecad.panels import face_colors, make_panels, make_report_spreadsheet
+from sspq_workbench.mesh.freecad_mesh import add_mesh_object
 
 
 @pytest.fixture(scope="module")
@@ -43,13 +44,17 @@ def test_step_has_one_valid_named_solid_per_panel(freecad, dome_case, tmp_path):
     assert step_product_names(step) == [ASSEMBLY_NAME] + names
     shape = Part.read(str(step))
     assert len(shape.Solids) == result.mesh.face_count
-    for solid, outline in zip(shape.Solids, result.outlines):
+    cuts = result.cuts
+    for f, (solid, outline) in enumerate(zip(shape.Solids, result.outlines)):
         assert solid.isValid()
         assert len(solid.Faces) == len(outline) + 2
         assert all(face.Surface.TypeId == "Part::GeomPlane" for face in solid.Faces)
         assert solid_thickness(solid) == pytest.approx(12.0, rel=1e-6)
-        area = 0.5 * abs(np.cross(outline, np.roll(outline, -1, axis=0)).sum())
-        assert solid.Volume == pytest.approx(area * 12.0, rel=1e-6)
+        # a prismatoid: V = h / 6 (A_bottom + 4 A_middle + A_top)
+        bottom, top = cuts.bottom[f], cuts.top[f]
+        areas = [polygon_area(p) for p in (bottom, (bottom + top) / 2, top)]
+        assert solid.Volume == pytest.approx(12.0 / 6 * (areas[0] + 4 * areas[1] + areas[2]),
+                                             rel=1e-6)
     summary = json.loads((tmp_path / "report.json").read_text())
     assert "solids" in summary["timings_s"] and "step" in summary["timings_s"]
 
@@ -57,17 +62,44 @@ def test_step_has_one_valid_named_solid_per_panel(freecad, dome_case, tmp_path):
 def test_panel_solids_lie_on_the_panel_planes(freecad, dome_case):
     quads, V, F = dome_case
     planes = panel_planes(quads)
-    outlines = panel_outlines(quads, planes, gap=0.0)
-    solids = panel_solids(planes, outlines, thickness=8.0)
+    solids = panel_solids(planes, panel_cuts(quads, planes, gap=0.0, thickness=8.0))
     for f, solid in enumerate(solids):
         bottom = min(solid.Faces, key=lambda face: face.CenterOfMass.dot(
             freecad.Vector(*planes.normal[f])))
         for vertex in bottom.Vertexes:
             p = np.array([vertex.X, vertex.Y, vertex.Z])
             assert abs((p - planes.origin[f]) @ planes.normal[f]) < 1e-9
-        # The glass lies on the side the normal points to.
+        # The glass lies on the side the normal points to (the bevels move the centre of
+        # mass off mid-thickness by far less than the thickness).
         assert (np.array(solid.CenterOfMass) - planes.origin[f]) @ planes.normal[f] == \
-            pytest.approx(4.0, rel=1e-6)
+            pytest.approx(4.0, rel=0.05)
+
+
+@pytest.mark.parametrize("gap", [0.0, 10.0])
+def test_neighbouring_panel_solids_never_overlap(freecad, dome_case, gap):
+    # OCCT's boolean common of every pair of neighbouring solids has no volume, on the
+    # dome's panels (folded 3 to 6 degrees at the joints) with 40 mm glass and on two
+    # panels folded 30 degrees.
+    quads, V, F = dome_case
+    for mesh in (quads, folded_pair(30.0)):
+        planes = panel_planes(mesh)
+        cuts = panel_cuts(mesh, planes, gap=gap, thickness=40.0)
+        solids = panel_solids(planes, cuts)
+        pairs = {tuple(sorted((f, g))) for f, g in zip(
+            np.repeat(np.arange(mesh.face_count), mesh.corner_counts()), cuts.neighbour)
+            if g >= 0}
+        assert len(pairs) >= 1
+        for f, g in sorted(pairs):
+            assert solids[f].common(solids[g]).Volume < 1e-6, (f, g)
+            if gap > 0:
+                assert solids[f].distToShape(solids[g])[0] >= gap * 0.999
+
+
+def folded_pair(fold_deg):
+    drop = 1000.0 * np.tan(np.radians(fold_deg))
+    V = np.array([[0, 0, 0], [1000, 0, 0], [1000, 800, 0], [0, 800, 0],
+                  [2000, 0, -drop], [2000, 800, -drop]], float)
+    return sspq.PolygonMesh.from_faces(V, [[0, 1, 2, 3], [1, 4, 5, 2]])
 
 
 def test_panel_object_recomputes_and_survives_save(freecad, doc, dome_case, tmp_path):
@@ -96,7 +128,8 @@ def test_panel_object_recomputes_and_survives_save(freecad, doc, dome_case, tmp_
     volume = obj.Shape.Volume
     obj.Thickness = 20.0
     doc.recompute()
-    assert obj.Shape.Volume == pytest.approx(2 * volume, rel=1e-9)
+    # about twice the glass: the bevelled edges (a few degrees on this dome) add 0.14%
+    assert obj.Shape.Volume == pytest.approx(2 * volume, rel=1e-2)
     obj.Tolerance = 0.2
     doc.recompute()
     assert max(obj.Deviation) <= 0.2
@@ -182,3 +215,50 @@ def test_export_step_names_every_solid(freecad, tmp_path):
     export_step(tmp_path / "boxes.step", boxes, ["first", "second", "it's"])
     assert step_product_names(tmp_path / "boxes.step") == [ASSEMBLY_NAME, "first", "second", "it's"]
     assert freecad.listDocuments() == {} or ASSEMBLY_NAME not in freecad.listDocuments()
+
+
+def test_panel_object_sheet_options_reach_the_cut_sheets(freecad, doc, tmp_path):
+    from sspq_workbench.freecad.panel_object import export_panels
+
+    quads = quad_grid(4, 3, 2400, 1800)  # twelve 600 mm panels
+    obj = make_panels(doc, quads, thickness=8.0, boundary_cut="vertical",
+                      sheet_size=(1500, 1300), sheet_margin=25, kerf=5)
+    assert (obj.SheetWidth.Value, obj.SheetHeight.Value, obj.SheetMargin.Value,
+            obj.Kerf.Value, obj.BoundaryCut) == (1500, 1300, 25, 5, "vertical")
+    paths = export_panels(obj, str(tmp_path))
+    text = open(paths["cutsheets.dxf"]).read()
+    # 590 mm blanks (10 mm gap): 2 x 2 on a 1450 x 1250 mm usable sheet, 3 sheets
+    assert "sheet 3 of 3: " in text and "sheet 4 of" not in text
+    with pytest.raises(ValueError, match="kerf must be a length in mm >= 0"):
+        make_panels(doc, quads, kerf=-1)
+
+
+def test_preferences_give_the_task_panel_defaults(freecad):
+    from sspq_workbench.freecad import preferences
+
+    group = freecad.ParamGet(preferences.PREFERENCES_PATH)
+    saved = {name: group.GetFloat(name, -1.0) for name, _ in preferences.LENGTHS.values()}
+    saved_cut = group.GetInt(preferences.BOUNDARY_CUT, -1)
+    try:
+        for name, _ in preferences.LENGTHS.values():
+            group.RemFloat(name)
+        group.RemInt(preferences.BOUNDARY_CUT)
+        assert preferences.panel_defaults() == {
+            "gap": 10.0, "boundary_cut": "normal", "sheet_width": 6000.0,
+            "sheet_height": 3210.0, "sheet_margin": 20.0, "kerf": 10.0}
+        group.SetFloat("SheetWidth", 4500.0)
+        group.SetFloat("JointGap", 12.0)
+        group.SetInt(preferences.BOUNDARY_CUT, 1)
+        values = preferences.panel_defaults()
+        assert (values["sheet_width"], values["gap"], values["boundary_cut"]) == \
+            (4500.0, 12.0, "vertical")
+    finally:  # the user's preferences as they were
+        for name, value in saved.items():
+            if value == -1.0:
+                group.RemFloat(name)
+            else:
+                group.SetFloat(name, value)
+        if saved_cut == -1:
+            group.RemInt(preferences.BOUNDARY_CUT)
+        else:
+            group.SetInt(preferences.BOUNDARY_CUT, saved_cut)
