@@ -21,14 +21,18 @@ whole family of solutions. This module uses a primal-dual interior-point method 
 Mehrotra's predictor-corrector and Gondzio's centrality correctors, which is immune to
 that. Each Newton step solves (A^T A + Sigma) dw = r, Sigma the diagonal of the bounds'
 barrier: a sparse positive definite matrix over the edges (an edge couples with the
-edges at its free ends), factorised by SuperLU without pivoting in a nested-dissection
-order of the edges computed once; the correctors reuse the factorisation. The method
-starts from the unconstrained (Tikhonov-shifted) solution clipped to positive values and
-takes about 6-10 steps on an exact network and 10-20 on a shell that cannot stand. The
-result is then polished: on the edges that the interior point leaves inside the bounds,
-proximal (iterated Tikhonov) least-squares steps remove what the stopping tolerance left
-of the residual, dropping the edges they push out of the box (one factorisation per
-round, at most POLISH_ROUNDS), so that an exact thrust network comes out with a relative
+edges at its free ends), factorised by CHOLMOD (the helper's SparseCholesky, supernodal
+LL^T). Every factorisation of a fit has the same pattern, that of A^T A with its
+diagonal, so CHOLMOD's fill-reducing ordering (AMD, or METIS where that fills less) and
+symbolic analysis are computed once per fit and every later factorisation only refactors
+(NormalMatrix); the correctors reuse the factorisation. The method starts from the
+unconstrained (Tikhonov-shifted) solution clipped to positive values and takes about 6-10
+steps on an exact network and 10-20 on a shell that cannot stand. The result is then
+polished: on the edges that the interior point leaves inside the bounds, proximal
+(iterated Tikhonov) least-squares steps remove what the stopping tolerance left of the
+residual, dropping the edges they push out of the box (one factorisation per round, at
+most POLISH_ROUNDS; the dropped edges are decoupled from the others on the same pattern
+rather than removed from it), so that an exact thrust network comes out with a relative
 residual of about 1e-13. Everything is computed in units of the mean edge length and the
 mean free load, so the result does not depend on the units of the input.
 """
@@ -38,11 +42,13 @@ from dataclasses import dataclass
 import numpy as np
 import scipy.sparse as sp
 from scipy.sparse.csgraph import connected_components
-from scipy.sparse.linalg import splu
 
-ORDERING_LEAF_SIZE = 16       # graph nodes per leaf of the nested dissection
+from .._native import helper
+
 REGULARISATION = 1e-10        # Tikhonov shift of the unconstrained and polishing solves,
                               # relative to the mean diagonal of A^T A
+SHIFT_RETRIES = 8             # a Newton matrix that rounding makes indefinite is factorised
+SHIFT_GROWTH = 100.0          # again with the shift added, times this at every retry
 START_FLOOR = 0.1             # starting w is at least this times the mean |unconstrained w|
 START_DUAL = 0.01             # starting multipliers, relative to max |A^T b|
 GAP_TOLERANCE = 1e-10         # the method stops when the duality gap is below this times
@@ -92,8 +98,7 @@ def fit_force_densities(V, edges, loads, supported, max_force_density=None):
     b[2::3] = -loads[free] / load_scale
     upper = None if max_force_density is None else max_force_density * length_scale / load_scale
 
-    w, iterations, converged = bounded_least_squares(A, b, upper, 0.5 * (V[fitted[:, 0]] +
-                                                                       V[fitted[:, 1]]))
+    w, iterations, converged = bounded_least_squares(A, b, upper)
     force_density = np.zeros(len(edges))
     force_density[unknown] = w * load_scale / length_scale
     return ForceDensityFit(force_density, iterations, converged)
@@ -117,77 +122,75 @@ def equilibrium_matrix(V, edges, row_of_vertex):
                          shape=(n_rows, len(edges)))
 
 
-def _free_vertex_adjacency(edges, row_of_vertex):
-    """Sparse boolean adjacency (n_free, n_free) of the free vertices through `edges`."""
-    i, j = row_of_vertex[edges[:, 0]], row_of_vertex[edges[:, 1]]
-    both = (i >= 0) & (j >= 0)
-    n = row_of_vertex.max() + 1
-    pairs = (np.concatenate([i[both], j[both]]), np.concatenate([j[both], i[both]]))
-    return sp.csr_matrix((np.ones(2 * both.sum(), dtype=bool), pairs), shape=(n, n))
+class NormalMatrix:
+    """Factorisations of A^T A + diag(d) for the diagonals d >= 0 that a fit asks for, all
+    on one pattern (the lower triangle of A^T A with its whole diagonal), so that CHOLMOD
+    orders and analyses it once and refactors it for every later d.
+
+    factor(diagonal, keep=None) -> solve(y): the factorisation of A^T A + diag(diagonal);
+    with keep (k,) bool, that of the block diagonal matrix with the kept rows and columns of
+    it and the identity on the others (whose entries of y must be 0, and of the solution
+    are then 0), i.e. of the fit restricted to the kept columns on the same pattern.
+    A matrix that CHOLMOD finds not positive definite (rounding, where the diagonal spans
+    many orders of magnitude over a rank-deficient A^T A) is factorised again with
+    `shift` added to the diagonal, SHIFT_GROWTH times more at each of at most
+    SHIFT_RETRIES retries: a regularised Newton step, which the interior-point method
+    tolerates."""
+
+    def __init__(self, A, shift):
+        k = A.shape[1]
+        lower = sp.tril((A.T @ A).tocsc(), format="csc")
+        columns = np.repeat(np.arange(k), np.diff(lower.indptr))
+        missing = np.setdiff1d(np.arange(k), columns[lower.indices == columns])
+        if len(missing):  # zero columns of A (edges of zero length): store their 0 diagonal
+            coo = lower.tocoo()
+            lower = sp.csc_matrix((np.r_[coo.data, np.zeros(len(missing))],
+                                   (np.r_[coo.row, missing], np.r_[coo.col, missing])),
+                                  shape=(k, k))
+        lower.sort_indices()
+        self.n, self.indptr, self.indices = k, lower.indptr, lower.indices
+        self.values = lower.data
+        self.column = np.repeat(np.arange(k), np.diff(lower.indptr))
+        self.diagonal = np.flatnonzero(self.indices == self.column)
+        self.shift = shift
+        self._cholesky = None
+
+    def factor(self, diagonal, keep=None):
+        values = self.values.copy()
+        diagonal = np.broadcast_to(diagonal, (self.n,)).astype(np.float64)
+        if keep is not None:
+            values[~(keep[self.indices] & keep[self.column])] = 0.0
+            diagonal = np.where(keep, diagonal, 1.0)
+            values[self.diagonal[~keep]] = 0.0
+        values[self.diagonal] += diagonal
+        added = 0.0
+        for retry in range(SHIFT_RETRIES + 1):
+            try:
+                if self._cholesky is None:
+                    self._cholesky = helper.SparseCholesky(self.n, self.indptr, self.indices,
+                                                           values)
+                else:
+                    self._cholesky.refactor(self.n, self.indptr, self.indices, values)
+                return self._cholesky.solve
+            except RuntimeError:
+                if retry == SHIFT_RETRIES:
+                    raise
+                step = self.shift * SHIFT_GROWTH ** retry - added
+                values[self.diagonal] += step
+                added += step
 
 
-def nested_dissection_order(points, adjacency, leaf_size=ORDERING_LEAF_SIZE):
-    """Fill-reducing elimination order of a graph whose nodes have positions (geometric
-    nested dissection): split the nodes at the median of their longest coordinate range,
-    take as separator the nodes of one half adjacent to the other, order both halves
-    recursively, then the separator.
-
-    points (n, 3) node positions (vertices, or edge midpoints); adjacency (n, n) sparse
-    symmetric. Returns a permutation (n,) int64. On these meshes it gives SuperLU about
-    a third less fill and time than its own MMD_AT_PLUS_A ordering."""
-    in_right = np.zeros(len(points))
-    order = []
-
-    def dissect(nodes):
-        if len(nodes) <= leaf_size:
-            order.append(nodes)
-            return
-        coords = points[nodes]
-        axis = np.argmax(coords.max(axis=0) - coords.min(axis=0))
-        left = coords[:, axis] < np.median(coords[:, axis])
-        if left.all() or not left.any():
-            order.append(nodes)
-            return
-        right = nodes[~left]
-        in_right[right] = 1.0
-        touches_right = adjacency[nodes[left]] @ in_right > 0
-        in_right[right] = 0.0
-        dissect(nodes[left][~touches_right])
-        dissect(right)
-        order.append(nodes[left][touches_right])
-
-    dissect(np.arange(len(points)))
-    return np.concatenate(order).astype(np.int64)
-
-
-def factorize_spd(M, order):
-    """Factorise the sparse symmetric positive definite M in the elimination `order`
-    (a permutation of its rows). Returns solve(y) -> M^-1 y. SuperLU without pivoting:
-    positive definiteness makes pivoting unnecessary, and pivoting would destroy the
-    ordering's sparsity."""
-    inverse = np.empty_like(order)
-    inverse[order] = np.arange(len(order))
-    permuted = M.tocsr()[order][:, order].tocsc()
-    lu = splu(permuted, permc_spec="NATURAL",
-              options={"SymmetricMode": True, "DiagPivotThresh": 0.0})
-    return lambda y: lu.solve(y[order])[inverse]
-
-
-def bounded_least_squares(A, b, upper, column_points):
+def bounded_least_squares(A, b, upper):
     """Minimise 1/2 |A x - b|^2 subject to 0 <= x (<= upper where upper is not None) by the
     interior-point method and polish described in the module docstring.
 
-    A (p, k) sparse, b (p,), upper None or a positive float, column_points (k, 3): a
-    position for each column (the edge midpoints), for the elimination order.
+    A (p, k) sparse, b (p,), upper None or a positive float.
     Returns (x (k,), interior-point steps, converged)."""
+    A = A.tocsr()
     At = A.T.tocsr()
-    normal = (At @ A).tocsr()
-    order = nested_dissection_order(column_points, normal.astype(bool))
-    shift = REGULARISATION * normal.diagonal().mean()
-
-    def factor(diagonal):
-        """solve(y) -> (A^T A + diag(diagonal))^-1 y."""
-        return factorize_spd(normal + sp.diags(diagonal), order)
+    shift = REGULARISATION * np.asarray(A.multiply(A).sum(axis=0)).mean()
+    normal = NormalMatrix(A, shift)
+    factor = normal.factor
 
     k = A.shape[1]
     scale = np.abs(At @ b).max()
@@ -253,7 +256,7 @@ def bounded_least_squares(A, b, upper, column_points):
         x = x + alpha * step[0]
         bound.z, bound.v = bound.z + alpha * step[1], bound.v + alpha * step[2]
     merit, x, bound.z, bound.v = best
-    return _polish(A, b, x, bound, normal, order, shift), steps, merit <= 1.0
+    return _polish(A, b, x, bound, normal), steps, merit <= 1.0
 
 
 class _Box:
@@ -317,30 +320,27 @@ class _Box:
         return (x > self.z) & (self.slack(x) > self.v)
 
 
-def _polish(A, b, x, bound, normal, order, shift):
+def _polish(A, b, x, bound, normal):
     """Proximal least-squares steps, (A_P^T A_P + shift I) d = A_P^T (b - A x), on the set P
     of components the interior point leaves inside the bounds, the others put on their
     bound. Components that the steps push out of the box are clipped and leave P, and P is
     refactorised (at most POLISH_ROUNDS times): where the optimum is degenerate (an exact
     network whose unloaded edges end with both x and z near 0) the interior point cannot
-    tell all of them from loaded ones. normal = A^T A, order its elimination order.
+    tell all of them from loaded ones. normal: the NormalMatrix of A.
     Returns the iterate with the smallest residual: a polished one, or x itself."""
     inside = bound.inside(x)
     upper = np.inf if bound.upper is None else bound.upper
     polished = np.where(inside, x, 0.0)
     polished[~inside & (bound.slack(x) <= bound.v)] = upper
-    rank = np.empty(len(order), dtype=np.int64)
-    rank[order] = np.arange(len(order))
     best, best_residual = x, np.linalg.norm(A @ x - b)
     for _ in range(POLISH_ROUNDS):
-        columns = np.flatnonzero(inside)
-        if len(columns) == 0:
+        if not inside.any():
             break
-        solve = factorize_spd(normal[columns][:, columns] + shift * sp.identity(len(columns)),
-                              np.argsort(rank[columns]))
-        A_inside = A[:, columns]
+        solve = normal.factor(normal.shift, keep=inside)
         for _ in range(POLISH_STEPS):
-            polished[columns] += solve(A_inside.T @ (b - A @ polished))
+            gradient = A.T @ (b - A @ polished)
+            gradient[~inside] = 0.0
+            polished[inside] += solve(gradient)[inside]
         leaving = inside & ((polished < 0.0) | (polished > upper))
         polished = np.clip(polished, 0.0, upper)
         residual = np.linalg.norm(A @ polished - b)
@@ -359,7 +359,9 @@ def equilibrium_heights(V, edges, force_density, loads, supported):
 
     V (n, 3), edges (k, 2), force_density (k,) N/L, loads (n,) N, supported (n,) bool.
     Returns None if some free vertex has no path of edges with w > 0 to a support: then no
-    heights balance it (the system is singular)."""
+    heights balance it (the system is singular); also where CHOLMOD finds the system
+    numerically singular (force densities so small that rounding leaves some free vertex
+    unheld)."""
     loaded = edges[force_density > 0]
     w = force_density[force_density > 0]
     n = len(V)
@@ -369,17 +371,19 @@ def equilibrium_heights(V, edges, force_density, loads, supported):
         return None
 
     free = ~supported
-    row_of_vertex = np.full(n, -1)
-    row_of_vertex[free] = np.arange(np.count_nonzero(free))
     # Weighted Laplacian: diagonal sum_j w_ij, off-diagonal -w_ij, split into free and
     # supported columns; the supported heights move to the right-hand side.
     i, j = loaded[:, 0], loaded[:, 1]
     laplacian = sp.csr_matrix((np.concatenate([-w, -w, w, w]),
                                (np.concatenate([i, j, i, j]), np.concatenate([j, i, i, j]))),
                               shape=(n, n))
-    free_block = laplacian[free][:, free]
+    free_block = sp.tril(laplacian[free][:, free], format="csc")
     rhs = loads[free] - laplacian[free][:, supported] @ V[supported, 2]
-    order = nested_dissection_order(V[free], _free_vertex_adjacency(loaded, row_of_vertex))
+    try:
+        solve = helper.SparseCholesky(free_block.shape[0], free_block.indptr,
+                                      free_block.indices, free_block.data).solve
+    except RuntimeError:
+        return None
     heights = V[:, 2].copy()
-    heights[free] = factorize_spd(free_block, order)(rhs)
+    heights[free] = solve(rhs)
     return heights
