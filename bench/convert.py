@@ -12,8 +12,10 @@ panels (--large; minutes and several GB), each in a fresh process with a time li
 STEP file included; raw numbers go to out/bench/convert_<side>.json. Per run: wall time
 per stage of convert (read, remesh, fabricate, self_support) and of the three checks
 (input shell, panels on their joints, panels as plates), the remesh's parameterisation,
-peak RSS per stage (VmHWM, reset at each stage through /proc/self/clear_refs) and of the
-whole process, the checks' verdicts, largest relative residuals and interior-point steps.
+peak RSS per stage (VmHWM, reset at each stage through /proc/self/clear_refs; the largest
+of them is convert's peak; the reset also resets getrusage's maxrss, so that is not
+used), CPU time per stage (of every thread: on a busy machine it varies far less than the
+wall time), the checks' verdicts, largest relative residuals and interior-point steps.
 A failure (exception, MemoryError, time limit) is recorded with its message.
 
 --report writes docs/benchmarks/convert.md: the two sides side by side, and the exponent
@@ -24,7 +26,6 @@ sizes that ran (per shell and panel count). A re-run keeps the hand-written
 
 import argparse
 import json
-import resource
 import subprocess
 import sys
 import tempfile
@@ -66,11 +67,12 @@ def one_run(name, faces, panels):
     from sspq_workbench.progress import Progress
 
     class StagePeaks(Progress):
-        """Records the peak RSS of each stage of convert."""
+        """Records the peak RSS and the CPU time of each stage of convert."""
 
         def __init__(self):
             super().__init__()
-            self.peaks = {}
+            self.peaks, self.cpu = {}, {}
+            self._cpu_start = time.process_time()
 
         def stage(self, name):
             self._close()
@@ -83,7 +85,9 @@ def one_run(name, faces, panels):
         def _close(self):
             if self.current is not None and self.current not in self.peaks:
                 self.peaks[self.current] = _peak_rss_mb()
+                self.cpu[self.current] = time.process_time() - self._cpu_start
             _reset_peak_rss()
+            self._cpu_start = time.process_time()
 
     V, F = sspq.sample(name, faces=faces)
     progress = StagePeaks()
@@ -105,8 +109,8 @@ def one_run(name, faces, panels):
                        "iterations": s["self_support"][k]["solver"]["iterations"],
                        "converged": s["self_support"][k]["solver"]["converged"],
                        "edges": s["self_support"][k]["edges"]} for k in CHECKS},
-        "stage_peak_rss_mb": progress.peaks,
-        "peak_rss_mb": resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024.0,
+        "stage_peak_rss_mb": progress.peaks, "stage_cpu": progress.cpu,
+        "peak_rss_mb": max(progress.peaks.values()),
     }
 
 
@@ -204,7 +208,8 @@ def report(sides):
               "one fresh process per run. Cells are **before / after** (s; MB). "
               "parameterisation is part of remesh; the three checks make up self_support "
               "(input: the shell; panels: bars on the joints; plates: panel diagonals too). "
-              "Peak RSS: of the whole process, and of the self-support stage alone.", "",
+              "Peak RSS: the largest over convert's stages (the sample's generation before "
+              "it not counted), and of the self-support stage alone.", "",
               "## Time per stage (s) and peak memory (MB), before / after", "",
               "| shell | faces | panels | " + " | ".join(COLUMNS)
               + " | peak RSS | peak RSS self_support |",
@@ -217,13 +222,28 @@ def report(sides):
         some = a if va is not None else b
         cells = [_pair(None if vb is None else vb[c], None if va is None else va[c])
                  for c in COLUMNS]
-        peaks = [_pair(None if vb is None else b["peak_rss_mb"],
-                       None if va is None else a["peak_rss_mb"], "{:.0f}"),
+        peaks = [_pair(None if vb is None else max(b["stage_peak_rss_mb"].values()),
+                       None if va is None else max(a["stage_peak_rss_mb"].values()), "{:.0f}"),
                  _pair(None if vb is None else b["stage_peak_rss_mb"].get("self_support"),
                        None if va is None else a["stage_peak_rss_mb"].get("self_support"),
                        "{:.0f}")]
         lines.append(f"| {key[0]} | {some['faces']} | {some['panels']} | "
                      + " | ".join(cells + peaks) + " |")
+    lines += ["", "## CPU time per stage (s), before / after", "",
+              "Process CPU time (all threads) per stage of convert, where the run recorded it: "
+              "it depends far less on the other work on the machine than the wall time.", "",
+              "| shell | faces | panels | " + " | ".join(STAGES) + " | total |",
+              "|---|---|---|" + "---|" * (len(STAGES) + 1)]
+    for key in keys:
+        b, a = by_side.get(("before", key)), by_side.get(("after", key))
+        cpu = [None if r is None or "error" in r or "stage_cpu" not in r else r["stage_cpu"]
+               for r in (b, a)]
+        if cpu == [None, None]:
+            continue
+        some = a if cpu[1] is not None else b
+        cells = [_pair(*(None if c is None else c[stage] for c in cpu)) for stage in STAGES]
+        cells.append(_pair(*(None if c is None else sum(c.values()) for c in cpu)))
+        lines.append(f"| {key[0]} | {some['faces']} | {some['panels']} | " + " | ".join(cells) + " |")
     failures = [(side, key, by_side[side, key]["error"]) for key in keys
                 for side in sides if "error" in by_side.get((side, key), {})]
     if failures:
@@ -250,8 +270,8 @@ def report(sides):
                      + " | ".join(cells) + " |")
 
     lines += ["", "## Exponent p of time ~ faces^p per stage, before / after", "",
-              "Least-squares fit over the sizes that ran (20k, 200k and, for the dome at "
-              "~500 panels, 1e6 faces).", "",
+              "Least-squares fit over the sizes that ran (of 20k, 200k and 1e6 faces); "
+              "from two sizes on a loaded machine it is a rough figure.", "",
               "| shell | panels | " + " | ".join(COLUMNS) + " |",
               "|---|---|" + "---|" * len(COLUMNS)]
     for name, panels in sorted({(k[0], k[2]) for k in keys}, key=lambda x: (x[1], x[0])):
