@@ -25,15 +25,19 @@ def configure_sample(parser):
 
 
 def run_sample(args):
-    from .mesh_io import write_mesh
-    from .samples import sample, sample_descriptions
+    from .mesh.mesh_io import write_mesh
+    from .samples import corpus_descriptions, corpus_names, sample, sample_descriptions
 
     if args.list:
         for name, description in sample_descriptions().items():
             print(f"{name:12s} {description}")
+        for name, description in corpus_descriptions().items():
+            print(f"{name:12s} corpus, in metres: {description}")
         return 0
     if not args.name or not args.output:
         raise SSPQError("give a sample NAME and -o FILE, or --list")
+    if args.name in corpus_names():
+        return _write_corpus_shell(args)
     options = {} if args.faces is None else {"faces": args.faces}
     V, F = sample(args.name, **options)
     write_mesh(args.output, V, F)
@@ -41,8 +45,27 @@ def run_sample(args):
     return 0
 
 
+def _write_corpus_shell(args):
+    """`sample` for a corpus shell: the mesh in metres and its supported vertices beside it
+    (FILE.supports.txt, 0-based indices, for `check --supports-file`)."""
+    from .mesh.mesh_io import write_mesh
+    from .samples import corpus_shell
+
+    if args.faces is not None:
+        raise SSPQError(f"{args.name} is a corpus shell of fixed resolution: no --faces")
+    shell = corpus_shell(args.name)
+    write_mesh(args.output, shell.V, shell.F)
+    supports = os.path.splitext(args.output)[0] + ".supports.txt"
+    with open(supports, "w") as out:
+        out.write("\n".join(str(i) for i in np.flatnonzero(shell.supported)) + "\n")
+    print(f"{args.name}: {len(shell.V)} vertices, {len(shell.F)} faces, in metres (span "
+          f"{shell.span:g} m) -> {args.output}; {int(shell.supported.sum())} supported vertices "
+          f"({shell.supports}) -> {supports}")
+    return 0
+
+
 def configure_curvature(parser):
-    from .curvature import DEFAULT_METHOD, METHODS
+    from .curvature.curvature import DEFAULT_METHOD, METHODS
 
     parser.add_argument("mesh", help="triangle mesh (.obj, .ply, .off, .stl)")
     parser.add_argument("--method", choices=METHODS, default=DEFAULT_METHOD,
@@ -53,8 +76,8 @@ def configure_curvature(parser):
 
 def run_curvature(args):
     from . import _native  # noqa: F401  (load the helper before the clock starts)
-    from .curvature import curvature
-    from .mesh_io import read_mesh
+    from .curvature.curvature import curvature
+    from .mesh.mesh_io import read_mesh
 
     V, F = read_mesh(args.mesh)
     start = time.perf_counter()
@@ -85,9 +108,9 @@ def _stage_printer():
 def _add_panel_options(parser, inputs):
     """The glass options of `panels` and `convert`: thickness, gap, tolerance, max distance,
     units."""
-    from .fabrication import MM_PER_UNIT
-    from .panels import DEFAULT_GAP, DEFAULT_THICKNESS
-    from .planarize import DEFAULT_TOLERANCE, SPAN_PER_SPLIT_DISTANCE
+    from .fabrication.fabrication import MM_PER_UNIT
+    from .fabrication.panel_solids import DEFAULT_GAP, DEFAULT_THICKNESS
+    from .fabrication.planarize import DEFAULT_TOLERANCE, SPAN_PER_SPLIT_DISTANCE
 
     parser.add_argument("--thickness", type=float, default=DEFAULT_THICKNESS,
                         help=f"glass thickness in mm (default: {DEFAULT_THICKNESS:g})")
@@ -177,7 +200,7 @@ def configure_check(parser):
 
 
 def run_check(args):
-    from .polygon_mesh import read_polygon_mesh
+    from .mesh.polygon_mesh import read_polygon_mesh
     from .self_support import check_self_supporting, vertices_below
 
     mesh = read_polygon_mesh(args.mesh)
@@ -213,9 +236,9 @@ def _read_vertex_indices(path):
 
 
 def configure_field(parser):
-    from .conjugate_field import (DEFAULT_ALIGNMENT, DEFAULT_CANCEL_DISTANCE, DEFAULT_EPS,
+    from .field.conjugate_field import (DEFAULT_ALIGNMENT, DEFAULT_CANCEL_DISTANCE, DEFAULT_EPS,
                                   DEFAULT_MODE, MODES)
-    from .curvature import DEFAULT_METHOD, METHODS
+    from .curvature.curvature import DEFAULT_METHOD, METHODS
 
     parser.add_argument("mesh", help="triangle mesh (.obj, .ply, .off, .stl)")
     parser.add_argument("-o", "--output", required=True,
@@ -237,8 +260,8 @@ def configure_field(parser):
 
 
 def run_field(args):
-    from .conjugate_field import conjugate_field
-    from .mesh_io import read_mesh
+    from .field.conjugate_field import conjugate_field
+    from .mesh.mesh_io import read_mesh
 
     V, F = read_mesh(args.mesh)
     field = conjugate_field(V, F, eps=args.eps, mode=args.mode, alignment=args.alignment,
@@ -267,8 +290,8 @@ def run_field(args):
 
 
 def configure_remesh(parser):
-    from .conjugate_field import DEFAULT_EPS, DEFAULT_MODE, MODES
-    from .integer_grid_map import DIRECTION_WEIGHT
+    from .field.conjugate_field import DEFAULT_EPS, DEFAULT_MODE, MODES
+    from .remesh.integer_grid_map import DIRECTION_WEIGHT
 
     parser.add_argument("mesh", help="triangle mesh (.obj, .ply, .off, .stl)")
     parser.add_argument("--panel-size", type=float, required=True,
@@ -288,9 +311,9 @@ def configure_remesh(parser):
 
 
 def run_remesh(args):
-    from .mesh_io import read_mesh
-    from .polygon_mesh import write_polygon_mesh
-    from .remesh import remesh
+    from .mesh.mesh_io import read_mesh
+    from .mesh.polygon_mesh import write_polygon_mesh
+    from .remesh.remesh import remesh
 
     V, F = read_mesh(args.mesh)
     result = remesh(V, F, panel_size=args.panel_size, field=args.field, eps=args.eps,
@@ -325,9 +348,9 @@ def configure_panels(parser):
 
 
 def run_panels(args):
-    from .fabrication import fabricate
-    from .mesh_io import read_mesh
-    from .polygon_mesh import read_polygon_mesh
+    from .fabrication.fabrication import fabricate
+    from .mesh.mesh_io import read_mesh
+    from .mesh.polygon_mesh import read_polygon_mesh
 
     quads = read_polygon_mesh(args.quads)
     V, F = read_mesh(args.reference)
@@ -351,7 +374,8 @@ def run_panels(args):
 
 
 COMMANDS = {
-    "sample": (configure_sample, run_sample, "write a sample shell or test surface"),
+    "sample": (configure_sample, run_sample,
+               "write a sample shell, a corpus shell (metres) or a test surface"),
     "curvature": (configure_curvature, run_curvature, "per-face principal curvatures"),
     "check": (configure_check, run_check, "is a triangle or polygon mesh self-supporting?"),
     "field": (configure_field, run_field, "conjugate direction field (smoothed cross, stretch)"),
