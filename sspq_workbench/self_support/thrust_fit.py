@@ -161,7 +161,6 @@ class NormalMatrix:
         if keep is not None:
             values[~(keep[self.indices] & keep[self.column])] = 0.0
             diagonal = np.where(keep, diagonal, 1.0)
-            values[self.diagonal[~keep]] = 0.0
         values[self.diagonal] += diagonal
         added = 0.0
         for retry in range(SHIFT_RETRIES + 1):
