@@ -7,6 +7,17 @@ if(NOT CMAKE_BUILD_TYPE)
   set(CMAKE_BUILD_TYPE Release)
 endif()
 
+# `make asan` (tools/asan.sh): the helper and its tests with AddressSanitizer and UBSan, in a
+# build directory of their own, the module put outside the package (SSPQ_MODULE_DIR).
+option(SSPQ_SANITIZE "build with -fsanitize=address,undefined" OFF)
+if(SSPQ_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=undefined
+                      -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+set(SSPQ_MODULE_DIR ${CMAKE_CURRENT_SOURCE_DIR}/../sspq_workbench CACHE PATH
+    "folder the Python module _sspq is written to")
+
 # FreeCAD's interpreter is /usr/bin/python3 on Debian; the Makefile passes it explicitly.
 find_package(Python 3 REQUIRED COMPONENTS Interpreter Development.Module)
 find_package(pybind11 2.6 CONFIG REQUIRED)
@@ -21,7 +32,10 @@ add_library(sspq_core STATIC
   src/validate_mesh.cpp
   src/polygon_mesh.cpp
   src/mesh_io.cpp
+  src/mesh_io_fields.cpp
   src/mesh_io_text.cpp
+  src/mesh_io_ply.cpp
+  src/mesh_io_stl.cpp
   src/mesh_io_openmesh.cpp
   src/face_geometry.cpp
   src/vertex_faces.cpp
@@ -69,7 +83,7 @@ set_source_files_properties(src/mesh_io_openmesh.cpp PROPERTIES COMPILE_OPTIONS
 pybind11_add_module(_sspq src/bindings.cpp)
 target_link_libraries(_sspq PRIVATE sspq_core)
 set_target_properties(_sspq PROPERTIES
-  LIBRARY_OUTPUT_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/../sspq_workbench)
+  LIBRARY_OUTPUT_DIRECTORY ${SSPQ_MODULE_DIR})
 
 enable_testing()
 find_package(GTest REQUIRED)
@@ -83,6 +97,7 @@ add_executable(sspq_cpp_tests
   tests/test_conjugate_directions.cpp
   tests/test_quad_extraction.cpp
   tests/test_progress_callback.cpp
+  tests/test_parallel_exceptions.cpp
 )
 target_link_libraries(sspq_cpp_tests PRIVATE sspq_core GTest::gtest_main)
 include(GoogleTest)

@@ -1,8 +1,10 @@
-"""Reading and writing triangle meshes: OBJ, PLY, OFF and STL (OpenMesh, in the helper).
+"""Reading and writing triangle meshes: OBJ, PLY, OFF and STL (in the helper).
 
-Coordinates are stored as given: SSPQ does not rescale on I/O. OBJ, PLY and OFF are written
-as text with 17 significant digits, so they round-trip exactly; STL is written binary, in
-single precision, and has no shared vertices (equal points are merged on reading).
+Coordinates are stored as given: SSPQ does not rescale on I/O. Every format is read in
+double precision by the helper's own readers. OBJ and OFF are written with the shortest
+decimal that reads back exactly, PLY as text through OpenMesh in single precision; STL is
+written binary, in single precision, and has no shared vertices (equal points are merged on
+reading).
 """
 
 import os
@@ -16,18 +18,17 @@ def read_mesh(path):
     """Read a mesh file; returns (V (n, 3) float64, F (m, 3) int32).
 
     Faces with more than three corners are triangulated, with a TriangulationWarning.
-    Raises MeshIOError for a missing, unreadable or unknown file, and InvalidMeshError for
-    faces that cannot be used (and after reading, for every check of as_triangle_mesh and
-    the helper's validate_mesh)."""
+    Raises MeshIOError for a missing, unreadable, malformed, truncated or unknown file (a
+    header count the file cannot hold, NaN, a token that is not a number: naming the line),
+    and InvalidMeshError for faces that cannot be used (every check of the helper's
+    validate_mesh, done by the reader)."""
     from ._native import helper
     path = os.fspath(path)
     V, F, triangulated = helper.read_mesh(path)
     if triangulated:
         warnings.warn(f"{path}: {triangulated} polygons with more than three corners were "
                       "split into triangles", TriangulationWarning, stacklevel=2)
-    V, F = as_triangle_mesh(V, F)
-    helper.validate_mesh(V, F)
-    return V, F
+    return as_triangle_mesh(V, F)
 
 
 def write_mesh(path, V, F):

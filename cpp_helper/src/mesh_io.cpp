@@ -6,6 +6,7 @@
 
 #include "mesh_error.h"
 #include "mesh_io_formats.h"
+#include "validate_mesh.h"
 
 namespace sspq {
 namespace {
@@ -30,9 +31,16 @@ Format format_of(const std::string& path) {
 PolygonMesh read_polygon_mesh(const std::string& path) {
   const Format format = format_of(path);
   if (!std::ifstream(path).good()) throw MeshIOError("cannot open '" + path + "' for reading");
-  return format == Format::obj   ? read_obj(path)
-         : format == Format::off ? read_off(path)
-                                 : read_with_openmesh(path);
+  PolygonMesh mesh = format == Format::obj   ? read_obj(path)
+                     : format == Format::off ? read_off(path)
+                     : format == Format::ply ? read_ply(path)
+                                             : read_stl(path);
+  try {
+    check_polygon_mesh(mesh);
+  } catch (const InvalidMeshError& e) {
+    throw InvalidMeshError("'" + path + "': " + e.what());
+  }
+  return mesh;
 }
 
 MeshData read_mesh(const std::string& path) {
@@ -52,6 +60,11 @@ MeshData read_mesh(const std::string& path) {
     const int* corner = polygons.index.data() + polygons.start[f];
     for (int k = 1; k + 1 < polygons.corner_count(f); ++k)
       data.F.row(t++) << corner[0], corner[k], corner[k + 1];
+  }
+  try {
+    validate_mesh(data.V, data.F);
+  } catch (const InvalidMeshError& e) {
+    throw InvalidMeshError("'" + path + "': " + e.what());
   }
   return data;
 }

@@ -5,16 +5,20 @@
 //   convex panels design tools export); `triangulated_polygons` counts them so that the
 //   caller can warn. Vertex order is the file's (STL has no shared vertices: equal points
 //   are merged). Throws MeshIOError for a missing, unreadable or malformed file or an
-//   unknown extension, and InvalidMeshError for faces that cannot be used (fewer than three
-//   corners, an index out of range, and in PLY/STL a face OpenMesh cannot take: a vertex
-//   used twice, a non-manifold or inconsistently oriented face), never dropping them.
-// read_polygon_mesh: the same, without the triangulation (faces as written in the file).
+//   unknown extension, a header count the file's size cannot hold, a truncated file, a NaN
+//   or a token that is not a number (naming the line), and InvalidMeshError for faces that
+//   cannot be used (fewer than three corners, an index out of range, a vertex used twice),
+//   never dropping them; the triangles are then checked with validate_mesh (degenerate,
+//   duplicate, non-manifold or inconsistently oriented faces).
+// read_polygon_mesh: the same, without the triangulation (faces as written in the file)
+//   and with check_polygon_mesh only.
 // write_polygon_mesh: OBJ, OFF and PLY as text, STL as binary (triangles only). Checks the
 //   mesh with check_polygon_mesh first; throws MeshIOError on failure. Triangle meshes are
 //   written through polygon_mesh_from_triangles.
-// Precision: OBJ and OFF are read and written by the project in double precision (the
-//   shortest decimal that reads back exactly); PLY and STL go through OpenMesh 9, which
-//   passes coordinates through single precision (about 7 significant digits).
+// Precision: every format is read by the project in double precision; OBJ and OFF are
+//   written by it too (the shortest decimal that reads back exactly), PLY and STL through
+//   OpenMesh 9, which passes coordinates through single precision (about 7 significant
+//   digits).
 #pragma once
 #include <string>
 

@@ -1,4 +1,4 @@
-// PLY and STL through OpenMesh.
+// PLY and STL written through OpenMesh.
 #include <OpenMesh/Core/IO/MeshIO.hh>
 #include <OpenMesh/Core/Mesh/PolyMesh_ArrayKernelT.hh>
 #include <mutex>
@@ -16,7 +16,7 @@ struct DoubleTraits : OpenMesh::DefaultTraits {
 };
 using OpenMeshPolyMesh = OpenMesh::PolyMesh_ArrayKernelT<DoubleTraits>;
 
-// OpenMesh reports dropped faces only on its global error stream: capture it while it
+// OpenMesh reports failures only on its global error stream: capture it while it
 // works, and silence its log stream ("[STLWriter] : write binary file"), which would reach
 // FreeCAD's console. The streams are global, hence the lock.
 std::mutex openmesh_stream_lock;
@@ -50,45 +50,6 @@ bool is_stl(const std::string& path) {
 }
 
 }  // namespace
-
-PolygonMesh read_with_openmesh(const std::string& path) {
-  OpenMeshPolyMesh mesh;
-  mesh.request_face_status();
-  std::string errors;
-  bool ok;
-  {
-    CapturedOpenMeshErrors capture;
-    OpenMesh::IO::Options options;
-    ok = OpenMesh::IO::read_mesh(mesh, path, options);
-    errors = capture.text();
-  }
-  const std::string openmesh_says = errors.empty() ? "" : " (OpenMesh: " + errors + ")";
-  if (!ok) throw MeshIOError("cannot read '" + path + "': not a valid mesh file" + openmesh_says);
-  // OpenMesh detaches a face that would make an edge non-manifold (duplicating its
-  // vertices) instead of failing: report it rather than return a changed mesh.
-  for (const auto fh : mesh.faces())
-    if (mesh.status(fh).fixed_nonmanifold()) {
-      std::ostringstream s;
-      s << "'" << path << "': face " << fh.idx()
-        << " makes a non-manifold edge or vertex, or is oriented against its neighbours"
-        << openmesh_says;
-      throw InvalidMeshError(s.str());
-    }
-  if (!errors.empty())
-    throw InvalidMeshError("'" + path + "' has faces that cannot be used" + openmesh_says);
-
-  PolygonMesh out;
-  out.V.resize(static_cast<Eigen::Index>(mesh.n_vertices()), 3);
-  for (const auto vh : mesh.vertices()) {
-    const auto& p = mesh.point(vh);
-    out.V.row(vh.idx()) << p[0], p[1], p[2];
-  }
-  for (const auto fh : mesh.faces()) {
-    for (const auto vh : mesh.fv_range(fh)) out.index.push_back(vh.idx());
-    out.start.push_back(static_cast<int>(out.index.size()));
-  }
-  return out;
-}
 
 void write_with_openmesh(const std::string& path, const PolygonMesh& polygons) {
   const bool stl = is_stl(path);

@@ -4,23 +4,14 @@
 #include <charconv>
 #include <cstdio>
 #include <fstream>
-#include <sstream>
+#include <limits>
 
 #include "mesh_error.h"
+#include "mesh_io_fields.h"
 #include "mesh_io_formats.h"
 
 namespace sspq {
 namespace {
-
-std::string at_line(const std::string& path, long line) {
-  return "'" + path + "' line " + std::to_string(line) + ": ";
-}
-
-std::ifstream open_for_reading(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw MeshIOError("cannot open '" + path + "' for reading");
-  return in;
-}
 
 std::ofstream open_for_writing(const std::string& path) {
   std::ofstream out(path);
@@ -60,44 +51,35 @@ Vertices to_vertices(const std::vector<double>& xyz) {
 }  // namespace
 
 PolygonMesh read_obj(const std::string& path) {
-  std::ifstream in = open_for_reading(path);
+  const std::string bytes = read_file_bytes(path);
+  TextFields text(path, bytes);
   std::vector<double> xyz;
-  std::vector<long> pending;  // face corners as written, resolved once all vertices are known
+  std::vector<long long> pending;  // face corners as written, resolved once all vertices are known
   std::vector<long> pending_line;
   PolygonMesh mesh;
-  std::string text, record;
-  long line = 0;
-  while (std::getline(in, text)) {
-    ++line;
-    std::istringstream fields(text);
-    if (!(fields >> record) || record[0] == '#') continue;
+  std::string_view record, corner;
+  while (text.next_line(true)) {
+    text.next_field(record);
     if (record == "v") {
-      double p[3];
-      if (!(fields >> p[0] >> p[1] >> p[2]))
-        throw MeshIOError(at_line(path, line) + "a vertex needs three coordinates");
-      xyz.insert(xyz.end(), p, p + 3);
+      for (const char* what : {"the vertex's x", "the vertex's y", "the vertex's z"})
+        xyz.push_back(text.coordinate(what));
     } else if (record == "f") {
-      std::string corner;
       int corners = 0;
-      while (fields >> corner) {
-        long index = 0;
-        const auto [end, error] = std::from_chars(corner.data(), corner.data() + corner.size(), index);
-        if (error != std::errc() || (end != corner.data() + corner.size() && *end != '/'))
-          throw MeshIOError(at_line(path, line) + "cannot read the face corner '" + corner + "'");
+      while (text.next_field(corner)) {
+        // `a`, `a/t`, `a//n` or `a/t/n`: the vertex index is the part before the first '/'.
+        long long index = text.to_integer(corner.substr(0, corner.find('/')), "the face corner");
         // OBJ indices are 1-based; negative ones count back from the last vertex so far.
-        if (index < 0) index += static_cast<long>(xyz.size() / 3) + 1;
+        if (index < 0) index += static_cast<long long>(xyz.size() / 3) + 1;
         pending.push_back(index - 1);
         ++corners;
       }
-      if (corners < 3)
-        throw InvalidMeshError(at_line(path, line) + "a face needs at least three corners");
-      pending_line.push_back(line);
+      if (corners < 3) throw InvalidMeshError(text.where() + "a face needs at least three corners");
+      pending_line.push_back(text.line());
       mesh.start.push_back(static_cast<int>(pending.size()));
     }
   }
-  if (in.bad()) throw MeshIOError("cannot read '" + path + "': read error");
   mesh.V = to_vertices(xyz);
-  const long n = static_cast<long>(mesh.V.rows());
+  const long long n = static_cast<long long>(mesh.V.rows());
   mesh.index.reserve(pending.size());
   for (size_t f = 0; f + 1 < mesh.start.size(); ++f)
     for (int k = mesh.start[f]; k < mesh.start[f + 1]; ++k) {
@@ -111,51 +93,58 @@ PolygonMesh read_obj(const std::string& path) {
 }
 
 PolygonMesh read_off(const std::string& path) {
-  std::ifstream in = open_for_reading(path);
-  long line = 0;
-  std::string text;
-  // The next line that is not empty or a comment.
+  const std::string bytes = read_file_bytes(path);
+  TextFields text(path, bytes);
   auto next_line = [&](const char* what) {
-    while (std::getline(in, text)) {
-      ++line;
-      const auto start = text.find_first_not_of(" \t\r");
-      if (start != std::string::npos && text[start] != '#') return std::istringstream(text);
-    }
-    throw MeshIOError("'" + path + "' ends before " + what);
+    if (!text.next_line(true)) throw MeshIOError("'" + path + "' ends before " + what);
   };
-  std::istringstream header = next_line("its header");
-  std::string magic;
-  header >> magic;
+  next_line("its header");
+  std::string_view magic, field;
+  text.next_field(magic);
   if (magic != "OFF")
-    throw MeshIOError("cannot read '" + path + "': not an OFF file (first word '" + magic + "')");
-  long nv = -1, nf = -1;
-  if (!(header >> nv >> nf)) {  // the counts are usually on a line of their own
-    std::istringstream counts = next_line("its counts");
-    counts >> nv >> nf;
+    throw MeshIOError("cannot read '" + path + "': not an OFF file (it begins with '" +
+                      printable(magic) + "', not 'OFF')");
+  if (!text.next_field(field)) {  // the counts are usually on a line of their own
+    next_line("its counts");
+    text.next_field(field);
   }
-  if (nv < 0 || nf < 0)
-    throw MeshIOError(at_line(path, line) + "expected the vertex and face counts");
+  const long long nv = text.to_integer(field, "the vertex count");
+  const long long nf = text.integer("the face count");
+  if (nv < 0 || nf < 0) throw MeshIOError(text.where() + "the vertex and face counts must be >= 0");
+  // Every vertex line holds at least "0 0 0\n" and every face line "3 0 1 2\n": counts the
+  // file cannot hold are refused before anything is allocated.
+  const std::uint64_t left = text.bytes_left() + 1;
+  if (!fits_in(static_cast<std::uint64_t>(nv), 6, left) ||
+      !fits_in(static_cast<std::uint64_t>(nf), 8, left) ||
+      6 * static_cast<std::uint64_t>(nv) + 8 * static_cast<std::uint64_t>(nf) > left)
+    throw MeshIOError(text.where() + "the header says " + std::to_string(nv) + " vertices and " +
+                      std::to_string(nf) + " faces, more than the rest of the file (" +
+                      std::to_string(left - 1) + " bytes) can hold");
+  if (nv > std::numeric_limits<int>::max() || nf > std::numeric_limits<int>::max())
+    throw MeshIOError(text.where() + "more vertices or faces than the helper can index (2^31 - 1)");
 
   PolygonMesh mesh;
-  std::vector<double> xyz(static_cast<size_t>(3 * nv));
-  for (long v = 0; v < nv; ++v) {
-    std::istringstream fields = next_line("all its vertices");
-    if (!(fields >> xyz[3 * v] >> xyz[3 * v + 1] >> xyz[3 * v + 2]))
-      throw MeshIOError(at_line(path, line) + "a vertex needs three coordinates");
+  std::vector<double> xyz;
+  xyz.reserve(static_cast<size_t>(3 * nv));
+  for (long long v = 0; v < nv; ++v) {
+    next_line("all its vertices");
+    for (const char* what : {"the vertex's x", "the vertex's y", "the vertex's z"})
+      xyz.push_back(text.coordinate(what));
   }
   mesh.V = to_vertices(xyz);
-  for (long f = 0; f < nf; ++f) {
-    std::istringstream fields = next_line("all its faces");
-    long corners = 0;
-    if (!(fields >> corners) || corners < 3)
-      throw InvalidMeshError(at_line(path, line) + "a face needs at least three corners");
-    for (long k = 0; k < corners; ++k) {
-      long index = -1;
-      if (!(fields >> index))
-        throw MeshIOError(at_line(path, line) + "the face has fewer indices than it says");
+  for (long long f = 0; f < nf; ++f) {
+    next_line("all its faces");
+    const long long corners = text.integer("the face's corner count");
+    if (corners < 3) throw InvalidMeshError(text.where() + "a face needs at least three corners");
+    if (static_cast<std::uint64_t>(corners) > text.bytes_left())
+      throw MeshIOError(text.where() + "the face has fewer indices than it says");
+    for (long long k = 0; k < corners; ++k) {
+      if (!text.next_field(field))
+        throw MeshIOError(text.where() + "the face has fewer indices than it says");
+      const long long index = text.to_integer(field, "the face corner");
       if (index < 0 || index >= nv)
-        throw InvalidMeshError(at_line(path, line) + "face " + std::to_string(f) +
-                               " refers to vertex " + std::to_string(index) + ", but the file has " +
+        throw InvalidMeshError(text.where() + "face " + std::to_string(f) + " refers to vertex " +
+                               std::to_string(index) + ", but the file has " +
                                std::to_string(nv) + " vertices");
       mesh.index.push_back(static_cast<int>(index));
     }

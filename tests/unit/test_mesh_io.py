@@ -10,7 +10,7 @@ OCTAHEDRON_V = 1234.567891 * np.array(
     [[1, 0, 0], [-1, 0, 0], [0, 1, 0], [0, -1, 0], [0, 0, 1], [0, 0, -1]], dtype=float)
 OCTAHEDRON_F = np.array([[0, 2, 4], [2, 1, 4], [1, 3, 4], [3, 0, 4],
                          [2, 0, 5], [1, 2, 5], [3, 1, 5], [0, 3, 5]])
-# OpenMesh 9, which reads and writes PLY and STL, stores coordinates in single precision.
+# OpenMesh 9, which writes PLY and STL, stores coordinates in single precision.
 SINGLE_PRECISION = 6e-8
 
 
@@ -67,7 +67,7 @@ def test_garbage_file_is_an_io_error(tmp_path):
 
 
 @pytest.mark.parametrize("text, message", [
-    ("v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 2\nf 1 2 3\n", "face 0 uses a vertex twice"),
+    ("v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 2\nf 1 2 3\n", "face 0 uses vertex 1 twice"),
     ("v 0 0 0\nv 1 0 0\nv 0 1 0\nv 1 1 0\nv 0 0 1\nf 1 2 3\nf 3 2 4\nf 2 3 5\n",
      r"non-manifold edge \(1, 2\)"),
     ("v 0 0 0\nv 1 0 0\nv 0 1 0\nv 1 1 0\nf 1 2 3\nf 2 3 4\n", "inconsistent orientation"),
