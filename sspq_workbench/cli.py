@@ -6,7 +6,6 @@ line on stderr and exit status 2, never a traceback.
 """
 
 import argparse
-import json
 import os
 import sys
 import time
@@ -14,6 +13,7 @@ import time
 import numpy as np
 
 from .errors import SSPQError
+from .json_output import write_json
 
 
 def configure_sample(parser):
@@ -129,23 +129,30 @@ def run_convert(args):
                      units=args.units, field=args.field, progress=_stage_printer())
     s = result.summary
     checks = s["self_support"]
-    print(f"{source}: {s['panels']} panels of about {s['panel_size_mm']:.0f} mm; "
-          f"{s['within_tolerance']} within {s['tolerance_mm']:g} mm (largest deviation "
-          f"{s['max_deviation_mm']:.3g} mm); gamma {s['gamma']:.3g}, phi {s['phi']:.3g}; "
-          f"distance to the shell max {s['max_distance_mm']:.3g} mm; glass "
-          f"{s['glass_area_m2']:.2f} m^2, {s['glass_mass_kg']:.0f} kg")
+    print(f"{source}: {s['panels']} panels of about {_shown(s['panel_size_mm'], '.0f')} mm; "
+          f"{s['within_tolerance']} within {_shown(s['tolerance_mm'], 'g')} mm (largest "
+          f"deviation {_shown(s['max_deviation_mm'])} mm); gamma {_shown(s['gamma'])}, phi "
+          f"{_shown(s['phi'])}; distance to the shell max {_shown(s['max_distance_mm'])} mm; "
+          f"glass {_shown(s['glass_area_m2'], '.2f')} m^2, {_shown(s['glass_mass_kg'], '.0f')} kg")
     if s["split_panels"]:
         print(f"{len(s['split_panels'])} panels split into triangles: no planar panel there "
-              f"keeps within the tolerance and {s['split_distance_mm']:.3g} mm of the shell")
+              f"keeps within the tolerance and {_shown(s['split_distance_mm'])} mm of the shell")
     print("self-supporting (max relative residual): " + ", ".join(
-        f"{label} {checks[key]['self_supporting']} ({checks[key]['max_rel_residual']:.2g})"
+        f"{label} {checks[key]['self_supporting']} "
+        f"({_shown(checks[key]['max_rel_residual'], '.2g')})"
         for key, label in (("input", "input"), ("panels", "panels on their joints"),
                            ("panels_as_plates", "panels as rigid plates"))))
-    print("time: " + ", ".join(f"{stage} {s['timings_s'][stage]:.2f} s"
+    print("time: " + ", ".join(f"{stage} {_shown(s['timings_s'][stage], '.2f')} s"
                                for stage in ("read", "remesh", "fabricate", "self_support")))
     print(f"results in {os.path.abspath(args.output)}: "
           + ", ".join(os.path.basename(p) for p in result.files.values()))
     return 0
+
+
+def _shown(value, spec=".3g"):
+    """A summary number for a terminal: `value` formatted, or "n/a" where report.json has
+    null (a measure that is undefined for this result, e.g. gamma without quads)."""
+    return "n/a" if value is None else format(value, spec)
 
 
 def configure_check(parser):
@@ -196,8 +203,7 @@ def run_check(args):
     print(f"{args.mesh}: {len(V)} vertices, {len(faces)} faces: {result.report_line()}")
     if args.json:
         summary = dict(result.to_dict(), source=args.mesh)
-        with open(args.json, "w") as out:
-            json.dump(summary, out, indent=2)
+        write_json(args.json, summary, indent=2)
     return 0
 
 
@@ -207,9 +213,13 @@ def _read_vertex_indices(path):
     with open(path) as stream:
         fields = stream.read().split()
     try:
-        return np.array([int(field) for field in fields], dtype=np.int64)
+        indices = [int(field) for field in fields]
     except ValueError as exc:
         raise SSPQError(f"{path}: supported vertices must be integers ({exc})") from None
+    too_large = [i for i in indices if abs(i) > np.iinfo(np.int64).max]
+    if too_large:
+        raise SSPQError(f"{path}: supported vertex {too_large[0]} does not exist")
+    return np.array(indices, dtype=np.int64)
 
 
 def configure_field(parser):
@@ -309,8 +319,7 @@ def run_remesh(args):
         report["singularities"] = result.singularity_count
         report["timings_s"] = t
         report["source"] = args.mesh
-        with open(args.report, "w") as out:
-            json.dump(report, out, indent=2)
+        write_json(args.report, report, indent=2)
     return 0
 
 
@@ -337,14 +346,15 @@ def run_panels(args):
                        units=args.units, step=not args.no_step, progress=_stage_printer())
     s = result.summary
     print(result.planarization.report_line())
-    print(f"{s['within_tolerance']} of {s['panels']} panels within {s['tolerance_mm']:g} mm; "
-          f"largest deviation {s['max_deviation_mm']:.3g} mm; gamma {s['gamma_before']:.3g} -> "
-          f"{s['gamma']:.3g}; distance to the shell max {s['max_distance_mm']:.3g} mm; glass "
-          f"{s['glass_area_m2']:.2f} m^2, {s['glass_mass_kg']:.0f} kg")
+    print(f"{s['within_tolerance']} of {s['panels']} panels within "
+          f"{_shown(s['tolerance_mm'], 'g')} mm; largest deviation "
+          f"{_shown(s['max_deviation_mm'])} mm; gamma {_shown(s['gamma_before'])} -> "
+          f"{_shown(s['gamma'])}; distance to the shell max {_shown(s['max_distance_mm'])} mm; "
+          f"glass {_shown(s['glass_area_m2'], '.2f')} m^2, {_shown(s['glass_mass_kg'], '.0f')} kg")
     if s["within_tolerance"] < s["panels"]:
         print(f"warning: {s['panels'] - s['within_tolerance']} panels are not within the "
               "tolerance (report.html marks them)")
-    print("time: " + ", ".join(f"{k} {v:.2f} s" for k, v in s["timings_s"].items()))
+    print("time: " + ", ".join(f"{k} {_shown(v, '.2f')} s" for k, v in s["timings_s"].items()))
     print(f"results in {os.path.abspath(args.output)}: "
           + ", ".join(os.path.basename(p) for p in result.files.values()))
     return 0
@@ -372,6 +382,10 @@ def main(argv=None):
     args = parser.parse_args(argv)
     try:
         return COMMANDS[args.command][1](args)
-    except (SSPQError, ValueError, OSError) as exc:
+    except (SSPQError, ValueError, TypeError, OSError) as exc:
         print(f"error: {exc}", file=sys.stderr)
+        return 2
+    except MemoryError as exc:
+        print(f"error: out of memory: {exc or 'the input is too large for this machine'}",
+              file=sys.stderr)
         return 2

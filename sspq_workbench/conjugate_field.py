@@ -48,6 +48,7 @@ import numpy as np
 from .curvature import DEFAULT_METHOD as DEFAULT_CURVATURE_METHOD
 from .curvature import PrincipalCurvature, curvature as estimate_curvature
 from .errors import InvalidMeshError
+from .json_output import dumps_json
 from .mesh_arrays import as_triangle_mesh
 from .progress import reporting
 
@@ -93,9 +94,8 @@ class ConjugateField:
         return int(len(self.raw_singular_vertices))
 
     def save(self, path):
-        """Write every array, the measures and the timings to the .npz file `path`."""
-        import json
-
+        """Write every array, the measures and the timings (as strict JSON) to the .npz
+        file `path`."""
         np.savez(path, u=self.u, v=self.v, free=self.free, matching=self.matching,
                  singular_vertices=self.singular_vertices,
                  singular_indices=self.singular_indices,
@@ -105,8 +105,8 @@ class ConjugateField:
                  raw_singular_on_boundary=self.raw_singular_on_boundary,
                  c1=self.c1, c2=self.c2, k1=self.curvature.k1, k2=self.curvature.k2,
                  d1=self.curvature.d1, d2=self.curvature.d2, mode=self.mode, eps=self.eps,
-                 alignment=self.alignment, measures=json.dumps(self.measures),
-                 timings=json.dumps(self.timings))
+                 alignment=self.alignment, measures=dumps_json(self.measures),
+                 timings=dumps_json(self.timings))
 
 
 def _check_parameters(eps, mode, alignment, cancel_distance):

@@ -50,15 +50,36 @@ def default_panel_size(V, F, panel_count=DEFAULT_PANEL_COUNT):
     return math.sqrt(PolygonMesh.from_faces(V, F).areas().sum() / panel_count)
 
 
+# The spans convert accepts, in mm: a glass shell is metres to a few hundred metres across;
+# outside these bounds the input's unit is almost certainly wrong, and near the limits of
+# double precision (1e-84 or 1e156) areas and weights would under- or overflow.
+MIN_SPAN_MM, MAX_SPAN_MM = 1.0, 1e8
+
+
+def _check_span(V, units):
+    """ValueError unless the shell's largest extent (mm) is within [MIN_SPAN_MM, MAX_SPAN_MM]."""
+    span = float((V.max(axis=0) - V.min(axis=0)).max())
+    if not MIN_SPAN_MM <= span <= MAX_SPAN_MM:
+        raise ValueError(
+            f"the shell is {span:.3g} mm across (read in {units}); convert takes shells "
+            f"{MIN_SPAN_MM:g} mm to {MAX_SPAN_MM / 1e6:g} km across: check the length unit "
+            "(units='m' for a mesh in metres) or rescale the mesh")
+
+
 def _read_shell(source):
     """(V, F) of a mesh file path, a FreeCAD mesh (Mesh.Mesh or Mesh::Feature) or a (V, F)
     pair."""
     if isinstance(source, (str, os.PathLike)):
         from .mesh_io import read_mesh
         return read_mesh(source)
-    if isinstance(source, tuple) and len(source) == 2:
+    if isinstance(source, (tuple, list)) and len(source) == 2:
         return as_triangle_mesh(*source)
+    if not hasattr(source, "TypeId") and type(source).__module__ not in ("Mesh", "MeshPart"):
+        raise TypeError("source must be a mesh file path, a (V, F) pair or a FreeCAD mesh "
+                        f"(Mesh.Mesh or Mesh::Feature), got {type(source).__name__}")
+    from .freecad_import import freecad_modules
     from .freecad_mesh import mesh_to_arrays
+    freecad_modules("FreeCAD", "Mesh")
     return mesh_to_arrays(source)
 
 
@@ -72,7 +93,8 @@ def convert(source, out_dir, panel_size=None, thickness=DEFAULT_THICKNESS, gap=D
     that cannot be planar with their corners this close to the shell are split into
     triangles (None: the span / 500; see planarize); units: the input's length
     unit ("mm" or "m"); field: "conjugate" or "principal". Returns a ConvertResult.
-    Raises InvalidMeshError, ParameterisationError, ValueError or FreeCADMissingError with
+    Raises InvalidMeshError, ParameterisationError, ValueError, TypeError (a source of
+    another kind) or FreeCADMissingError with
     a message that says what to change; nothing is written before the panels exist."""
     if units not in MM_PER_UNIT:
         raise ValueError(f"units must be one of {', '.join(MM_PER_UNIT)}, got {units!r}")
@@ -83,6 +105,7 @@ def convert(source, out_dir, panel_size=None, thickness=DEFAULT_THICKNESS, gap=D
         clock = time.perf_counter()
         V, F = _read_shell(source)
         V = V * MM_PER_UNIT[units]
+        _check_span(V, units)
         if panel_size is None:
             panel_size = default_panel_size(V, F)
         timings["read"] = time.perf_counter() - clock

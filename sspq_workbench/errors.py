@@ -37,3 +37,8 @@ class Cancelled(SSPQError):
 
 class FreeCADMissingError(SSPQError, ImportError):
     """FreeCAD's modules (FreeCAD, Part, ...) cannot be imported in this interpreter."""
+
+
+class ResourceLimitError(SSPQError, MemoryError):
+    """The work asked for needs more memory than this process has (or than a documented
+    limit allows); the message says what was too large."""

@@ -33,11 +33,11 @@ import base64
 import csv
 import html
 import io
-import json
 from dataclasses import dataclass
 
 import numpy as np
 
+from .json_output import write_json
 from .panel_geometry import edge_lengths, panel_names, polygon_area
 from .planarize import STOP_REASONS
 
@@ -217,9 +217,9 @@ def write_report_csv(path, table):
 
 
 def write_report_json(path, summary, table):
-    """The summary with the per-panel records under "panel_records"."""
-    with open(path, "w") as out:
-        json.dump(dict(summary, panel_records=table.records()), out, indent=1)
+    """The summary with the per-panel records under "panel_records", as strict JSON (NaN and
+    infinities null, with their reason: json_output)."""
+    write_json(path, dict(summary, panel_records=table.records()), indent=1)
 
 
 def report_figures(summary, table, mesh):

@@ -157,9 +157,12 @@ def planarize(mesh, reference_V, reference_F, tolerance=DEFAULT_TOLERANCE,
     its current stage.
     Raises InvalidMeshError for an unusable mesh or reference (empty, NaN, bad indices,
     non-manifold, degenerate faces), ValueError for a bad tolerance, iteration count or
-    weight, Cancelled when progress was cancelled (or what its reporter raised)."""
+    weight, TypeError for weights that are not a PlanarizeWeights or a progress that is not
+    a Progress, Cancelled when progress was cancelled (or what its reporter raised)."""
     if not isinstance(mesh, PolygonMesh):
         raise TypeError(f"mesh must be a PolygonMesh, got {type(mesh).__name__}")
+    if not isinstance(weights, PlanarizeWeights):
+        raise TypeError(f"weights must be a PlanarizeWeights, got {type(weights).__name__}")
     reference_V, reference_F = as_triangle_mesh(reference_V, reference_F)
     tolerance = check_positive_length(tolerance, "tolerance")
     if not isinstance(max_iterations, (int, np.integer)) or max_iterations < 0:

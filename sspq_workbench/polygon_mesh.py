@@ -28,8 +28,12 @@ class PolygonMesh:
         start, index = (np.asarray(a) for a in (self.start, self.index))
         if start.dtype.kind not in "iu" or (index.size and index.dtype.kind not in "iu"):
             raise InvalidMeshError("face indices must be integers")
-        start = np.ascontiguousarray(start, dtype=np.int32)
-        index = np.ascontiguousarray(index, dtype=np.int32)
+        # Checked in int64 and cast to int32 only once in range: a corner 2^32 must not
+        # become vertex 0.
+        for name, a in (("face offset", start), ("face index", index)):
+            if a.dtype == np.uint64 and a.size and a.max() > np.iinfo(np.int64).max:
+                raise InvalidMeshError(f"a {name} is {int(a.max())}, which is out of range")
+        start, index = start.astype(np.int64), index.astype(np.int64)
         if V.ndim != 2 or V.shape[1] != 3:
             raise InvalidMeshError(f"vertices must have shape (n, 3), got {V.shape}")
         if len(V) == 0:
@@ -41,6 +45,11 @@ class PolygonMesh:
         if start.ndim != 1 or len(start) < 2 or start[0] != 0 or start[-1] != len(index):
             raise InvalidMeshError("the mesh has no faces" if len(start) < 2 else
                                    "face offsets must run from 0 to the number of corners")
+        if np.any(np.diff(start) < 0):
+            f = int(np.flatnonzero(np.diff(start) < 0)[0])
+            raise InvalidMeshError(f"face offsets must not decrease (face {f})")
+        if len(index) > np.iinfo(np.int32).max:
+            raise InvalidMeshError(f"{len(index)} corners are more than the helper can index")
         corners = np.diff(start)
         if np.any(corners < 3):
             f = int(np.flatnonzero(corners < 3)[0])
@@ -57,6 +66,7 @@ class PolygonMesh:
         if twice.any():
             k = order[np.flatnonzero(twice)[0]]
             raise InvalidMeshError(f"face {face_of_corner[k]} uses vertex {index[k]} twice")
+        start, index = start.astype(np.int32), index.astype(np.int32)
         for name, value in (("V", V), ("start", start), ("index", index)):
             object.__setattr__(self, name, value)
 
@@ -68,7 +78,8 @@ class PolygonMesh:
             if faces.ndim != 2:
                 raise InvalidMeshError(f"faces must have shape (m, k) or be a list of index "
                                        f"lists, got shape {faces.shape}")
-            if faces.dtype.kind == "f" and np.all(faces == np.round(faces)):
+            if (faces.dtype.kind == "f" and np.all(faces == np.round(faces))
+                    and np.all(np.abs(faces) < 2.0 ** 62)):
                 faces = faces.astype(np.int64)
             start = faces.shape[1] * np.arange(len(faces) + 1)
             return cls(V, start, faces.ravel())

@@ -156,6 +156,7 @@ def reporting(progress):
     of the Progress `progress` (None for None) for a helper call, and the helper's Cancelled
     turned into the one progress.check() raises, whose message says who cancelled and in
     which stage."""
+    _check_progress(progress)
     try:
         yield None if progress is None else progress.reporter()
     except Cancelled:
@@ -164,6 +165,14 @@ def reporting(progress):
         raise
 
 
+def _check_progress(progress):
+    """TypeError unless progress is None or a Progress."""
+    if progress is not None and not isinstance(progress, Progress):
+        raise TypeError("progress must be None or a sspq_workbench.progress.Progress (e.g. "
+                        f"CallbackProgress(report)), got {type(progress).__name__}")
+
+
 def as_progress(progress):
-    """`progress`, or a silent Progress when it is None."""
+    """`progress`, or a silent Progress when it is None; TypeError for anything else."""
+    _check_progress(progress)
     return Progress() if progress is None else progress

@@ -80,6 +80,14 @@ Faces faces_from(const py::array& array) {
   return F;
 }
 
+// The binary exponent e of the largest coordinate extent of V (2^(e-1) <= extent < 2^e).
+int size_exponent(const Vertices& V) {
+  const double extent = (V.colwise().maxCoeff() - V.colwise().minCoeff()).maxCoeff();
+  int exponent = 0;
+  if (extent > 0 && std::isfinite(extent)) std::frexp(extent, &exponent);
+  return exponent;
+}
+
 struct TriangleArrays {
   Vertices V;
   Faces F;
@@ -158,14 +166,22 @@ py::tuple curvature(const py::array& V_in, const py::array& F_in, const std::str
   if (method != "paper" && method != "ring" && method != "rusinkiewicz")
     throw std::invalid_argument("unknown curvature method '" + method +
                                 "': use 'paper', 'ring' or 'rusinkiewicz'");
-  const TriangleArrays mesh = triangles_from(V_in, F_in);
+  TriangleArrays mesh = triangles_from(V_in, F_in);
   auto compute = [&] {
     py::gil_scoped_release release;
     const EdgeTopology topology = validate_mesh(mesh.V, mesh.F);
-    if (method == "rusinkiewicz") return curvature_rusinkiewicz(mesh.V, mesh.F);
-    return curvature_normal_fit(mesh.V, mesh.F, topology,
-                                method == "paper" ? NormalFitMethod::paper
-                                                  : NormalFitMethod::ring);
+    // In units of a power of two near the mesh's size: exact (curvatures scale back without
+    // rounding), and coordinates of 1e100 or 1e-84 neither over- nor underflow.
+    const int exponent = size_exponent(mesh.V);
+    mesh.V = (mesh.V.array() * std::ldexp(1.0, -exponent)).matrix();
+    PrincipalCurvature c = method == "rusinkiewicz"
+                               ? curvature_rusinkiewicz(mesh.V, mesh.F)
+                               : curvature_normal_fit(mesh.V, mesh.F, topology,
+                                                      method == "paper" ? NormalFitMethod::paper
+                                                                        : NormalFitMethod::ring);
+    c.k1 *= std::ldexp(1.0, -exponent);
+    c.k2 *= std::ldexp(1.0, -exponent);
+    return c;
   };
   const PrincipalCurvature c = compute();
   py::array_t<std::uint8_t> support(static_cast<py::ssize_t>(c.support.size()));
@@ -225,23 +241,50 @@ void write_mesh_file(const std::string& path, const py::array& V_in, const py::a
   write_polygon_mesh(path, polygon_mesh_from_triangles(mesh.V, mesh.F));
 }
 
-using IndexArray = py::array_t<int, py::array::c_style | py::array::forcecast>;
+// A 1-D integer array as int, each value checked against the int range before the cast (a
+// corner 2^32 must not become vertex 0); `what(k)` names entry k in the error.
+template <class Name>
+std::vector<int> int_values_from(const py::array& array, const char* name, Name what) {
+  if (array.ndim() != 1)
+    throw InvalidMeshError(std::string(name) + " must be 1-D, got shape " + shape_of(array));
+  const char kind = array.dtype().kind();
+  if (array.size() > 0 && kind != 'i' && kind != 'u')
+    throw InvalidMeshError(std::string(name) + " must be integers, got dtype " +
+                           std::string(py::str(array.dtype())));
+  const auto wide = py::array_t<long long, py::array::c_style | py::array::forcecast>(array);
+  std::vector<int> out(static_cast<size_t>(wide.size()));
+  for (py::ssize_t k = 0; k < wide.size(); ++k) {
+    const long long value = wide.data()[k];
+    if (value < 0 || value > std::numeric_limits<int>::max())
+      throw InvalidMeshError(what(k) + " is " + std::to_string(value) + ", which is out of range");
+    out[static_cast<size_t>(k)] = static_cast<int>(value);
+  }
+  return out;
+}
 
 // A polygon mesh from V (n, 3), face offsets (m + 1) and corner indices, checked.
-PolygonMesh polygon_mesh_from(const py::array& V_in, const IndexArray& start,
-                              const IndexArray& index) {
+PolygonMesh polygon_mesh_from(const py::array& V_in, const py::array& start,
+                              const py::array& index) {
   if (start.ndim() != 1 || index.ndim() != 1 || start.shape(0) < 1)
     throw InvalidMeshError("a polygon mesh needs 1-D face offsets and corner indices");
   PolygonMesh mesh;
   mesh.V = vertices_from(V_in);
-  mesh.start.assign(start.data(), start.data() + start.shape(0));
-  mesh.index.assign(index.data(), index.data() + index.shape(0));
+  mesh.start = int_values_from(start, "face offsets", [](py::ssize_t f) {
+    return "face offset " + std::to_string(f);
+  });
+  mesh.index = int_values_from(index, "corner indices", [&](py::ssize_t k) {
+    // The face of corner k: the last offset <= k (offsets are checked below; here only named).
+    const auto after = std::upper_bound(mesh.start.begin(), mesh.start.end(), static_cast<int>(k));
+    const long face = std::max<long>(0, static_cast<long>(after - mesh.start.begin()) - 1);
+    return "corner " + std::to_string(k) + " of the corner list (face " + std::to_string(face) +
+           ")";
+  });
   check_polygon_mesh(mesh);
   return mesh;
 }
 
 void write_polygon_mesh_file(const std::string& path, const py::array& V_in,
-                             const IndexArray& start, const IndexArray& index) {
+                             const py::array& start, const py::array& index) {
   const PolygonMesh mesh = polygon_mesh_from(V_in, start, index);
   py::gil_scoped_release release;
   write_polygon_mesh(path, mesh);
@@ -435,7 +478,7 @@ py::dict extract_quad_mesh(const py::array& V_in, const py::array& F_in,
 
 // --- Planarisation and panel measures (issue 5) ---
 
-py::dict planarize(const py::array& V_in, const IndexArray& start, const IndexArray& index,
+py::dict planarize(const py::array& V_in, const py::array& start, const py::array& index,
                    const py::array& reference_V, const py::array& reference_F,
                    double tolerance, int max_iterations, double planarity_weight,
                    double closeness_weight, double boundary_weight, double fairness_weight,
@@ -476,8 +519,8 @@ py::dict planarize(const py::array& V_in, const IndexArray& start, const IndexAr
   return d;
 }
 
-py::tuple planes_of_polygons(const py::array& V_in, const IndexArray& start,
-                             const IndexArray& index) {
+py::tuple planes_of_polygons(const py::array& V_in, const py::array& start,
+                             const py::array& index) {
   const PolygonMesh mesh = polygon_mesh_from(V_in, start, index);
   PolygonPlanes planes;
   {
@@ -487,8 +530,8 @@ py::tuple planes_of_polygons(const py::array& V_in, const IndexArray& start,
   return py::make_tuple(planes.centroid, planes.normal, planes.deviation);
 }
 
-py::dict measures_of_quad_mesh(const py::array& V_in, const IndexArray& start,
-                               const IndexArray& index) {
+py::dict measures_of_quad_mesh(const py::array& V_in, const py::array& start,
+                               const py::array& index) {
   const PolygonMesh mesh = polygon_mesh_from(V_in, start, index);
   QuadMeshMeasures measures;
   {
@@ -504,7 +547,7 @@ py::dict measures_of_quad_mesh(const py::array& V_in, const IndexArray& start,
   return d;
 }
 
-py::tuple vertex_rings(const py::array& V_in, const IndexArray& start, const IndexArray& index) {
+py::tuple vertex_rings(const py::array& V_in, const py::array& start, const py::array& index) {
   const PolygonMesh mesh = polygon_mesh_from(V_in, start, index);
   VertexRings rings;
   {
@@ -595,15 +638,28 @@ PYBIND11_MODULE(_sspq, m) {
   static py::object invalid_mesh = errors.attr("InvalidMeshError");
   static py::object mesh_io = errors.attr("MeshIOError");
   static py::object cancelled = errors.attr("Cancelled");
+  static py::object out_of_memory = errors.attr("ResourceLimitError");
+  // The message as text even if it holds bytes that are not UTF-8 (they become U+FFFD).
+  static const auto raise = [](const py::object& type, const std::string& message) {
+    PyObject* text = PyUnicode_DecodeUTF8(message.data(), static_cast<Py_ssize_t>(message.size()),
+                                          "replace");
+    PyErr_SetObject(type.ptr(), text);
+    Py_XDECREF(text);
+  };
   py::register_exception_translator([](std::exception_ptr p) {
     try {
       if (p) std::rethrow_exception(p);
     } catch (const InvalidMeshError& e) {
-      PyErr_SetString(invalid_mesh.ptr(), e.what());
+      raise(invalid_mesh, e.what());
     } catch (const MeshIOError& e) {
-      PyErr_SetString(mesh_io.ptr(), e.what());
+      raise(mesh_io, e.what());
     } catch (const Cancelled& e) {
-      PyErr_SetString(cancelled.ptr(), e.what());
+      raise(cancelled, e.what());
+    } catch (const std::bad_alloc&) {
+      raise(out_of_memory, "the helper ran out of memory: the input is too large for the "
+                           "memory available to this process");
+    } catch (const std::length_error& e) {
+      raise(out_of_memory, std::string("the input is too large: ") + e.what());
     }
   });
   const auto with_progress = [](const char* doc) {

@@ -1,5 +1,6 @@
 #include "cross_field_singularities.h"
 
+#include "parallel_exceptions.h"
 #include "vertex_index.h"
 
 namespace sspq {
@@ -13,13 +14,16 @@ CrossFieldSingularities cross_field_singularities(const Vertices& V, const Faces
   const Eigen::Index n = V.rows();
   std::vector<int> quarter_turns(static_cast<size_t>(n), 0);
   std::vector<char> boundary(static_cast<size_t>(n), 0);
+  ParallelExceptions errors;
 #pragma omp parallel for schedule(static)
-  for (Eigen::Index v = 0; v < n; ++v) {
-    bool open = false;
-    quarter_turns[v] = vertex_index(V, F, topology, geometry, transport, vertex_faces, angle,
-                                    static_cast<int>(v), open);
-    boundary[v] = open;
-  }
+  for (Eigen::Index v = 0; v < n; ++v)
+    errors.run([&] {
+      bool open = false;
+      quarter_turns[v] = vertex_index(V, F, topology, geometry, transport, vertex_faces, angle,
+                                      static_cast<int>(v), open);
+      boundary[v] = open;
+    });
+  errors.rethrow();
   CrossFieldSingularities result;
   for (Eigen::Index v = 0; v < n; ++v)
     if (quarter_turns[v] != 0) {

@@ -3,6 +3,7 @@
 #include <Eigen/Dense>
 
 #include "face_geometry.h"
+#include "parallel_exceptions.h"
 #include "vertex_faces.h"
 
 namespace sspq {
@@ -45,39 +46,42 @@ TensorField fit_tensors(const Faces& F, const FaceGeometry& g, const Vectors3& P
   const Eigen::Index m = P.rows();
   TensorField field{std::vector<Eigen::Vector3d>(static_cast<size_t>(m)),
                     std::vector<CurvatureSupport>(static_cast<size_t>(m))};
+  ParallelExceptions errors;
 #pragma omp parallel for schedule(static)
-  for (Eigen::Index f = 0; f < m; ++f) {
-    const Eigen::Vector3d Pf = P.row(f), n = g.normal.row(f);
-    const Eigen::Vector3d e1 = g.e1.row(f), e2 = g.e2.row(f);
-    auto add_neighbour = [&](TensorFit& fit, int i) {
-      const Eigen::Vector3d dr = P.row(i).transpose() - Pf;
-      const Eigen::Vector3d dn = g.normal.row(i).transpose() - n;
-      fit.add(dr.dot(e1), dr.dot(e2), dn.dot(e1), dn.dot(e2));
-    };
-    Eigen::Vector3d& x = field.x[static_cast<size_t>(f)];
-    CurvatureSupport& support = field.support[static_cast<size_t>(f)];
-    if (edge_neighbours_first) {
-      TensorFit fit;
-      int count = 0;
-      for (int c = 0; c < 3; ++c)
-        if (topology.face_across(f, c) >= 0) {
-          add_neighbour(fit, topology.face_across(f, c));
-          ++count;
+  for (Eigen::Index f = 0; f < m; ++f)
+    errors.run([&] {
+      const Eigen::Vector3d Pf = P.row(f), n = g.normal.row(f);
+      const Eigen::Vector3d e1 = g.e1.row(f), e2 = g.e2.row(f);
+      auto add_neighbour = [&](TensorFit& fit, int i) {
+        const Eigen::Vector3d dr = P.row(i).transpose() - Pf;
+        const Eigen::Vector3d dn = g.normal.row(i).transpose() - n;
+        fit.add(dr.dot(e1), dr.dot(e2), dn.dot(e1), dn.dot(e2));
+      };
+      Eigen::Vector3d& x = field.x[static_cast<size_t>(f)];
+      CurvatureSupport& support = field.support[static_cast<size_t>(f)];
+      if (edge_neighbours_first) {
+        TensorFit fit;
+        int count = 0;
+        for (int c = 0; c < 3; ++c)
+          if (topology.face_across(f, c) >= 0) {
+            add_neighbour(fit, topology.face_across(f, c));
+            ++count;
+          }
+        if (count == 3 && fit.solve(x)) {
+          support = CurvatureSupport::edge_neighbours;
+          return;
         }
-      if (count == 3 && fit.solve(x)) {
-        support = CurvatureSupport::edge_neighbours;
-        continue;
       }
-    }
-    TensorFit fit;
-    around.for_each_ring_face(F, static_cast<int>(f), [&](int g) { add_neighbour(fit, g); });
-    if (fit.solve(x)) {
-      support = CurvatureSupport::vertex_ring;
-    } else {
-      x.setZero();
-      support = CurvatureSupport::none;
-    }
-  }
+      TensorFit fit;
+      around.for_each_ring_face(F, static_cast<int>(f), [&](int g) { add_neighbour(fit, g); });
+      if (fit.solve(x)) {
+        support = CurvatureSupport::vertex_ring;
+      } else {
+        x.setZero();
+        support = CurvatureSupport::none;
+      }
+    });
+  errors.rethrow();
   return field;
 }
 
@@ -90,29 +94,32 @@ Vectors3 adapted_observation_points(const Vertices& V, const Faces& F, const Fac
                                     const TensorField& tensors) {
   const Eigen::Index m = F.rows();
   Vectors3 P(m, 3);
+  ParallelExceptions errors;
 #pragma omp parallel for schedule(static)
-  for (Eigen::Index f = 0; f < m; ++f) {
-    const Eigen::Vector3d& x = tensors.x[static_cast<size_t>(f)];
-    Eigen::Matrix2d H;
-    H << x(0), x(1), x(1), x(2);
-    const Eigen::Vector3d G = g.centroid.row(f), e1 = g.e1.row(f), e2 = g.e2.row(f);
-    Eigen::Vector2d p[3];
-    for (int c = 0; c < 3; ++c) {
-      const Eigen::Vector3d d = V.row(F(f, c)).transpose() - G;
-      p[c] = Eigen::Vector2d(d.dot(e1), d.dot(e2));
-    }
-    Eigen::Matrix2d normal = Eigen::Matrix2d::Zero();
-    Eigen::Vector2d rhs = Eigen::Vector2d::Zero();
-    for (int i = 0; i < 3; ++i) {
-      const Eigen::Vector2d &pi = p[i], &pj = p[(i + 1) % 3];
-      const Eigen::Vector2d row = 2.0 * H * (pj - pi);
-      normal += row * row.transpose();
-      rhs += row * (pj.dot(H * pj) - pi.dot(H * pi));
-    }
-    const double pull = 1e-3 * normal.trace() + 1e-300;
-    const Eigen::Vector2d c = (normal + pull * Eigen::Matrix2d::Identity()).inverse() * rhs;
-    P.row(f) = G + c(0) * e1 + c(1) * e2;
-  }
+  for (Eigen::Index f = 0; f < m; ++f)
+    errors.run([&] {
+      const Eigen::Vector3d& x = tensors.x[static_cast<size_t>(f)];
+      Eigen::Matrix2d H;
+      H << x(0), x(1), x(1), x(2);
+      const Eigen::Vector3d G = g.centroid.row(f), e1 = g.e1.row(f), e2 = g.e2.row(f);
+      Eigen::Vector2d p[3];
+      for (int c = 0; c < 3; ++c) {
+        const Eigen::Vector3d d = V.row(F(f, c)).transpose() - G;
+        p[c] = Eigen::Vector2d(d.dot(e1), d.dot(e2));
+      }
+      Eigen::Matrix2d normal = Eigen::Matrix2d::Zero();
+      Eigen::Vector2d rhs = Eigen::Vector2d::Zero();
+      for (int i = 0; i < 3; ++i) {
+        const Eigen::Vector2d &pi = p[i], &pj = p[(i + 1) % 3];
+        const Eigen::Vector2d row = 2.0 * H * (pj - pi);
+        normal += row * row.transpose();
+        rhs += row * (pj.dot(H * pj) - pi.dot(H * pi));
+      }
+      const double pull = 1e-3 * normal.trace() + 1e-300;
+      const Eigen::Vector2d c = (normal + pull * Eigen::Matrix2d::Identity()).inverse() * rhs;
+      P.row(f) = G + c(0) * e1 + c(1) * e2;
+    });
+  errors.rethrow();
   return P;
 }
 

@@ -12,6 +12,7 @@
 
 #include "face_geometry.h"
 #include "mesh_error.h"
+#include "parallel_exceptions.h"
 #include "reference_surface.h"
 #include "validate_mesh.h"
 
@@ -78,11 +79,15 @@ IsotropicRemesh isotropic_remesh(const Vertices& V, const Faces& F, double targe
   }
   const ReferenceSurface input(V, F);
   out.origin_face.resize(out.F.rows());
+  ParallelExceptions errors;
 #pragma omp parallel for schedule(static)
   for (Eigen::Index f = 0; f < out.F.rows(); ++f)
-    out.origin_face(f) = input.closest_face(
-        (out.V.row(out.F(f, 0)) + out.V.row(out.F(f, 1)) + out.V.row(out.F(f, 2))).transpose() /
-        3.0);
+    errors.run([&] {
+      out.origin_face(f) = input.closest_face(
+          (out.V.row(out.F(f, 0)) + out.V.row(out.F(f, 1)) + out.V.row(out.F(f, 2))).transpose() /
+          3.0);
+    });
+  errors.rethrow();
   return out;
 }
 

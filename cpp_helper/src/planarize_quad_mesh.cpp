@@ -11,6 +11,7 @@
 #include <string>
 
 #include "mesh_error.h"
+#include "parallel_exceptions.h"
 #include "polygon_planes.h"
 #include "polygon_vertex_rings.h"
 #include "polyline_fairness.h"
@@ -120,28 +121,31 @@ void local_step(const Problem& problem, const Vertices& X, Vectors3& corner_targ
   const int m = mesh.face_count(), n = static_cast<int>(X.rows());
   double max_deviation = 0, planarity_energy = 0;
   int folded_faces = 0;
+  ParallelExceptions errors;
 #pragma omp parallel for schedule(static) if (m > parallel_size) \
     reduction(max : max_deviation) reduction(+ : planarity_energy, folded_faces)
-  for (int f = 0; f < m; ++f) {
-    const int k = mesh.corner_count(f), first = mesh.start[f];
-    Vectors3 P(k, 3);
-    for (int c = 0; c < k; ++c) P.row(c) = X.row(mesh.index[first + c]);
-    P.rowwise() -= P.colwise().mean();
-    Eigen::Vector3d area = Eigen::Vector3d::Zero();
-    for (int c = 0; c < k; ++c) area += P.row(c).transpose().cross(P.row((c + 1) % k).transpose());
-    const Eigen::Vector3d normal = best_fit_normal(P, area);
-    const Eigen::VectorXd height = P * normal;
-    max_deviation = std::max(max_deviation, height.cwiseAbs().maxCoeff());
-    if (problem.input_simple[f] && (normal.dot(problem.input_normal.row(f)) <= 0 ||
-                                    polygon_crosses_itself(P, normal)))
-      ++folded_faces;
-    Eigen::VectorXd excess(k);
-    for (int c = 0; c < k; ++c)
-      excess(c) = height(c) - std::clamp(height(c), -problem.slab, problem.slab);
-    excess.array() -= excess.mean();  // the targets stay centred
-    planarity_energy += excess.squaredNorm();
-    corner_target.middleRows(first, k) = P - excess * normal.transpose();
-  }
+  for (int f = 0; f < m; ++f)
+    errors.run([&] {
+      const int k = mesh.corner_count(f), first = mesh.start[f];
+      Vectors3 P(k, 3);
+      for (int c = 0; c < k; ++c) P.row(c) = X.row(mesh.index[first + c]);
+      P.rowwise() -= P.colwise().mean();
+      Eigen::Vector3d area = Eigen::Vector3d::Zero();
+      for (int c = 0; c < k; ++c) area += P.row(c).transpose().cross(P.row((c + 1) % k).transpose());
+      const Eigen::Vector3d normal = best_fit_normal(P, area);
+      const Eigen::VectorXd height = P * normal;
+      max_deviation = std::max(max_deviation, height.cwiseAbs().maxCoeff());
+      if (problem.input_simple[f] && (normal.dot(problem.input_normal.row(f)) <= 0 ||
+                                      polygon_crosses_itself(P, normal)))
+        ++folded_faces;
+      Eigen::VectorXd excess(k);
+      for (int c = 0; c < k; ++c)
+        excess(c) = height(c) - std::clamp(height(c), -problem.slab, problem.slab);
+      excess.array() -= excess.mean();  // the targets stay centred
+      planarity_energy += excess.squaredNorm();
+      corner_target.middleRows(first, k) = P - excess * normal.transpose();
+    });
+  errors.rethrow();
   out.max_deviation = max_deviation;
   out.planarity_energy = planarity_energy;
   out.folded_faces = folded_faces;
@@ -154,15 +158,17 @@ void local_step(const Problem& problem, const Vertices& X, Vectors3& corner_targ
   out.distance.resize(n);
   double anchor_energy = 0;
 #pragma omp parallel for schedule(static) if (n > parallel_size) reduction(+ : anchor_energy)
-  for (int v = 0; v < n; ++v) {
-    const Eigen::Vector3d x = X.row(v).transpose();
-    const Eigen::Vector3d on_surface = problem.reference.closest_point(x);
-    const Eigen::Vector3d anchor =
-        problem.held[v] ? Eigen::Vector3d(problem.boundary_point.row(v).transpose()) : on_surface;
-    out.distance(v) = (on_surface - x).norm();
-    out.anchor.row(v) = anchor.transpose();
-    anchor_energy += problem.anchor_weight(v) * (anchor - x).squaredNorm();
-  }
+  for (int v = 0; v < n; ++v)
+    errors.run([&] {
+      const Eigen::Vector3d x = X.row(v).transpose();
+      const Eigen::Vector3d on_surface = problem.reference.closest_point(x);
+      const Eigen::Vector3d anchor =
+          problem.held[v] ? Eigen::Vector3d(problem.boundary_point.row(v).transpose()) : on_surface;
+      out.distance(v) = (on_surface - x).norm();
+      out.anchor.row(v) = anchor.transpose();
+      anchor_energy += problem.anchor_weight(v) * (anchor - x).squaredNorm();
+    });
+  errors.rethrow();
   out.anchor_energy = anchor_energy;
 }
 

@@ -1,6 +1,9 @@
 #include "polygon_mesh.h"
 
+#include <algorithm>
 #include <sstream>
+#include <string>
+#include <vector>
 
 #include "mesh_error.h"
 
@@ -27,6 +30,9 @@ void check_polygon_mesh(const PolygonMesh& mesh) {
     }
   if (mesh.start.front() != 0 || mesh.start.back() != static_cast<int>(mesh.index.size()))
     throw InvalidMeshError("the face offsets do not match the corner list");
+  for (int f = 0; f < mesh.face_count(); ++f)
+    if (mesh.start[f + 1] < mesh.start[f])
+      throw InvalidMeshError("the face offsets must not decrease (face " + std::to_string(f) + ")");
   for (int f = 0; f < mesh.face_count(); ++f) {
     if (mesh.corner_count(f) < 3) {
       std::ostringstream s;
@@ -42,12 +48,16 @@ void check_polygon_mesh(const PolygonMesh& mesh) {
           << " vertices (valid indices 0.." << n - 1 << ")";
         throw InvalidMeshError(s.str());
       }
-      for (int l = mesh.start[f]; l < k; ++l)
-        if (mesh.index[l] == i) {
-          std::ostringstream s;
-          s << "face " << f << " uses vertex " << i << " twice";
-          throw InvalidMeshError(s.str());
-        }
+    }
+    // A vertex twice in the face: the sorted corners have two equal neighbours.
+    std::vector<int> corners(mesh.index.begin() + mesh.start[f],
+                             mesh.index.begin() + mesh.start[f + 1]);
+    std::sort(corners.begin(), corners.end());
+    const auto twice = std::adjacent_find(corners.begin(), corners.end());
+    if (twice != corners.end()) {
+      std::ostringstream s;
+      s << "face " << f << " uses vertex " << *twice << " twice";
+      throw InvalidMeshError(s.str());
     }
   }
 }

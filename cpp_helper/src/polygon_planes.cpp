@@ -5,6 +5,7 @@
 #include <sstream>
 
 #include "mesh_error.h"
+#include "parallel_exceptions.h"
 
 namespace sspq {
 
@@ -44,25 +45,28 @@ PolygonPlanes polygon_planes(const PolygonMesh& mesh) {
   const int m = mesh.face_count();
   PolygonPlanes planes{Vectors3(m, 3), Vectors3(m, 3), Scalars(m)};
   int first_degenerate = m;
+  ParallelExceptions errors;
 #pragma omp parallel for schedule(static) reduction(min : first_degenerate)
-  for (int f = 0; f < m; ++f) {
-    const int k = mesh.corner_count(f);
-    Vectors3 P(k, 3);
-    for (int c = 0; c < k; ++c) P.row(c) = mesh.V.row(mesh.index[mesh.start[f] + c]);
-    const Eigen::RowVector3d centroid = P.colwise().mean();
-    P.rowwise() -= centroid;
-    Eigen::Vector3d area = Eigen::Vector3d::Zero();
-    for (int c = 0; c < k; ++c)
-      area += 0.5 * P.row(c).transpose().cross(P.row((c + 1) % k).transpose());
-    if (area.norm() <= 1e-12 * P.rowwise().squaredNorm().maxCoeff()) {
-      first_degenerate = std::min(first_degenerate, f);
-      continue;
-    }
-    const Eigen::Vector3d normal = best_fit_normal(P, area);
-    planes.centroid.row(f) = centroid;
-    planes.normal.row(f) = normal.transpose();
-    planes.deviation(f) = (P * normal).cwiseAbs().maxCoeff();
-  }
+  for (int f = 0; f < m; ++f)
+    errors.run([&] {
+      const int k = mesh.corner_count(f);
+      Vectors3 P(k, 3);
+      for (int c = 0; c < k; ++c) P.row(c) = mesh.V.row(mesh.index[mesh.start[f] + c]);
+      const Eigen::RowVector3d centroid = P.colwise().mean();
+      P.rowwise() -= centroid;
+      Eigen::Vector3d area = Eigen::Vector3d::Zero();
+      for (int c = 0; c < k; ++c)
+        area += 0.5 * P.row(c).transpose().cross(P.row((c + 1) % k).transpose());
+      if (area.norm() <= 1e-12 * P.rowwise().squaredNorm().maxCoeff()) {
+        first_degenerate = std::min(first_degenerate, f);
+        return;
+      }
+      const Eigen::Vector3d normal = best_fit_normal(P, area);
+      planes.centroid.row(f) = centroid;
+      planes.normal.row(f) = normal.transpose();
+      planes.deviation(f) = (P * normal).cwiseAbs().maxCoeff();
+    });
+  errors.rethrow();
   if (first_degenerate < m) {
     std::ostringstream s;
     s << "face " << first_degenerate << " is degenerate: its corners are collinear or "

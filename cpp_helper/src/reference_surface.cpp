@@ -8,6 +8,7 @@
 
 #include <vector>
 
+#include "parallel_exceptions.h"
 #include "validate_mesh.h"
 
 namespace sspq {
@@ -77,11 +78,14 @@ bool ReferenceSurface::has_boundary() const { return !trees_->segments.empty(); 
 
 Scalars distances_to_surface(const ReferenceSurface& surface, const Vertices& P) {
   Scalars distance(P.rows());
+  ParallelExceptions errors;
 #pragma omp parallel for schedule(static)
-  for (Eigen::Index i = 0; i < P.rows(); ++i) {
-    const Eigen::Vector3d p = P.row(i).transpose();
-    distance(i) = (surface.closest_point(p) - p).norm();
-  }
+  for (Eigen::Index i = 0; i < P.rows(); ++i)
+    errors.run([&] {
+      const Eigen::Vector3d p = P.row(i).transpose();
+      distance(i) = (surface.closest_point(p) - p).norm();
+    });
+  errors.rethrow();
   return distance;
 }
 

@@ -93,11 +93,18 @@ EdgeTopology validate_mesh(const Vertices& V, const Faces& F) {
       s << "face " << f << " uses a vertex twice (" << a << ", " << b << ", " << c << ")";
       throw InvalidMeshError(s.str());
     }
-    const Eigen::Vector3d e0 = V.row(b) - V.row(a), e1 = V.row(c) - V.row(b),
-                          e2 = V.row(a) - V.row(c);
+    // In units of the face's own size, so that neither 1e-84 nor 1e156 under- or overflows.
+    Eigen::Vector3d e0 = V.row(b) - V.row(a), e1 = V.row(c) - V.row(b), e2 = V.row(a) - V.row(c);
+    const double size = std::max({e0.cwiseAbs().maxCoeff(), e1.cwiseAbs().maxCoeff(),
+                                  e2.cwiseAbs().maxCoeff()});
+    if (size > 0 && std::isfinite(size)) {
+      e0 /= size;
+      e1 /= size;
+      e2 /= size;
+    }
     const double longest2 =
         std::max({e0.squaredNorm(), e1.squaredNorm(), e2.squaredNorm()});
-    if (!(e0.cross(e1).norm() > 1e-12 * longest2)) {
+    if (!(size > 0 && std::isfinite(size) && e0.cross(e1).norm() > 1e-12 * longest2)) {
       std::ostringstream s;
       s << "face " << f << " (vertices " << a << ", " << b << ", " << c
         << ") is degenerate: its corners are collinear or coincide";

@@ -188,7 +188,13 @@ def check_self_supporting(V, faces, supports="boundary", thickness=None, density
     loads = self_weight_loads(corners, starts, vector_areas, thickness, density, length_unit)
     free = ~supported
 
-    fit = fit_force_densities(V, edges, loads, supported, max_force_density)
+    try:
+        fit = fit_force_densities(V, edges, loads, supported, max_force_density)
+    except RuntimeError as exc:  # a sparse factorisation that is singular in floating point
+        raise InvalidMeshError(
+            "the force-density fit cannot be solved for this mesh: its equations are singular "
+            f"in double precision ({exc}); the coordinates, thickness or density are probably "
+            "far outside the range of a real shell (check the length unit)") from None
     w = fit.force_density
     residual = unbalanced_forces(V, edges, w, loads, supported)
     relative = np.linalg.norm(residual, axis=1) / np.where(free, loads, 1.0)
@@ -332,7 +338,10 @@ def _support_mask(supports, corners, starts, n):
                                f"{given.shape}")
             mask = given.copy()
         else:
-            if given.ndim != 1 or (len(given) and given.dtype.kind not in "iu"):
+            if given.ndim == 1 and len(given) == 0:
+                raise InvalidMeshError("no vertex is supported (supports is empty): a shell "
+                                       "needs supports")
+            if given.ndim != 1 or given.dtype.kind not in "iu":
                 raise InvalidMeshError(f"supports must be vertex indices (1-D integers), got "
                                f"{given.dtype} of shape {given.shape}")
             bad = given[(given < 0) | (given >= n)]
