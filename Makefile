@@ -3,7 +3,7 @@ PYTHON := /usr/bin/python3
 BUILD  := build
 OUT    := out/demo
 
-.PHONY: setup build test test-cpp test-python demo install-freecad clean
+.PHONY: setup build test test-cpp test-python fuzz asan demo install-freecad clean
 
 setup:
 	@bash tools/install_deps.sh
@@ -23,6 +23,15 @@ test-python: build
 
 test: test-cpp test-python
 
+# The whole hostile-input corpus (tests/fuzz; the fast subset is part of `test`); its
+# summary table goes to docs/robustness.md.
+fuzz: build
+	@$(PYTHON) tests/fuzz/run_fuzz.py --write-docs docs/robustness.md
+
+# The helper with AddressSanitizer and UBSan (build-asan/): C++ tests, unit suite, fuzz subset.
+asan: setup
+	@bash tools/asan.sh
+
 # The main job on a bundled sample shell; results go to $(OUT).
 demo: build
 	@$(PYTHON) -m sspq_workbench convert -o $(OUT)
@@ -34,4 +43,4 @@ install-freecad: build
 	mkdir -p "$$mod" && ln -sfn "$(CURDIR)" "$$mod/SSPQ" && echo "linked $$mod/SSPQ -> $(CURDIR)"
 
 clean:
-	rm -rf $(BUILD) sspq_workbench/_sspq*.so
+	rm -rf $(BUILD) build-asan sspq_workbench/_sspq*.so

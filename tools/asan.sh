@@ -1,0 +1,49 @@
+#!/usr/bin/env bash
+# `make asan`: the helper built with -fsanitize=address,undefined in build-asan/, then the C++
+# tests, the Python unit suite and the fast fuzz subset run against it. Any sanitizer report
+# fails the run (UBSan does not recover; ASan aborts on the first error).
+#
+# The sanitized module goes to build-asan/package/sspq_workbench/, next to links to the
+# package's Python files, so the normal build in sspq_workbench/ is left alone. Python itself
+# is not instrumented, so libasan is preloaded; leak detection is off for Python (the
+# interpreter keeps its objects at exit), on for the C++ tests.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+BUILD=build-asan
+PACKAGE=$BUILD/package
+PYTHON=/usr/bin/python3
+start=$(date +%s)
+
+if [ ! -f $BUILD/build.ninja ]; then
+  mkdir -p $BUILD
+  cmake -S cpp_helper -B $BUILD -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
+    -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g" -DPython_EXECUTABLE=$PYTHON -DSSPQ_SANITIZE=ON \
+    -DSSPQ_MODULE_DIR="$PWD/$PACKAGE/sspq_workbench" > $BUILD/configure.log 2>&1 \
+    || { cat $BUILD/configure.log; rm -f $BUILD/build.ninja; exit 1; }
+fi
+cmake --build $BUILD -j 2
+built=$(date +%s)
+
+# The package: every entry of sspq_workbench/ but the normal module, linked; resources/ too
+# (the package finds its samples at ../resources).
+mkdir -p $PACKAGE/sspq_workbench
+for entry in sspq_workbench/*; do
+  case "$entry" in *_sspq*.so|*__pycache__) continue ;; esac
+  ln -sfn "$PWD/$entry" "$PACKAGE/sspq_workbench/$(basename "$entry")"
+done
+ln -sfn "$PWD/resources" "$PACKAGE/resources"
+
+export UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
+(cd $BUILD && ASAN_OPTIONS=detect_leaks=1:allocator_may_return_null=1 ctest --output-on-failure)
+tested_cpp=$(date +%s)
+
+LIBASAN=$(gcc -print-file-name=libasan.so)
+export ASAN_OPTIONS=detect_leaks=0:allocator_may_return_null=1:hard_rss_limit_mb=8000
+export PYTHONPATH="$PWD/$PACKAGE"
+# From inside build-asan/, so that the checkout's own sspq_workbench/ is not on sys.path.
+(cd $BUILD && LD_PRELOAD=$LIBASAN $PYTHON -c "import sspq_workbench._sspq as m; print('sanitized helper:', m.__file__)" \
+  && LD_PRELOAD=$LIBASAN $PYTHON -m pytest -q -p no:cacheprovider ../tests/unit)
+tested_python=$(date +%s)
+LD_PRELOAD=$LIBASAN $PYTHON tests/fuzz/run_fuzz.py --subset --timeout 240
+echo "make asan: build $((built - start)) s, C++ tests $((tested_cpp - built)) s, unit suite" \
+     "$((tested_python - tested_cpp)) s, fuzz subset $(($(date +%s) - tested_python)) s"
