@@ -77,9 +77,7 @@ def _read_shell(source):
     if not hasattr(source, "TypeId") and type(source).__module__ not in ("Mesh", "MeshPart"):
         raise TypeError("source must be a mesh file path, a (V, F) pair or a FreeCAD mesh "
                         f"(Mesh.Mesh or Mesh::Feature), got {type(source).__name__}")
-    from .freecad_import import freecad_modules
     from .freecad_mesh import mesh_to_arrays
-    freecad_modules("FreeCAD", "Mesh")
     return mesh_to_arrays(source)
 
 

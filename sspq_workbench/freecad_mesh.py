@@ -28,8 +28,14 @@ _PROP_OUTPUT = 8
 
 
 def _mesh_of(obj):
-    """The Mesh.Mesh of a Mesh.Mesh or of a Mesh::Feature (or derived) document object."""
-    import Mesh
+    """The Mesh.Mesh of a Mesh.Mesh or of a Mesh::Feature (or derived) document object.
+    TypeError for an object that is neither (numbers, arrays, a missing F), and
+    FreeCADMissingError when FreeCAD's Mesh module cannot be imported."""
+    if not hasattr(obj, "TypeId") and type(obj).__module__ != "Mesh":
+        raise TypeError("expected a Mesh.Mesh or a Mesh::Feature object (or the arrays V and "
+                        f"F), got {type(obj).__name__}")
+    from .freecad_import import freecad_modules
+    (Mesh,) = freecad_modules("Mesh")
 
     if isinstance(obj, Mesh.Mesh):
         return obj

@@ -36,9 +36,10 @@ panel's longest diagonal (max over panels), area_ratio (panel area / input area)
 flipped_faces (triangles with non-positive (s, t) area left after the repair), singularities,
 slivers_removed and slivers_left (boundary_cleanup: trimmed panels narrower than h / 3).
 Errors: ParameterisationError for a panel size the shell cannot hold (larger than half its
-extent, so small that the input would have to be remeshed to more than MAX_REMESHED_FACES
-triangles, or no interior quad comes out), a degenerate field, or a map whose remaining
-fold-overs make the panel mesh non-manifold even with plain MIQ; InvalidMeshError for a bad
+extent, so small that it would make more than MAX_PANELS panels or that the input would
+have to be remeshed to more than MAX_REMESHED_FACES triangles, or no interior quad comes
+out), a degenerate field, or a map whose remaining fold-overs make the panel mesh
+non-manifold even with plain MIQ; InvalidMeshError for a bad
 mesh; ValueError for a bad parameter. Nothing partial is returned.
 """
 
@@ -66,6 +67,11 @@ REMESH_EDGE_RATIO = 3.0     # remeshed inputs get edges of panel_size / this ...
 MAX_REMESH_EDGE_RATIO = 10.0  # ... or of their own resolution, but not below panel_size / this
 MAX_FOLDED_SHARE = 1e-3     # more triangles left folded than this share: try plain MIQ
 MAX_REMESHED_FACES = 2_000_000  # a larger remeshed input would take minutes and gigabytes
+# The most panels a remesh makes: about area / panel_size^2 is estimated before any work,
+# so that a panel size far too small for the shell (or coordinates of 1e300, whose area
+# overflows) is refused at once instead of running for hours. A glazed shell has hundreds
+# to tens of thousands of panels.
+MAX_PANELS = 1_000_000
 
 
 @dataclass(frozen=True)
@@ -234,6 +240,12 @@ def remesh(V, F=None, panel_size=None, field="conjugate", eps=DEFAULT_EPS,
             raise ParameterisationError(
                 f"panel size {panel_size:g} is larger than half the shell's extent "
                 f"({extent:g}): no panel mesh can be made")
+        panels = float(PolygonMesh.from_faces(V0, F0).areas().sum()) / float(panel_size) ** 2
+        if not panels <= MAX_PANELS:
+            raise ParameterisationError(
+                f"panel size {panel_size:g} would make about {panels:.3g} panels on this shell "
+                f"(area / panel size^2), more than the limit of {MAX_PANELS}: choose a larger "
+                "panel size (or check the mesh's length unit)")
         V1, F1, origin = V0, F0, None
         target_edge, reason = input_remeshing(V0, F0, float(panel_size))
         if target_edge is not None:

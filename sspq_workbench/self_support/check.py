@@ -16,6 +16,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..errors import InvalidMeshError
+from ..json_output import json_safe
 from .polygon_geometry import (as_polygon_mesh, boundary_vertices, face_vector_areas,
                                network_members, vertex_normals)
 from .thrust_fit import equilibrium_heights, fit_force_densities
@@ -101,9 +102,11 @@ class SelfSupportResult:
     seconds: float
 
     def to_dict(self):
-        """The summary as a JSON-serialisable dict (numbers, strings, booleans, None)."""
+        """The summary as a strict-JSON dict (numbers, strings, booleans, None): a NaN
+        measure (theta where no change of heights helps) is None with its reason beside it
+        (json_output.json_safe)."""
         free = ~self.supported
-        return {
+        return json_safe({
             "vertices": int(len(self.loads)),
             "faces": int(len(self.face_differential_stress)),
             "edges": int(len(self.edges)),
@@ -133,7 +136,7 @@ class SelfSupportResult:
             "solver": {"method": "interior point (Mehrotra) + proximal polish",
                        "iterations": int(self.iterations), "converged": bool(self.converged)},
             "seconds": float(self.seconds),
-        }
+        })
 
     def report_line(self):
         """One line for a terminal or FreeCAD's Report view."""

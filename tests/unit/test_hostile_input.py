@@ -228,3 +228,25 @@ def test_check_json_from_the_command_line_is_strict(tmp_path):
     sspq.write_mesh(mesh, V, F)
     assert cli.main(["check", str(mesh), "--json", str(out)]) == 0
     json.loads(out.read_text(), parse_constant=refuse)
+
+
+# --- bounded work ---
+
+def test_a_panel_count_beyond_the_limit_is_refused_before_any_work():
+    """Coordinates of 1e300 made remesh run for hours (its area overflows: inf panels)."""
+    V, F = small_dome()
+    for scale, size in ((1e300, 2000.0), (1.0, 1.0)):
+        with pytest.raises(sspq.ParameterisationError, match="more than the limit of 1000000"):
+            sspq.remesh(V * scale, F, panel_size=size)
+
+
+def test_faces_missing_is_a_type_error_not_a_missing_freecad_module():
+    V, _F = small_dome()
+    with pytest.raises(TypeError, match="expected a Mesh.Mesh or a Mesh::Feature object"):
+        sspq.conjugate_field(V)
+
+
+def test_self_support_summary_of_a_network_that_cannot_carry_is_strict_json():
+    result = sspq.check_self_supporting(*small_dome(), max_force_density=1e-300)
+    summary = json.loads(json.dumps(result.to_dict()), parse_constant=refuse)
+    assert summary["theta"] is None or math.isfinite(summary["theta"])
