@@ -20,7 +20,8 @@ two corners on the boundary. An edge along the boundary between two boundary ver
 collapsed likewise (into a shell corner if one end is one: corners stay). A collapse is
 made only if
 - it keeps the mesh a manifold (the faces holding both ends hold them as an edge; no other
-  common neighbour, which would pinch the surface);
+  common neighbour, which would pinch the surface; every vertex it touches keeps one fan of
+  faces, which a disappearing face could split);
 - every changed panel stays a simple polygon turning the way it did (no fold, orientation
   kept) and twists by at most MAX_TWIST_RATIO of its size or twice its twist before (in a
   corner region a collapse can make a kite with two far corners: gamma 0.08 for one quad
@@ -234,13 +235,15 @@ class _Mesh:
             if _twist_ratio(P_new) > max(MAX_TWIST_RATIO, 2 * _twist_ratio(P_old)):
                 return False
             new_faces[f] = new
-        for f, new in new_faces.items():
-            for x in self.faces[f]:
-                self.vertex_faces[x].discard(f)
-            self.faces[f] = new
-            if new is not None:
-                for x in new:
-                    self.vertex_faces[x].add(f)
+        old_faces = {f: self.faces[f] for f in new_faces}
+        self._replace_faces(new_faces)
+        # A face that disappears can leave a vertex between two fans that touch only there
+        # (a bowtie on the holes shell): such a collapse is undone.
+        touched = {x for f in new_faces for loop in (old_faces[f], new_faces[f]) if loop
+                   for x in loop}
+        if not all(self._is_single_fan(x) for x in touched):
+            self._replace_faces(old_faces)
+            return False
         if self.on_boundary[gone]:
             before, after = self.boundary_previous.pop(gone), self.boundary_next.pop(gone)
             if after == kept:
@@ -249,6 +252,38 @@ class _Mesh:
                 self.boundary_next[kept], self.boundary_previous[after] = after, kept
         self.on_boundary[gone] = False
         return True
+
+    def _replace_faces(self, new_faces):
+        """Set self.faces[f] = new (None: removed) for each item, with vertex_faces."""
+        for f, new in new_faces.items():
+            for x in self.faces[f] or ():
+                self.vertex_faces[x].discard(f)
+            self.faces[f] = new
+            for x in new or ():
+                self.vertex_faces[x].add(f)
+
+    def _is_single_fan(self, x):
+        """Whether the faces around x form one fan: each reachable from any other across
+        edges that end at x."""
+        faces = list(self.vertex_faces[x])
+        if len(faces) <= 1:
+            return True
+        by_neighbour = {}
+        for f in faces:
+            loop = self.faces[f]
+            c = loop.index(x)
+            for y in (loop[c - 1], loop[(c + 1) % len(loop)]):
+                by_neighbour.setdefault(y, []).append(f)
+        reached, stack = {faces[0]}, [faces[0]]
+        while stack:
+            loop = self.faces[stack.pop()]
+            c = loop.index(x)
+            for y in (loop[c - 1], loop[(c + 1) % len(loop)]):
+                for g in by_neighbour[y]:
+                    if g not in reached:
+                        reached.add(g)
+                        stack.append(g)
+        return len(reached) == len(faces)
 
     def dissolve_two_edge_vertices(self):
         """Drop the vertices that the collapses left with two edges from their faces, as the

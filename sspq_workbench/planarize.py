@@ -42,7 +42,7 @@ import numpy as np
 
 from .mesh_arrays import as_triangle_mesh
 from .panel_splitting import split_into_triangles
-from .polygon_mesh import PolygonMesh
+from .polygon_mesh import PolygonMesh, check_coordinate_range
 from .progress import reporting
 
 DEFAULT_TOLERANCE = 0.5        # mm: float glass panels of a shell of metres
@@ -164,6 +164,7 @@ def planarize(mesh, reference_V, reference_F, tolerance=DEFAULT_TOLERANCE,
     if not isinstance(weights, PlanarizeWeights):
         raise TypeError(f"weights must be a PlanarizeWeights, got {type(weights).__name__}")
     reference_V, reference_F = as_triangle_mesh(reference_V, reference_F)
+    check_coordinate_range(reference_V)
     tolerance = check_positive_length(tolerance, "tolerance")
     if not isinstance(max_iterations, (int, np.integer)) or max_iterations < 0:
         raise ValueError(f"max_iterations must be an integer >= 0, got {max_iterations!r}")

@@ -14,6 +14,21 @@ import numpy as np
 from .errors import InvalidMeshError
 
 
+# Beyond this, face areas (squared lengths) overflow double precision (1.8e308).
+MAX_COORDINATE = 1e150
+
+
+def check_coordinate_range(V):
+    """InvalidMeshError naming the first vertex of the finite (n, 3) array V with a
+    coordinate beyond MAX_COORDINATE."""
+    huge = np.abs(V).max(axis=1) > MAX_COORDINATE
+    if huge.any():
+        raise InvalidMeshError(
+            f"vertex {int(np.flatnonzero(huge)[0])} has a coordinate beyond {MAX_COORDINATE:g} "
+            f"(|{np.abs(V).max():.3g}|): areas and weights would overflow double precision; "
+            "check the length unit or rescale the mesh")
+
+
 @dataclass(frozen=True)
 class PolygonMesh:
     V: np.ndarray
@@ -42,6 +57,7 @@ class PolygonMesh:
         if bad.any():
             raise InvalidMeshError(f"vertex {int(np.flatnonzero(bad)[0])} has a NaN or infinite "
                                    f"coordinate ({int(bad.sum())} such vertices)")
+        check_coordinate_range(V)
         if start.ndim != 1 or len(start) < 2 or start[0] != 0 or start[-1] != len(index):
             raise InvalidMeshError("the mesh has no faces" if len(start) < 2 else
                                    "face offsets must run from 0 to the number of corners")

@@ -183,8 +183,12 @@ def quad_mesh_report(quads, reference_V, reference_F):
     interior = quad & ~touches_boundary
     gamma_interior = math.nan
     if interior.any():
+        # Each interior quad with corners of its own: gamma is a mean over the quads, and
+        # the interior quads alone can meet at a vertex only (a non-manifold subset, e.g. on
+        # the holes shell at 1667 mm panels).
         cells = quads.subset(interior)
-        gamma_interior = helper.quad_mesh_measures(cells.V, cells.start, cells.index)["gamma"]
+        gamma_interior = helper.quad_mesh_measures(cells.V[cells.index], cells.start,
+                                                   np.arange(len(cells.index)))["gamma"]
     return {
         "gamma": float(m["gamma"]), "gamma_interior": float(gamma_interior),
         "interior_quads": int(interior.sum()), "phi": float(m["phi"]),
@@ -240,7 +244,8 @@ def remesh(V, F=None, panel_size=None, field="conjugate", eps=DEFAULT_EPS,
             raise ParameterisationError(
                 f"panel size {panel_size:g} is larger than half the shell's extent "
                 f"({extent:g}): no panel mesh can be made")
-        panels = float(PolygonMesh.from_faces(V0, F0).areas().sum()) / float(panel_size) ** 2
+        area = float(PolygonMesh.from_faces(V0, F0).areas().sum())
+        panels = area / float(panel_size) / float(panel_size)  # no underflow to 0 at 1e-300
         if not panels <= MAX_PANELS:
             raise ParameterisationError(
                 f"panel size {panel_size:g} would make about {panels:.3g} panels on this shell "

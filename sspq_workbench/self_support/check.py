@@ -46,6 +46,9 @@ MATERIALS = {
 # and thickness of concrete or masonry), so a smaller residual cannot be told apart from
 # exact equilibrium.
 DEFAULT_TOLERANCE = 0.05
+# The Earth weighs 6e25 N: a larger self-weight is a unit error, and its squares in the fit
+# would overflow double precision.
+MAX_TOTAL_LOAD = 1e30
 DEGENERATE_AREA = 1e-14   # face area, relative to the squared bounding-box diagonal
 
 
@@ -189,6 +192,11 @@ def check_self_supporting(V, faces, supports="boundary", thickness=None, density
     vector_areas = face_vector_areas(V, corners, starts)
     _check_face_areas(V, vector_areas)
     loads = self_weight_loads(corners, starts, vector_areas, thickness, density, length_unit)
+    if not loads.sum() <= MAX_TOTAL_LOAD:
+        raise ValueError(f"the self-weight is {loads.sum():.3g} N (thickness {thickness:g} "
+                         f"{length_unit}, density {density:g} kg/m^3), more than "
+                         f"{MAX_TOTAL_LOAD:g} N: check the units of the mesh, thickness and "
+                         "density")
     free = ~supported
 
     try:

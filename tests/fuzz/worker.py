@@ -28,7 +28,9 @@ import cases as corpus  # noqa: E402
 # Results that are NaN by definition where a measure is undefined (documented in their
 # dataclasses): not counted as non-finite output.
 MAY_BE_NAN = {"height_correction", "face_differential_stress", "sigma_D", "theta",
-              "deviation_before_mm"}
+              "deviation_before_mm",
+              # infinite when given so: split_distance=inf means "never split"
+              "split_distance", "split_distance_mm"}
 
 
 class NonFinite(Exception):
@@ -50,6 +52,8 @@ def check_finite(value, where="result", depth=0):
         for f in dataclasses.fields(value):
             if f.name not in MAY_BE_NAN:
                 check_finite(getattr(value, f.name), f"{where}.{f.name}", depth + 1)
+    elif isinstance(value, tuple) and hasattr(value, "_asdict"):  # a NamedTuple
+        check_finite(value._asdict(), where, depth)
     elif isinstance(value, dict):
         for key, item in value.items():
             if key not in MAY_BE_NAN:

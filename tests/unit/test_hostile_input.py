@@ -250,3 +250,12 @@ def test_self_support_summary_of_a_network_that_cannot_carry_is_strict_json():
     result = sspq.check_self_supporting(*small_dome(), max_force_density=1e-300)
     summary = json.loads(json.dumps(result.to_dict()), parse_constant=refuse)
     assert summary["theta"] is None or math.isfinite(summary["theta"])
+
+
+def test_holes_sample_at_1667_mm_panels_is_remeshed_not_called_non_manifold():
+    """"vertex 6 joins several separate fans": the interior quads measured alone (gamma
+    over the interior) can meet at a vertex only; that subset is not the user's mesh."""
+    V, F = sspq.sample("holes", faces=1000)
+    result = sspq.remesh(V, F, panel_size=1667.0)
+    assert result.measures["interior_quads"] > 0
+    assert math.isfinite(result.measures["gamma_interior"])
