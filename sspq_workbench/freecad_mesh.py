@@ -29,15 +29,15 @@ _PROP_OUTPUT = 8
 
 def _mesh_of(obj):
     """The Mesh.Mesh of a Mesh.Mesh or of a Mesh::Feature (or derived) document object.
-    TypeError for an object that is neither (numbers, arrays, a missing F), and
-    FreeCADMissingError when FreeCAD's Mesh module cannot be imported."""
-    if not hasattr(obj, "TypeId") and type(obj).__module__ != "Mesh":
-        raise TypeError("expected a Mesh.Mesh or a Mesh::Feature object (or the arrays V and "
-                        f"F), got {type(obj).__name__}")
-    from .freecad_import import freecad_modules
-    (Mesh,) = freecad_modules("Mesh")
+    InvalidMeshError for any other object (a string, an array: a call that forgot F), before
+    FreeCAD is imported; FreeCADMissingError when FreeCAD's Mesh module cannot be."""
+    if hasattr(obj, "TypeId") or type(obj).__module__ == "Mesh":
+        from .freecad_import import freecad_modules
+        (Mesh,) = freecad_modules("Mesh")
+    else:
+        Mesh = None
 
-    if isinstance(obj, Mesh.Mesh):
+    if Mesh is not None and isinstance(obj, Mesh.Mesh):
         return obj
     is_derived_from = getattr(obj, "isDerivedFrom", None)
     if is_derived_from is not None and is_derived_from("Mesh::Feature"):

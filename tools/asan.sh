@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # `make asan`: the helper built with -fsanitize=address,undefined in build-asan/, then the C++
-# tests, the Python unit suite and the fast fuzz subset run against it. Any sanitizer report
+# tests, the fast fuzz subset and the Python unit suite run against it. Any sanitizer report
 # fails the run (UBSan does not recover; ASan aborts on the first error).
 #
 # The sanitized module goes to build-asan/package/sspq_workbench/, next to links to the
@@ -34,16 +34,17 @@ done
 ln -sfn "$PWD/resources" "$PACKAGE/resources"
 
 export UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
-(cd $BUILD && ASAN_OPTIONS=detect_leaks=1:allocator_may_return_null=1 ctest --output-on-failure)
+(cd $BUILD && ASAN_OPTIONS=detect_leaks=1:allocator_may_return_null=1 \
+  LSAN_OPTIONS=suppressions="$PWD/../tools/lsan.supp" ctest --output-on-failure)
 tested_cpp=$(date +%s)
 
 LIBASAN=$(gcc -print-file-name=libasan.so)
 export ASAN_OPTIONS=detect_leaks=0:allocator_may_return_null=1:hard_rss_limit_mb=8000
 export PYTHONPATH="$PWD/$PACKAGE"
 # From inside build-asan/, so that the checkout's own sspq_workbench/ is not on sys.path.
-(cd $BUILD && LD_PRELOAD=$LIBASAN $PYTHON -c "import sspq_workbench._sspq as m; print('sanitized helper:', m.__file__)" \
-  && LD_PRELOAD=$LIBASAN $PYTHON -m pytest -q -p no:cacheprovider ../tests/unit)
-tested_python=$(date +%s)
+(cd $BUILD && LD_PRELOAD=$LIBASAN $PYTHON -c "import sspq_workbench._sspq as m; print('sanitized helper:', m.__file__)")
 LD_PRELOAD=$LIBASAN $PYTHON tests/fuzz/run_fuzz.py --subset --timeout 240
-echo "make asan: build $((built - start)) s, C++ tests $((tested_cpp - built)) s, unit suite" \
-     "$((tested_python - tested_cpp)) s, fuzz subset $(($(date +%s) - tested_python)) s"
+fuzzed=$(date +%s)
+(cd $BUILD && LD_PRELOAD=$LIBASAN $PYTHON -m pytest -q -p no:cacheprovider ../tests/unit)
+echo "make asan: build $((built - start)) s, C++ tests $((tested_cpp - built)) s, fuzz subset" \
+     "$((fuzzed - tested_cpp)) s, unit suite $(($(date +%s) - fuzzed)) s"

@@ -176,7 +176,7 @@ def write_docs(path, table, total, seconds, args, bad):
              f"{time.strftime('%Y-%m-%d')}:\n\n{table}\n")
     if bad:
         block += "\nCases that fail the bar:\n\n" + "\n".join(
-            f"- `{case.name}` ({case.op}): {outcome}: {str(detail)[:200]}"
+            f"- `{case.name}` ({case.op}): {outcome}: {str(detail).splitlines()[0][:200]}"
             for _i, case, outcome, detail in bad) + "\n"
     block += end
     text = open(path).read() if os.path.exists(path) else ""

@@ -240,9 +240,10 @@ def test_a_panel_count_beyond_the_limit_is_refused_before_any_work():
             sspq.remesh(V * scale, F, panel_size=size)
 
 
-def test_faces_missing_is_a_type_error_not_a_missing_freecad_module():
+def test_faces_missing_is_an_invalid_mesh_error_not_a_missing_freecad_module():
     V, _F = small_dome()
-    with pytest.raises(TypeError, match="expected a Mesh.Mesh or a Mesh::Feature object"):
+    with pytest.raises(sspq.InvalidMeshError,
+                       match="expected a Mesh.Mesh or a Mesh::Feature object, got ndarray"):
         sspq.conjugate_field(V)
 
 
