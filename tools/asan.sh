@@ -5,7 +5,7 @@
 #
 # The sanitized module goes to build-asan/package/sspq_workbench/, next to links to the
 # package's Python files, so the normal build in sspq_workbench/ is left alone. Python itself
-# is not instrumented, so libasan is preloaded; leak detection is off for Python (the
+# is not instrumented, so libasan (and libstdc++) are preloaded; leak detection is off for Python (the
 # interpreter keeps its objects at exit), on for the C++ tests.
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -38,13 +38,15 @@ export UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
   LSAN_OPTIONS=suppressions="$PWD/../tools/lsan.supp" ctest --output-on-failure)
 tested_cpp=$(date +%s)
 
-LIBASAN=$(gcc -print-file-name=libasan.so)
+# libstdc++ preloaded too: Python does not link it, and without it ASan's __cxa_throw
+# interceptor finds no real __cxa_throw and aborts at the helper's first C++ exception.
+LIBASAN="$(gcc -print-file-name=libasan.so) $(gcc -print-file-name=libstdc++.so)"
 export ASAN_OPTIONS=detect_leaks=0:allocator_may_return_null=1:hard_rss_limit_mb=8000
 export PYTHONPATH="$PWD/$PACKAGE"
 # From inside build-asan/, so that the checkout's own sspq_workbench/ is not on sys.path.
-(cd $BUILD && LD_PRELOAD=$LIBASAN $PYTHON -c "import sspq_workbench._sspq as m; print('sanitized helper:', m.__file__)")
-LD_PRELOAD=$LIBASAN $PYTHON tests/fuzz/run_fuzz.py --subset --timeout 240
+(cd $BUILD && LD_PRELOAD="$LIBASAN" $PYTHON -c "import sspq_workbench._sspq as m; print('sanitized helper:', m.__file__)")
+LD_PRELOAD="$LIBASAN" $PYTHON tests/fuzz/run_fuzz.py --subset --timeout 240
 fuzzed=$(date +%s)
-(cd $BUILD && LD_PRELOAD=$LIBASAN $PYTHON -m pytest -q -p no:cacheprovider ../tests/unit)
+(cd $BUILD && LD_PRELOAD="$LIBASAN" $PYTHON -m pytest -q -p no:cacheprovider ../tests/unit)
 echo "make asan: build $((built - start)) s, C++ tests $((tested_cpp - built)) s, fuzz subset" \
      "$((fuzzed - tested_cpp)) s, unit suite $(($(date +%s) - fuzzed)) s"

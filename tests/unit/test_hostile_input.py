@@ -233,11 +233,14 @@ def test_check_json_from_the_command_line_is_strict(tmp_path):
 # --- bounded work ---
 
 def test_a_panel_count_beyond_the_limit_is_refused_before_any_work():
-    """Coordinates of 1e300 made remesh run for hours (its area overflows: inf panels)."""
+    """Coordinates of 1e300 made remesh run for hours (its area overflows: inf panels); now
+    they are refused for the overflow itself, and a panel size far too small for the shell
+    by the panel estimate."""
     V, F = small_dome()
-    for scale, size in ((1e300, 2000.0), (1.0, 1.0)):
-        with pytest.raises(sspq.ParameterisationError, match="more than the limit of 1000000"):
-            sspq.remesh(V * scale, F, panel_size=size)
+    with pytest.raises(sspq.InvalidMeshError, match="has a coordinate beyond 1e\\+150"):
+        sspq.remesh(V * 1e296, F, panel_size=2000.0)
+    with pytest.raises(sspq.ParameterisationError, match="more than the limit of 1000000"):
+        sspq.remesh(V, F, panel_size=1.0)
 
 
 def test_faces_missing_is_an_invalid_mesh_error_not_a_missing_freecad_module():
