@@ -35,11 +35,11 @@ import base64
 import csv
 import html
 import io
-import json
 from dataclasses import dataclass
 
 import numpy as np
 
+from ..json_output import write_json
 from .panel_geometry import edge_lengths, panel_names, polygon_area
 from .planarize import STOP_REASONS
 
@@ -224,14 +224,14 @@ def write_report_csv(path, table):
 
 def write_report_json(path, summary, table, joints=None, nodes=None):
     """The summary with the per-panel records under "panel_records" and, if given, the
-    joint_table's records under "joint_records" and "node_records"."""
+    joint_table's records under "joint_records" and "node_records", as strict JSON (NaN and
+    infinities null, with their reason: json_output)."""
     report = dict(summary, panel_records=table.records())
     if joints is not None:
         report["joint_records"] = joints.records()
     if nodes is not None:
         report["node_records"] = nodes.records()
-    with open(path, "w") as out:
-        json.dump(report, out, indent=1)
+    write_json(path, report, indent=1)
 
 
 def report_figures(summary, table, mesh):

@@ -28,10 +28,16 @@ _PROP_OUTPUT = 8
 
 
 def _mesh_of(obj):
-    """The Mesh.Mesh of a Mesh.Mesh or of a Mesh::Feature (or derived) document object."""
-    import Mesh
+    """The Mesh.Mesh of a Mesh.Mesh or of a Mesh::Feature (or derived) document object.
+    InvalidMeshError for any other object (a string, an array: a call that forgot F), before
+    FreeCAD is imported; FreeCADMissingError when FreeCAD's Mesh module cannot be."""
+    if hasattr(obj, "TypeId") or type(obj).__module__ == "Mesh":
+        from ..fabrication.freecad_import import freecad_modules
+        (Mesh,) = freecad_modules("Mesh")
+    else:
+        Mesh = None
 
-    if isinstance(obj, Mesh.Mesh):
+    if Mesh is not None and isinstance(obj, Mesh.Mesh):
         return obj
     is_derived_from = getattr(obj, "isDerivedFrom", None)
     if is_derived_from is not None and is_derived_from("Mesh::Feature"):

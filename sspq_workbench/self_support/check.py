@@ -16,6 +16,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..errors import InvalidMeshError
+from ..json_output import json_safe
 from .polygon_geometry import (as_polygon_mesh, boundary_vertices, face_vector_areas,
                                network_members, vertex_normals)
 from .thrust_fit import equilibrium_heights, fit_force_densities
@@ -45,6 +46,9 @@ MATERIALS = {
 # and thickness of concrete or masonry), so a smaller residual cannot be told apart from
 # exact equilibrium.
 DEFAULT_TOLERANCE = 0.05
+# The Earth weighs 6e25 N: a larger self-weight is a unit error, and its squares in the fit
+# would overflow double precision.
+MAX_TOTAL_LOAD = 1e30
 DEGENERATE_AREA = 1e-14   # face area, relative to the squared bounding-box diagonal
 
 
@@ -101,9 +105,11 @@ class SelfSupportResult:
     seconds: float
 
     def to_dict(self):
-        """The summary as a JSON-serialisable dict (numbers, strings, booleans, None)."""
+        """The summary as a strict-JSON dict (numbers, strings, booleans, None): a NaN
+        measure (theta where no change of heights helps) is None with its reason beside it
+        (json_output.json_safe)."""
         free = ~self.supported
-        return {
+        return json_safe({
             "vertices": int(len(self.loads)),
             "faces": int(len(self.face_differential_stress)),
             "edges": int(len(self.edges)),
@@ -133,7 +139,7 @@ class SelfSupportResult:
             "solver": {"method": "interior point (Mehrotra) + proximal polish",
                        "iterations": int(self.iterations), "converged": bool(self.converged)},
             "seconds": float(self.seconds),
-        }
+        })
 
     def report_line(self):
         """One line for a terminal or FreeCAD's Report view."""
@@ -186,9 +192,20 @@ def check_self_supporting(V, faces, supports="boundary", thickness=None, density
     vector_areas = face_vector_areas(V, corners, starts)
     _check_face_areas(V, vector_areas)
     loads = self_weight_loads(corners, starts, vector_areas, thickness, density, length_unit)
+    if not loads.sum() <= MAX_TOTAL_LOAD:
+        raise ValueError(f"the self-weight is {loads.sum():.3g} N (thickness {thickness:g} "
+                         f"{length_unit}, density {density:g} kg/m^3), more than "
+                         f"{MAX_TOTAL_LOAD:g} N: check the units of the mesh, thickness and "
+                         "density")
     free = ~supported
 
-    fit = fit_force_densities(V, edges, loads, supported, max_force_density)
+    try:
+        fit = fit_force_densities(V, edges, loads, supported, max_force_density)
+    except RuntimeError as exc:  # a sparse factorisation that is singular in floating point
+        raise InvalidMeshError(
+            "the force-density fit cannot be solved for this mesh: its equations are singular "
+            f"in double precision ({exc}); the coordinates, thickness or density are probably "
+            "far outside the range of a real shell (check the length unit)") from None
     w = fit.force_density
     residual = unbalanced_forces(V, edges, w, loads, supported)
     relative = np.linalg.norm(residual, axis=1) / np.where(free, loads, 1.0)
@@ -332,7 +349,10 @@ def _support_mask(supports, corners, starts, n):
                                f"{given.shape}")
             mask = given.copy()
         else:
-            if given.ndim != 1 or (len(given) and given.dtype.kind not in "iu"):
+            if given.ndim == 1 and len(given) == 0:
+                raise InvalidMeshError("no vertex is supported (supports is empty): a shell "
+                                       "needs supports")
+            if given.ndim != 1 or given.dtype.kind not in "iu":
                 raise InvalidMeshError(f"supports must be vertex indices (1-D integers), got "
                                f"{given.dtype} of shape {given.shape}")
             bad = given[(given < 0) | (given >= n)]
