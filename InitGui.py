@@ -25,6 +25,12 @@ class SSPQWorkbench(Workbench):  # noqa: F821  (Workbench is provided by FreeCAD
         self.appendToolbar("SSPQ", commands.TOOLBAR)
         self.appendMenu("SSPQ", commands.MENU)
 
+    def Activated(self):
+        # Without a usable compiled helper: say why and offer to build it (once a session).
+        from sspq_workbench.gui import helper_offer
+
+        helper_offer.offer_once()
+
     def GetClassName(self):
         return "Gui::PythonWorkbench"
 

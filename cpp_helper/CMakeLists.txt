@@ -7,12 +7,22 @@ if(NOT CMAKE_BUILD_TYPE)
   set(CMAKE_BUILD_TYPE Release)
 endif()
 
-# FreeCAD's interpreter is /usr/bin/python3 on Debian; the Makefile passes it explicitly.
-find_package(Python 3 REQUIRED COMPONENTS Interpreter Development.Module)
-find_package(pybind11 2.6 CONFIG REQUIRED)
-find_package(Eigen3 3.3 REQUIRED NO_MODULE)
-find_package(OpenMesh REQUIRED)
-find_package(OpenMP REQUIRED COMPONENTS CXX)  # per-face loops over 2 cores
+# Two ways in: `pip install .` / `pip wheel .` (scikit-build-core, pyproject.toml) builds the
+# module for the interpreter that runs pip and installs it into the wheel; the Makefile's
+# developer build passes FreeCAD's interpreter (/usr/bin/python3) and SSPQ_BUILD_TESTS=ON,
+# and the module lands next to the Python package in the checkout.
+option(SSPQ_BUILD_TESTS "Build the C++ unit tests (needs GTest)" OFF)
+
+# Every library is looked for before any is required (below, after CGAL), so that one run
+# names all that are missing: sspq_workbench.helper_build reads the "SSPQ is missing" line
+# and names the system packages to install.
+find_package(Python 3 COMPONENTS Interpreter Development.Module)
+# 2.12 is the first pybind11 that supports NumPy 2 (older ones read NumPy 1's struct layout
+# and crash under NumPy 2). Debian 12 ships 2.10: pip brings a newer one from PyPI.
+find_package(pybind11 2.12 CONFIG)
+find_package(Eigen3 3.3 NO_MODULE)
+find_package(OpenMesh)
+find_package(OpenMP COMPONENTS CXX)  # per-face loops over 2 cores
 
 # The pipeline stages, one file each, as a static library shared by the module and the tests.
 add_library(sspq_core STATIC
@@ -54,12 +64,26 @@ target_include_directories(sspq_core PUBLIC src)
 target_link_libraries(sspq_core PUBLIC Eigen3::Eigen OpenMeshCore OpenMP::OpenMP_CXX)
 set_target_properties(sspq_core PROPERTIES POSITION_INDEPENDENT_CODE ON)
 # CHOLMOD (SuiteSparse): the cross field's coarsest level, the planariser, the parameterisation.
-find_path(CHOLMOD_INCLUDE_DIR cholmod.h PATH_SUFFIXES suitesparse REQUIRED)
-find_library(CHOLMOD_LIBRARY cholmod REQUIRED)
+find_path(CHOLMOD_INCLUDE_DIR cholmod.h PATH_SUFFIXES suitesparse)
+find_library(CHOLMOD_LIBRARY cholmod)
 target_include_directories(sspq_core PUBLIC ${CHOLMOD_INCLUDE_DIR})
 target_link_libraries(sspq_core PUBLIC ${CHOLMOD_LIBRARY})
 # CGAL (AABB trees: closest points on the reference surface for the planariser).
-find_package(CGAL REQUIRED)
+find_package(CGAL)
+set(missing)
+foreach(found IN ITEMS Python_Development.Module_FOUND pybind11_FOUND Eigen3_FOUND
+                       OpenMesh_FOUND OpenMP_CXX_FOUND CHOLMOD_INCLUDE_DIR CHOLMOD_LIBRARY
+                       CGAL_FOUND)
+  if(NOT ${found})
+    string(REGEX REPLACE "_(FOUND|INCLUDE_DIR|LIBRARY)$" "" name ${found})
+    list(APPEND missing ${name})
+  endif()
+endforeach()
+if(missing)
+  list(REMOVE_DUPLICATES missing)
+  list(JOIN missing " " missing)
+  message(FATAL_ERROR "SSPQ is missing: ${missing}")
+endif()
 target_link_libraries(sspq_core PUBLIC CGAL::CGAL)
 target_compile_options(sspq_core PRIVATE -Wall -Wextra)
 # GCC 12 at -O3 reports a false 'may be used uninitialized' inside OpenMesh's property vectors.
@@ -68,9 +92,16 @@ set_source_files_properties(src/mesh_io_openmesh.cpp PROPERTIES COMPILE_OPTIONS
 
 pybind11_add_module(_sspq src/bindings.cpp)
 target_link_libraries(_sspq PRIVATE sspq_core)
-set_target_properties(_sspq PROPERTIES
-  LIBRARY_OUTPUT_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/../sspq_workbench)
+if(SKBUILD)
+  install(TARGETS _sspq LIBRARY DESTINATION sspq_workbench)
+else()
+  set_target_properties(_sspq PROPERTIES
+    LIBRARY_OUTPUT_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/../sspq_workbench)
+endif()
 
+if(NOT SSPQ_BUILD_TESTS)
+  return()
+endif()
 enable_testing()
 find_package(GTest REQUIRED)
 add_executable(sspq_cpp_tests

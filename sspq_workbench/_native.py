@@ -1,12 +1,10 @@
-"""Loads the compiled helper, `_sspq`, with an actionable message when it is missing."""
+"""Loads the compiled helper, `_sspq`: `from ._native import helper` gives the module, or
+raises HelperNotBuiltError saying in one sentence what is wrong (helper_status) and how to
+build it."""
 
 from .errors import HelperNotBuiltError
+from .helper_status import HOW_TO_BUILD, load
 
-try:
-    from . import _sspq as helper  # noqa: F401  (re-exported)
-except ImportError as exc:  # pragma: no cover - exercised only on a broken install
-    raise HelperNotBuiltError(
-        "The compiled helper sspq_workbench._sspq is not built or does not load "
-        f"({exc}). Build it with `make build` in the SSPQ checkout; it must be built "
-        "against /usr/bin/python3, the interpreter FreeCAD uses."
-    ) from exc
+helper, _problem = load()
+if helper is None:
+    raise HelperNotBuiltError(f"{_problem} {HOW_TO_BUILD}")

@@ -6,12 +6,21 @@ solids or STEP call it; importing sspq_workbench never needs FreeCAD.
 """
 
 import importlib
+import os
 import sys
 
 from .errors import FreeCADMissingError
 
 # Debian's FreeCAD 0.20 keeps its Python modules here (tests/conftest.py uses the same).
+# They are built for the distribution's own Python (in /usr): another interpreter, a
+# pyenv or conda Python or a virtual environment of one, must not load them (loading a
+# second libpython aborts the process).
 FREECAD_LIB = "/usr/lib/freecad-python3/lib"
+
+
+def can_load_freecad_lib():
+    """Whether this interpreter is the one FREECAD_LIB was built for."""
+    return os.path.realpath(sys.base_prefix) == "/usr"
 
 
 def freecad_modules(*names):
@@ -21,7 +30,7 @@ def freecad_modules(*names):
     try:
         import FreeCAD  # noqa: F401
     except ImportError:
-        if FREECAD_LIB not in sys.path:
+        if can_load_freecad_lib() and FREECAD_LIB not in sys.path:
             sys.path.append(FREECAD_LIB)
     try:
         return tuple(importlib.import_module(name) for name in names)

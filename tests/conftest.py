@@ -5,14 +5,14 @@ import sys
 
 import pytest
 
-# Debian's FreeCAD 0.20 keeps its modules here; freecadcmd adds it to the path itself.
-FREECAD_LIB = "/usr/lib/freecad-python3/lib"
+from sspq_workbench.freecad_import import FREECAD_LIB, can_load_freecad_lib
 
 
 @pytest.fixture(scope="session")
 def freecad():
-    """The FreeCAD module (App side only: no GUI in a plain interpreter)."""
-    if FREECAD_LIB not in sys.path:
+    """The FreeCAD module (App side only: no GUI in a plain interpreter). Debian's FreeCAD
+    is there only for Debian's Python (freecad_import.can_load_freecad_lib)."""
+    if can_load_freecad_lib() and FREECAD_LIB not in sys.path:
         sys.path.append(FREECAD_LIB)
     return pytest.importorskip("FreeCAD")
 

@@ -4,13 +4,14 @@
 set -euo pipefail
 packages=(
   build-essential cmake ninja-build pkg-config
+  ccache                                   # the second interpreter's build reuses the first's
+  python3-dev python3-pip                  # the helper's build for /usr/bin/python3 (pybind11 from PyPI)
   freecad                                  # FreeCAD 0.20.2 and its Python (/usr/bin/python3)
   libeigen3-dev                            # dense and sparse linear algebra in the helper
   libopenmesh-dev                          # mesh file I/O (OBJ, PLY, OFF, STL)
   libcgal-dev                              # AABB trees, remeshing (later stages)
   libsuitesparse-dev                       # CHOLMOD sparse Cholesky (later stages)
-  pybind11-dev                             # Python bindings of the helper
-  libgtest-dev                             # C++ unit tests
+  libgtest-dev                             # C++ unit tests (make test only)
   python3-numpy python3-scipy python3-matplotlib python3-pytest python3-venv
   xvfb xauth                               # FreeCAD GUI tests without a display
 )

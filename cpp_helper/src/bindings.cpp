@@ -225,17 +225,42 @@ void write_mesh_file(const std::string& path, const py::array& V_in, const py::a
   write_polygon_mesh(path, polygon_mesh_from_triangles(mesh.V, mesh.F));
 }
 
-using IndexArray = py::array_t<int, py::array::c_style | py::array::forcecast>;
+// A 1-D array of integers as int, whatever its integer dtype (int32, int64, unsigned,
+// byte-swapped). NumPy 2 makes int64 the default integer on every platform, so the
+// narrowing is checked: a forced cast would wrap values beyond the range of int silently.
+// An empty array may have any dtype (np.array([]) is float64).
+template <class Error>
+std::vector<int> int_values_from(const py::array& array, const std::string& name) {
+  if (array.ndim() != 1) throw Error(name + " must be a 1-D array, got shape " + shape_of(array));
+  const char kind = array.dtype().kind();
+  if (array.size() > 0 && kind != 'i' && kind != 'u')
+    throw Error(name + " must be integers, got dtype " + std::string(py::str(array.dtype())));
+  std::vector<int> out(static_cast<size_t>(array.size()));
+  if (out.empty()) return out;
+  const auto wide = py::array_t<long long, py::array::c_style | py::array::forcecast>(array);
+  const long long* p = wide.data();
+  for (size_t k = 0; k < out.size(); ++k) {
+    if (p[k] < std::numeric_limits<int>::min() || p[k] > std::numeric_limits<int>::max())
+      throw Error(name + " entry " + std::to_string(k) + " is " + std::to_string(p[k]) +
+                  ", which is out of range");
+    out[k] = static_cast<int>(p[k]);
+  }
+  return out;
+}
+
+// Face offsets and corner indices of a polygon mesh: any integer array, checked by
+// polygon_mesh_from.
+using IndexArray = py::array;
 
 // A polygon mesh from V (n, 3), face offsets (m + 1) and corner indices, checked.
 PolygonMesh polygon_mesh_from(const py::array& V_in, const IndexArray& start,
                               const IndexArray& index) {
-  if (start.ndim() != 1 || index.ndim() != 1 || start.shape(0) < 1)
-    throw InvalidMeshError("a polygon mesh needs 1-D face offsets and corner indices");
   PolygonMesh mesh;
   mesh.V = vertices_from(V_in);
-  mesh.start.assign(start.data(), start.data() + start.shape(0));
-  mesh.index.assign(index.data(), index.data() + index.shape(0));
+  mesh.start = int_values_from<InvalidMeshError>(start, "face offsets");
+  mesh.index = int_values_from<InvalidMeshError>(index, "corner indices");
+  if (mesh.start.empty())
+    throw InvalidMeshError("a polygon mesh needs face offsets (m + 1 of them), got none");
   check_polygon_mesh(mesh);
   return mesh;
 }
@@ -543,19 +568,22 @@ void def_on_polygon_mesh(py::module_& m, const char* name, Function function, co
 }
 
 // The CSC arrays of an n x n scipy.sparse matrix (indptr, indices, data), checked for size.
+// (scipy gives int32 or int64 index arrays, depending on the matrix's size and version.)
 struct CscArrays {
-  py::array_t<int, py::array::c_style | py::array::forcecast> start, row;
+  std::vector<int> start, row;
   py::array_t<double, py::array::c_style | py::array::forcecast> value;
 };
 
 CscArrays csc_arrays(int n, const py::array& indptr, const py::array& indices,
                      const py::array& data) {
-  CscArrays csc{indptr, indices, data};
-  if (n <= 0 || csc.start.ndim() != 1 || csc.start.shape(0) != n + 1)
+  CscArrays csc{int_values_from<std::invalid_argument>(indptr, "sparse Cholesky: indptr"),
+                int_values_from<std::invalid_argument>(indices, "sparse Cholesky: indices"),
+                data};
+  if (n <= 0 || csc.start.size() != static_cast<size_t>(n) + 1)
     throw std::invalid_argument("sparse Cholesky: indptr must have n + 1 entries");
-  const int entries = csc.start.data()[n];
-  if (entries < 0 || csc.row.ndim() != 1 || csc.value.ndim() != 1 ||
-      csc.row.shape(0) < entries || csc.value.shape(0) < entries)
+  const int entries = csc.start[n];
+  if (entries < 0 || csc.value.ndim() != 1 || csc.row.size() < static_cast<size_t>(entries) ||
+      csc.value.shape(0) < entries)
     throw std::invalid_argument("sparse Cholesky: indices and data must have indptr[n] entries");
   return csc;
 }
@@ -589,6 +617,13 @@ Eigen::VectorXd solve_vector_with(const SparseCholesky& factor, const Eigen::Vec
 
 PYBIND11_MODULE(_sspq, m) {
   m.doc() = "SSPQ compiled helper: mesh checks, mesh I/O and the pipeline stages.";
+  // What the loader (sspq_workbench._native) checks before the module is used: the Python
+  // it was built for, and the pybind11 that wrote its array code (>= 2.12: NumPy 1 and 2).
+  py::dict build_info;
+  build_info["python"] = std::to_string(PY_MAJOR_VERSION) + "." + std::to_string(PY_MINOR_VERSION);
+  build_info["pybind11"] = std::to_string(PYBIND11_VERSION_MAJOR) + "." +
+                           std::to_string(PYBIND11_VERSION_MINOR);
+  m.attr("build_info") = build_info;
 
   // Translate into the package's exception classes (one set of types for Python and C++).
   const py::module_ errors = py::module_::import("sspq_workbench.errors");

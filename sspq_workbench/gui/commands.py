@@ -19,7 +19,7 @@ import FreeCADGui
 
 from sspq_workbench import CURVATURE_METHODS, sample_names
 from sspq_workbench import document
-from sspq_workbench.gui import dialogs
+from sspq_workbench.gui import dialogs, helper_offer
 from sspq_workbench.gui import progress as gui_progress
 from sspq_workbench.gui.resources import icon_path
 from sspq_workbench.gui.transactions import run_in_transaction
@@ -385,15 +385,18 @@ class ExportCommand(_PanelFilesCommand):
             f"{', '.join(paths)} in {folder}\n")
 
 
+# Sample shell and Check self-support are pure Python; the others need the compiled helper
+# and are disabled, with the reason in their tooltip, while it cannot be used.
 FreeCADGui.addCommand("SSPQ_SampleShell", SampleShellCommand())
-FreeCADGui.addCommand("SSPQ_ImportMesh", ImportMeshCommand())
-FreeCADGui.addCommand("SSPQ_Curvature", CurvatureCommand())
-FreeCADGui.addCommand("SSPQ_Field", FieldCommand())
 FreeCADGui.addCommand("SSPQ_CheckSelfSupport", CheckSelfSupportCommand())
-FreeCADGui.addCommand("SSPQ_Remesh", RemeshCommand())
-FreeCADGui.addCommand("SSPQ_Panels", PanelsCommand())
-FreeCADGui.addCommand("SSPQ_PlanarityReport", PlanarityReportCommand())
-FreeCADGui.addCommand("SSPQ_Export", ExportCommand())
+for _name, _command in (("SSPQ_ImportMesh", ImportMeshCommand()),
+                        ("SSPQ_Curvature", CurvatureCommand()),
+                        ("SSPQ_Field", FieldCommand()),
+                        ("SSPQ_Remesh", RemeshCommand()),
+                        ("SSPQ_Panels", PanelsCommand()),
+                        ("SSPQ_PlanarityReport", PlanarityReportCommand()),
+                        ("SSPQ_Export", ExportCommand())):
+    FreeCADGui.addCommand(_name, helper_offer.NeedsHelper(_name, _command))
 
 # Recomputes of Field and remesh objects show FreeCAD's progress bar; stored colours are
 # redrawn when a document is opened (field_view's observer).

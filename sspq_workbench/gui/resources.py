@@ -1,12 +1,10 @@
-"""Locations of the workbench's icons, which live in the checkout's resources/ folder."""
+"""Locations of the workbench's icons, in its resources folder (sspq_workbench.resource_dir)."""
 
 import os
 
-import sspq_workbench
+from sspq_workbench.resource_dir import RESOURCE_DIR
 
-ICON_DIR = os.path.join(
-    os.path.dirname(os.path.dirname(os.path.abspath(sspq_workbench.__file__))),
-    "resources", "icons")
+ICON_DIR = os.path.join(RESOURCE_DIR, "icons")
 
 
 def icon_path(name):

@@ -24,16 +24,14 @@ import os
 import FreeCAD
 import FreeCADGui
 
-import sspq_workbench
 from sspq_workbench import field_object, panel_object, remesh_object
 from sspq_workbench.conjugate_field import MODES
 from sspq_workbench.curvature import METHODS as CURVATURE_METHODS
 from sspq_workbench.gui.progress import FreeCADProgress
 from sspq_workbench.gui.transactions import ANTICIPATED, abort, report_error
+from sspq_workbench.resource_dir import RESOURCE_DIR
 
-UI_DIR = os.path.join(
-    os.path.dirname(os.path.dirname(os.path.abspath(sspq_workbench.__file__))),
-    "resources", "ui")
+UI_DIR = os.path.join(RESOURCE_DIR, "ui")
 
 
 def ui_path(name):

@@ -11,15 +11,15 @@ with exact curvature. Pure numpy/scipy; no compiled helper needed.
 """
 
 import inspect
-from pathlib import Path
 
+from ..resource_dir import RESOURCE_DIR
 from . import analytic, shells
 from .analytic import Cylinder, Saddle, Sphere, Torus, triangle_anisotropy
 from .thrust_network import ThrustNetwork
 
 DEFAULT_FACES = 5000
-# Written by tools/make_bundled_samples.py; the checkout (or the FreeCAD Mod folder) holds it.
-BUNDLED_DIR = Path(__file__).resolve().parents[2] / "resources" / "samples"
+# Written by tools/make_bundled_samples.py.
+BUNDLED_DIR = RESOURCE_DIR / "samples"
 
 _SHELLS = {
     "dome": (shells.dome, "dome on a circular plan, diameter 10 m, rise 2.5 m"),

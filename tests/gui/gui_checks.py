@@ -38,6 +38,17 @@ def wait_ms(ms):
     loop.exec_()
 
 
+def answer_next_dialog(respond, attempts=100):
+    """Call respond(dialog) on the next modal dialog once it is shown; respond must close it."""
+    def poll(remaining):
+        dialog = QtGui.QApplication.activeModalWidget()
+        if dialog is not None:
+            respond(dialog)
+        elif remaining:
+            QtCore.QTimer.singleShot(50, lambda: poll(remaining - 1))
+    QtCore.QTimer.singleShot(0, lambda: poll(attempts))
+
+
 def task_button(which):
     """The visible OK or Cancel button of the Tasks tab."""
     FreeCADGui.updateGui()

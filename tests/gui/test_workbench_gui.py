@@ -15,7 +15,7 @@ RUNNER = HERE.parents[1] / "tools" / "run_freecad_gui.sh"
 SESSION_TIMEOUT_S = 120
 
 
-def run_gui_session(script, home, env_extra):
+def run_gui_session(script, home, env_extra, timeout=SESSION_TIMEOUT_S):
     """Run `script` in FreeCAD's GUI; returns (exit code, stdout and stderr together).
     The session runs in its own process group, so that a hung FreeCAD and its Xvfb are
     both ended at the timeout."""
@@ -24,11 +24,11 @@ def run_gui_session(script, home, env_extra):
                                stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True,
                                start_new_session=True)
     try:
-        output, _ = process.communicate(timeout=SESSION_TIMEOUT_S)
+        output, _ = process.communicate(timeout=timeout)
     except subprocess.TimeoutExpired:
         os.killpg(process.pid, signal.SIGKILL)
         output, _ = process.communicate()
-        pytest.fail(f"the FreeCAD session did not end within {SESSION_TIMEOUT_S} s:\n{output}")
+        pytest.fail(f"the FreeCAD session did not end within {timeout} s:\n{output}")
     return process.returncode, output
 
 
@@ -54,3 +54,11 @@ def test_workbench_session(tmp_path):
                                    {"SSPQ_SCREENSHOT": str(screenshot)})
     assert_session_passed(code, output)
     assert screenshot.stat().st_size > 10_000
+
+
+@needs_freecad_gui
+def test_workbench_without_helper(tmp_path):
+    # The session runs pip and CMake (a configure that fails): up to a few minutes.
+    code, output = run_gui_session(HERE / "no_helper_session.py", tmp_path / "home", {},
+                                   timeout=420)
+    assert_session_passed(code, output)

@@ -14,25 +14,14 @@ import tempfile
 
 import FreeCAD
 import FreeCADGui
-from PySide import QtCore, QtGui
+from PySide import QtGui
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from gui_checks import (check, grab_main_window, grab_with_selected,  # noqa: E402
-                        report_text, run_session, run_with_aborted_progress_bar, show_only,
-                        task_button, wait_ms)
+from gui_checks import (answer_next_dialog, check, grab_main_window,  # noqa: E402
+                        grab_with_selected, report_text, run_session,
+                        run_with_aborted_progress_bar, show_only, task_button, wait_ms)
 
 EXPECTED_FACES = (3000, 5000)  # SSPQ_SampleShell's default dome has about 4000 faces
-
-
-def answer_next_dialog(respond, attempts=100):
-    """Call respond(dialog) on the next modal dialog once it is shown; respond must close it."""
-    def poll(remaining):
-        dialog = QtGui.QApplication.activeModalWidget()
-        if dialog is not None:
-            respond(dialog)
-        elif remaining:
-            QtCore.QTimer.singleShot(50, lambda: poll(remaining - 1))
-    QtCore.QTimer.singleShot(0, lambda: poll(attempts))
 
 
 def meshes_of(doc):
