@@ -38,4 +38,5 @@ def freecad_modules(*names):
         raise FreeCADMissingError(
             f"FreeCAD is needed for panel solids and STEP files, but {exc.name or 'it'} cannot "
             f"be imported ({exc}). Install FreeCAD (Debian: apt-get install freecad) and run "
-            "SSPQ with /usr/bin/python3 or inside FreeCAD.") from exc
+            "SSPQ with /usr/bin/python3 or inside FreeCAD, or leave the STEP file out "
+            "(step=False; --no-step on the command line).") from exc

@@ -64,7 +64,7 @@ def load():
     except ModuleNotFoundError as exc:
         if exc.name != f"{__package__}._sspq":
             return None, f"The compiled helper of SSPQ does not load ({exc})."
-        others = built_pythons()
+        others = [version for version in built_pythons() if version != python_version()]
         if others:
             return None, (f"The compiled helper of SSPQ is built for Python "
                           f"{' and '.join(others)}, but not for this Python {python_version()}.")

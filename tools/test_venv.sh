@@ -65,7 +65,10 @@ fi
 
 # From tests/, so that the installed package is imported, not the checkout's.
 cd tests
-"../$venv/bin/python" -c 'import numpy, sspq_workbench._native as n; print(
-    f"test_venv: Python {n.helper.build_info[\"python\"]}, NumPy {numpy.__version__},",
-    f"helper built with pybind11 {n.helper.build_info[\"pybind11\"]}: {n.helper.__file__}")'
+"../$venv/bin/python" - <<'EOF'
+import numpy
+from sspq_workbench._native import helper
+print(f"test_venv: Python {helper.build_info['python']}, NumPy {numpy.__version__}, helper "
+      f"built with pybind11 {helper.build_info['pybind11']}: {helper.__file__}")
+EOF
 exec "../$venv/bin/python" -m pytest -q -p no:cacheprovider unit

@@ -10,6 +10,8 @@ packages to install when CMake cannot find a library. Once declined, the offer i
 again until FreeCAD restarts; the commands that need the helper stay disabled.
 """
 
+import re
+
 import FreeCAD
 import FreeCADGui
 from PySide import QtCore, QtGui
@@ -61,9 +63,19 @@ class NeedsHelper:
             self.command.Activated()
 
 
+DISABLED = "\n\nDisabled: "
+# FreeCAD ends a command's tooltip with "<br><i>(SSPQ_Curvature)</i>": the reason goes before.
+_REASON = re.compile(re.escape(DISABLED) + r".*?(?=<br><i>|$)", re.DOTALL)
+
+
 def tooltip(text):
+    """`text` with the reason the helper cannot be used, if any, in place of an earlier one."""
+    text = _REASON.sub("", text)
     reason = problem()
-    return text if reason is None else f"{text}\n\nDisabled: {reason}"
+    if reason is None:
+        return text
+    head, italic, tail = text.partition("<br><i>")
+    return f"{head}{DISABLED}{reason}{italic}{tail}"
 
 
 def _update_tooltip(name):
@@ -73,8 +85,7 @@ def _update_tooltip(name):
     if command is None:
         return
     for action in command.getAction():
-        text = action.toolTip().split("\n\nDisabled: ")[0]
-        action.setToolTip(tooltip(text))
+        action.setToolTip(tooltip(action.toolTip()))
 
 
 def offer_once():

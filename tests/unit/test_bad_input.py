@@ -103,10 +103,11 @@ def test_every_sample_shell_and_bundled_mesh_passes_the_checks():
     import glob
     import os
 
+    from sspq_workbench.samples import BUNDLED_DIR
+
     for name in sspq.sample_names():
         helper.validate_mesh(*sspq.sample(name))
-    paths = glob.glob(os.path.join(os.path.dirname(sspq.__file__), os.pardir, "resources",
-                                   "samples", "*.obj"))
+    paths = glob.glob(os.path.join(BUNDLED_DIR, "*.obj"))
     assert len(paths) >= 5
     for path in paths:
         helper.validate_mesh(*sspq.read_mesh(path))

@@ -473,7 +473,8 @@ def test_bundled_files_match_generator(name):
     """resources/samples/NAME.obj is what tools/make_bundled_samples.py writes now: the
     exact thrust network at 2000 faces (same vertices to round-off, same triangles)."""
     path = Path(samples.bundled_sample_path(name))
-    assert path == ROOT / "resources" / "samples" / f"{name}.obj"
+    # The checkout's file, or where pip installed the package, a copy of it.
+    assert path.read_bytes() == (ROOT / "resources" / "samples" / f"{name}.obj").read_bytes()
     assert path.stat().st_size < 300_000
     V, F = read_obj(path)
     net = samples.shell(name, faces=2000)
