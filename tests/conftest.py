@@ -5,7 +5,7 @@ import sys
 
 import pytest
 
-from sspq_workbench.freecad_import import FREECAD_LIB, can_load_freecad_lib
+from sspq_workbench.fabrication.freecad_import import FREECAD_LIB, can_load_freecad_lib
 
 
 @pytest.fixture(scope="session")

@@ -13,7 +13,7 @@ import pytest
 from sspq_workbench._native import helper
 from sspq_workbench.errors import InvalidMeshError
 from sspq_workbench.helper_status import MIN_PYBIND11
-from sspq_workbench.planarize import PlanarizeWeights
+from sspq_workbench.fabrication.planarize import PlanarizeWeights
 
 N = 6        # squares along each side of the grids
 SIZE = 6.0   # side length: one unit per square
