@@ -113,7 +113,7 @@ def ask():
     build = box.addButton(BUILD_TEXT, QtGui.QMessageBox.AcceptRole)
     box.addButton(LATER_TEXT, QtGui.QMessageBox.RejectRole)
     box.setDefaultButton(build)
-    box.exec_()
+    (getattr(box, "exec", None) or box.exec_)()   # exec_ is deprecated in PySide6
     if box.clickedButton() is build:
         start_build()
     else:
