@@ -51,7 +51,7 @@ def built_pythons(package_dir=os.path.dirname(os.path.abspath(__file__))):
     from their file names (_sspq.cpython-311-x86_64-linux-gnu.so, _sspq.cp312-win_amd64.pyd)."""
     found = set()
     for path in glob.glob(os.path.join(package_dir, "_sspq.*")):
-        tag = re.search(r"\.(?:cpython-|cp)3(\d+)", os.path.basename(path))
+        tag = re.search(r"\.(?:cpython-|cp)3(\d+)\S*\.(?:so|pyd)$", os.path.basename(path))
         if tag:
             found.add(f"3.{tag.group(1)}")
     return sorted(found, key=lambda version: int(version.split(".")[1]))

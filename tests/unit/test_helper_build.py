@@ -38,7 +38,8 @@ def test_a_helper_for_another_python_or_without_build_info_is_refused():
 
 def test_built_pythons_reads_the_file_names(tmp_path):
     for name in ("_sspq.cpython-311-x86_64-linux-gnu.so", "_sspq.cp313-win_amd64.pyd",
-                 "_sspq.cpython-310-darwin.so", "other.cpython-312-x86_64-linux-gnu.so"):
+                 "_sspq.cpython-310-darwin.so", "other.cpython-312-x86_64-linux-gnu.so",
+                 "_sspq.cpython-314-x86_64-linux-gnu.so.partial"):
         (tmp_path / name).write_bytes(b"")
     assert helper_status.built_pythons(str(tmp_path)) == ["3.10", "3.11", "3.13"]
 
