@@ -84,7 +84,7 @@ def _stage_printer():
 
 def _add_panel_options(parser, inputs):
     """The glass options of `panels` and `convert`: thickness, gap, tolerance, max distance,
-    units."""
+    units, whether to write the STEP file."""
     from .fabrication.fabrication import MM_PER_UNIT
     from .fabrication.panel_solids import DEFAULT_GAP, DEFAULT_THICKNESS
     from .fabrication.planarize import DEFAULT_TOLERANCE, SPAN_PER_SPLIT_DISTANCE
@@ -102,6 +102,8 @@ def _add_panel_options(parser, inputs):
                              f"(default: the span / {SPAN_PER_SPLIT_DISTANCE:g}; inf: never)")
     parser.add_argument("--units", choices=sorted(MM_PER_UNIT), default="mm",
                         help=f"length unit of {inputs} (default: mm); outputs are in mm")
+    parser.add_argument("--no-step", action="store_true",
+                        help="do not write panels.step (which needs FreeCAD)")
 
 
 def configure_convert(parser):
@@ -126,7 +128,8 @@ def run_convert(args):
     source = args.mesh or bundled_sample_path("dome")
     result = convert(source, args.output, panel_size=args.panel_size, thickness=args.thickness,
                      gap=args.gap, tolerance=args.tolerance, split_distance=args.split_distance,
-                     units=args.units, field=args.field, progress=_stage_printer())
+                     units=args.units, field=args.field, step=not args.no_step,
+                     progress=_stage_printer())
     s = result.summary
     checks = s["self_support"]
     print(f"{source}: {s['panels']} panels of about {s['panel_size_mm']:.0f} mm; "
@@ -320,8 +323,6 @@ def configure_panels(parser):
                         help="the shell's triangle mesh the quads approximate (.obj, .ply, .off, .stl)")
     parser.add_argument("-o", "--output", required=True, help="folder for the results")
     _add_panel_options(parser, "both input meshes")
-    parser.add_argument("--no-step", action="store_true",
-                        help="do not write panels.step (which needs FreeCAD)")
 
 
 def run_panels(args):

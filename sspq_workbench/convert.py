@@ -20,6 +20,7 @@ import time
 from dataclasses import dataclass
 
 from .fabrication.fabrication import MM_PER_UNIT, fabricate
+from .fabrication.freecad_import import freecad_modules
 from .mesh.mesh_arrays import as_triangle_mesh
 from .fabrication.panel_report import GLASS_DENSITY, write_report_json
 from .fabrication.panel_solids import DEFAULT_GAP, DEFAULT_THICKNESS
@@ -76,6 +77,8 @@ def convert(source, out_dir, panel_size=None, thickness=DEFAULT_THICKNESS, gap=D
     a message that says what to change; nothing is written before the panels exist."""
     if units not in MM_PER_UNIT:
         raise ValueError(f"units must be one of {', '.join(MM_PER_UNIT)}, got {units!r}")
+    if step:
+        freecad_modules("FreeCAD", "Part", "Import")   # before the remesh, not after it
     progress = as_progress(progress)
     timings = {}
     with progress.run(STAGES):
