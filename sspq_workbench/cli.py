@@ -26,18 +26,41 @@ def configure_sample(parser):
 
 def run_sample(args):
     from .mesh.mesh_io import write_mesh
-    from .samples import sample, sample_descriptions
+    from .samples import corpus_descriptions, corpus_names, sample, sample_descriptions
 
     if args.list:
         for name, description in sample_descriptions().items():
             print(f"{name:12s} {description}")
+        for name, description in corpus_descriptions().items():
+            print(f"{name:12s} corpus, in metres: {description}")
         return 0
     if not args.name or not args.output:
         raise SSPQError("give a sample NAME and -o FILE, or --list")
+    if args.name in corpus_names():
+        return _write_corpus_shell(args)
     options = {} if args.faces is None else {"faces": args.faces}
     V, F = sample(args.name, **options)
     write_mesh(args.output, V, F)
     print(f"{args.name}: {len(V)} vertices, {len(F)} faces -> {args.output}")
+    return 0
+
+
+def _write_corpus_shell(args):
+    """`sample` for a corpus shell: the mesh in metres and its supported vertices beside it
+    (FILE.supports.txt, 0-based indices, for `check --supports-file`)."""
+    from .mesh.mesh_io import write_mesh
+    from .samples import corpus_shell
+
+    if args.faces is not None:
+        raise SSPQError(f"{args.name} is a corpus shell of fixed resolution: no --faces")
+    shell = corpus_shell(args.name)
+    write_mesh(args.output, shell.V, shell.F)
+    supports = os.path.splitext(args.output)[0] + ".supports.txt"
+    with open(supports, "w") as out:
+        out.write("\n".join(str(i) for i in np.flatnonzero(shell.supported)) + "\n")
+    print(f"{args.name}: {len(shell.V)} vertices, {len(shell.F)} faces, in metres (span "
+          f"{shell.span:g} m) -> {args.output}; {int(shell.supported.sum())} supported vertices "
+          f"({shell.supports}) -> {supports}")
     return 0
 
 
@@ -106,6 +129,15 @@ def _add_panel_options(parser, inputs):
                         help="do not write panels.step (which needs FreeCAD)")
 
 
+def _add_surface_option(parser):
+    from .mesh.reference_surface import SURFACES
+
+    parser.add_argument("--surface", choices=SURFACES, default=SURFACES[0],
+                        help="reference surface: smooth (the interpolating Loop surface "
+                             "through the mesh's vertices; default) or facets (its triangles "
+                             "themselves, e.g. a faceted gridshell)")
+
+
 def configure_convert(parser):
     from .convert import DEFAULT_PANEL_COUNT
 
@@ -119,6 +151,7 @@ def configure_convert(parser):
     _add_panel_options(parser, "the input mesh")
     parser.add_argument("--field", choices=("conjugate", "principal"), default="conjugate",
                         help="direction field of the panels (default: conjugate)")
+    _add_surface_option(parser)
 
 
 def run_convert(args):
@@ -128,14 +161,17 @@ def run_convert(args):
     source = args.mesh or bundled_sample_path("dome")
     result = convert(source, args.output, panel_size=args.panel_size, thickness=args.thickness,
                      gap=args.gap, tolerance=args.tolerance, split_distance=args.split_distance,
-                     units=args.units, field=args.field, step=not args.no_step,
+                     units=args.units, field=args.field, surface=args.surface,
+                     step=not args.no_step,
                      progress=_stage_printer())
     s = result.summary
     checks = s["self_support"]
-    print(f"{source}: {s['panels']} panels of about {s['panel_size_mm']:.0f} mm; "
+    print(f"{source}: {s['panels']} panels of about {s['panel_size_mm']:.0f} mm "
+          f"({s['quads']} quads, {s['panels'] - s['quads']} other); "
           f"{s['within_tolerance']} within {s['tolerance_mm']:g} mm (largest deviation "
           f"{s['max_deviation_mm']:.3g} mm); gamma {s['gamma']:.3g}, phi {s['phi']:.3g}; "
-          f"distance to the shell max {s['max_distance_mm']:.3g} mm; glass "
+          f"distance to the {s['surface']} surface max {s['max_distance_mm']:.3g} mm "
+          f"(to the input's facets {s['max_facet_distance_mm']:.3g} mm); glass "
           f"{s['glass_area_m2']:.2f} m^2, {s['glass_mass_kg']:.0f} kg")
     if s["split_panels"]:
         print(f"{len(s['split_panels'])} panels split into triangles: no planar panel there "
@@ -287,6 +323,7 @@ def configure_remesh(parser):
                              "with --field principal the paper's MIQ baseline)")
     parser.add_argument("--eps", type=float, default=DEFAULT_EPS,
                         help="largest max|k|/min|k| of a free face (default: sqrt(3))")
+    _add_surface_option(parser)
     parser.add_argument("--report", help="JSON file for the measures and timings")
 
 
@@ -297,13 +334,14 @@ def run_remesh(args):
 
     V, F = read_mesh(args.mesh)
     result = remesh(V, F, panel_size=args.panel_size, field=args.field, eps=args.eps,
-                    direction_weight=args.direction_weight)
+                    direction_weight=args.direction_weight, surface=args.surface)
     write_polygon_mesh(args.output, result.quads)
     m, t = result.measures, result.timings
     print(f"{args.mesh}: {m['quads']} quads, {m['other_faces']} other faces, "
           f"{m['singularities']} singularities, gamma {m['gamma']:.3e} (interior quads "
           f"{m['gamma_interior']:.3e}), phi {m['phi']:.4f}, "
-          f"max distance {m['max_distance']:.3g}, flipped {m['flipped_faces']}"
+          f"max distance {m['max_distance']:.3g} (to the input's facets "
+          f"{m['max_facet_distance']:.3g}), flipped {m['flipped_faces']}"
           + (f"; input remeshed to edges of {m['input_remesh_edge']:.3g} "
              f"({m['input_remesh_reason']})" if m["input_remeshed"] else "")
           + f"; {t['total']:.2f} s -> {args.output}")
@@ -323,6 +361,7 @@ def configure_panels(parser):
                         help="the shell's triangle mesh the quads approximate (.obj, .ply, .off, .stl)")
     parser.add_argument("-o", "--output", required=True, help="folder for the results")
     _add_panel_options(parser, "both input meshes")
+    _add_surface_option(parser)
 
 
 def run_panels(args):
@@ -335,7 +374,8 @@ def run_panels(args):
     print(f"{args.quads}: {quads.face_count} panels; reference {args.reference}: {len(F)} triangles")
     result = fabricate(quads, V, F, out_dir=args.output, thickness=args.thickness, gap=args.gap,
                        tolerance=args.tolerance, split_distance=args.split_distance,
-                       units=args.units, step=not args.no_step, progress=_stage_printer())
+                       units=args.units, step=not args.no_step, surface=args.surface,
+                       progress=_stage_printer())
     s = result.summary
     print(result.planarization.report_line())
     print(f"{s['within_tolerance']} of {s['panels']} panels within {s['tolerance_mm']:g} mm; "
@@ -352,7 +392,8 @@ def run_panels(args):
 
 
 COMMANDS = {
-    "sample": (configure_sample, run_sample, "write a sample shell or test surface"),
+    "sample": (configure_sample, run_sample,
+               "write a sample shell, a corpus shell (metres) or a test surface"),
     "curvature": (configure_curvature, run_curvature, "per-face principal curvatures"),
     "check": (configure_check, run_check, "is a triangle or polygon mesh self-supporting?"),
     "field": (configure_field, run_field, "conjugate direction field (smoothed cross, stretch)"),
