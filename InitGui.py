@@ -29,6 +29,12 @@ class SSPQWorkbench(Workbench):  # noqa: F821  (Workbench is provided by FreeCAD
         self.appendMenu("SSPQ", commands.MENU)
         FreeCADGui.addPreferencePage(task_panels.ui_path(preferences.PAGE_UI), "SSPQ")
 
+    def Activated(self):
+        # Without a usable compiled helper: say why and offer to build it (once a session).
+        from sspq_workbench.gui import helper_offer
+
+        helper_offer.offer_once()
+
     def GetClassName(self):
         return "Gui::PythonWorkbench"
 

@@ -114,7 +114,7 @@ def _stage_printer():
 
 def _add_panel_options(parser, inputs):
     """The glass options of `panels` and `convert`: thickness, gap, tolerance, max distance,
-    units."""
+    units, whether to write the STEP file."""
     from .fabrication.cut_sheets import DEFAULT_KERF, DEFAULT_MARGIN, DEFAULT_SHEET
     from .fabrication.fabrication import MM_PER_UNIT
     from .fabrication.panel_solids import DEFAULT_GAP, DEFAULT_THICKNESS
@@ -133,6 +133,8 @@ def _add_panel_options(parser, inputs):
                              f"(default: the span / {SPAN_PER_SPLIT_DISTANCE:g}; inf: never)")
     parser.add_argument("--units", choices=sorted(MM_PER_UNIT), default="mm",
                         help=f"length unit of {inputs} (default: mm); outputs are in mm")
+    parser.add_argument("--no-step", action="store_true",
+                        help="do not write panels.step (which needs FreeCAD)")
     parser.add_argument("--sheet", type=float, nargs=2, metavar=("WIDTH", "HEIGHT"),
                         default=DEFAULT_SHEET,
                         help="stock glass sheet the panels are nested on, mm (default: "
@@ -199,7 +201,8 @@ def run_convert(args):
     result = convert(source, args.output, panel_size=args.panel_size, thickness=args.thickness,
                      gap=args.gap, tolerance=args.tolerance, split_distance=args.split_distance,
                      units=args.units, field=args.field, surface=args.surface,
-                     progress=_stage_printer(), **_sheet_options(args))
+                     step=not args.no_step, progress=_stage_printer(),
+                     **_sheet_options(args))
     s = result.summary
     checks = s["self_support"]
     print(f"{source}: {s['panels']} panels of about {_shown(s['panel_size_mm'], '.0f')} mm "
@@ -408,8 +411,6 @@ def configure_panels(parser):
                         help="the shell's triangle mesh the quads approximate (.obj, .ply, .off, .stl)")
     parser.add_argument("-o", "--output", required=True, help="folder for the results")
     _add_panel_options(parser, "both input meshes")
-    parser.add_argument("--no-step", action="store_true",
-                        help="do not write panels.step (which needs FreeCAD)")
     _add_surface_option(parser)
 
 

@@ -24,6 +24,8 @@ from dataclasses import dataclass
 from .fabrication.cut_sheets import (DEFAULT_KERF, DEFAULT_MARGIN, DEFAULT_SHEET,
                                       check_sheet_options)
 from .fabrication.fabrication import MM_PER_UNIT, fabricate
+from .fabrication.freecad_import import freecad_modules
+from .mesh.mesh_arrays import as_triangle_mesh
 from .fabrication.output_folder import staged_output
 from .fabrication.panel_report import GLASS_DENSITY, write_report_json
 from .fabrication.panel_solids import DEFAULT_GAP, DEFAULT_THICKNESS
@@ -106,6 +108,8 @@ def convert(source, out_dir, panel_size=None, thickness=DEFAULT_THICKNESS, gap=D
     if units not in MM_PER_UNIT:
         raise ValueError(f"units must be one of {', '.join(MM_PER_UNIT)}, got {units!r}")
     check_sheet_options(sheet_size, sheet_margin, kerf)  # before the work, not after it
+    if step:
+        freecad_modules("FreeCAD", "Part", "Import")   # before the remesh, not after it
     progress = as_progress(progress)
     timings = {}
     with progress.run(STAGES):

@@ -18,6 +18,7 @@ if [ ! -f $BUILD/build.ninja ]; then
   mkdir -p $BUILD
   cmake -S cpp_helper -B $BUILD -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
     -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g" -DPython_EXECUTABLE=$PYTHON -DSSPQ_SANITIZE=ON \
+    -DSSPQ_BUILD_TESTS=ON -Dpybind11_DIR="$PWD/build/pybind11/pybind11/share/cmake/pybind11" \
     -DSSPQ_MODULE_DIR="$PWD/$PACKAGE/sspq_workbench" > $BUILD/configure.log 2>&1 \
     || { cat $BUILD/configure.log; rm -f $BUILD/build.ninja; exit 1; }
 fi

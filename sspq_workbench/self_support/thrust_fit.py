@@ -43,7 +43,6 @@ import numpy as np
 import scipy.sparse as sp
 from scipy.sparse.csgraph import connected_components
 
-from .._native import helper
 
 REGULARISATION = 1e-10        # Tikhonov shift of the unconstrained and polishing solves,
                               # relative to the mean diagonal of A^T A
@@ -166,6 +165,8 @@ class NormalMatrix:
         for retry in range(SHIFT_RETRIES + 1):
             try:
                 if self._cholesky is None:
+                    from .._native import helper
+
                     self._cholesky = helper.SparseCholesky(self.n, self.indptr, self.indices,
                                                            values)
                 else:
@@ -378,6 +379,8 @@ def equilibrium_heights(V, edges, force_density, loads, supported):
                               shape=(n, n))
     free_block = sp.tril(laplacian[free][:, free], format="csc")
     rhs = loads[free] - laplacian[free][:, supported] @ V[supported, 2]
+    from .._native import helper
+
     try:
         solve = helper.SparseCholesky(free_block.shape[0], free_block.indptr,
                                       free_block.indices, free_block.data).solve
