@@ -216,6 +216,10 @@ def run_convert(args):
     if s["split_panels"]:
         print(f"{len(s['split_panels'])} panels split into triangles: no planar panel there "
               f"keeps within the tolerance and {_shown(s['split_distance_mm'])} mm of the shell")
+    if s.get("flush_panels"):
+        print(f"warning: {len(s['flush_panels'])} panels are narrower than the joint gap and "
+              f"are cut without it on their side: {', '.join(s['flush_panels'][:10])}"
+              f"{', ...' if len(s['flush_panels']) > 10 else ''} (report.json, flush_panels)")
     print("self-supporting (max relative residual): " + ", ".join(
         f"{label} {checks[key]['self_supporting']} "
         f"({_shown(checks[key]['max_rel_residual'], '.2g')})"

@@ -152,6 +152,7 @@ def fabricate(quads, reference_V, reference_F, out_dir=None, thickness=DEFAULT_T
         summary["reference_levels"] = reference.levels
         joints, nodes = joint_table(after, cuts, planes, gap)
         summary["joints"] = joint_summary(joints, nodes)
+        summary["flush_panels"] = cuts.flush_panels
         timings["measures"] = time.perf_counter() - clock
 
         progress.stage("cut_sheets")

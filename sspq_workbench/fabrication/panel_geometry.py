@@ -108,7 +108,8 @@ class PanelCuts:
     Per face f: first_corner[f] (mesh.start[f]), edges (the edge ids c - start[f] kept),
     bottom and top ((len(edges), 2)
     corners of the two faces in f's frame, counter-clockwise, corner i where kept edges
-    i - 1 and i meet), blank (the outline), thickness."""
+    i - 1 and i meet), blank (the outline), thickness; flush_panels: the names of the panels
+    too narrow for the joint gap, cut without it on their own side (panel_cuts)."""
 
     twin: np.ndarray
     neighbour: np.ndarray
@@ -123,6 +124,7 @@ class PanelCuts:
     top: list
     blank: list
     thickness: float
+    flush_panels: list
 
 
 def edge_twins(mesh):
@@ -147,7 +149,10 @@ def panel_cuts(mesh, planes, gap=0.0, thickness=0.0, boundary_cut=DEFAULT_BOUNDA
     a glass thickness in mm (module docstring). Raises InvalidMeshError for a face whose
     corners cross themselves when laid into its plane, ValueError for a negative or
     non-finite gap or thickness, an unknown boundary_cut, or a gap so large that a panel
-    would vanish (the message names the panel and its shortest edge)."""
+    would vanish (the message names the panel and its shortest edge). A panel narrower than
+    the gap while the gap is below half the median panel's shortest edge (a sliver along the
+    boundary, not a wrong gap) is cut flush on its own side instead, its neighbours keeping
+    their half of the gap, so solids still never overlap; it is named in flush_panels."""
     gap = check_gap(gap)
     thickness = float(thickness)
     if not np.isfinite(thickness) or thickness < 0:
@@ -193,16 +198,24 @@ def panel_cuts(mesh, planes, gap=0.0, thickness=0.0, boundary_cut=DEFAULT_BOUNDA
     side = np.einsum("ij,ij->i", planes.origin[neighbour[inner]] - midpoint[inner], normal[inner])
     angle = np.degrees(np.arccos(np.clip(fold, -1.0, 1.0)))
     dihedral[inner] = 180.0 + np.where(side > 0, angle, -angle)
-    edges, bottom, top, blank = [], [], [], []
+    shortest = np.minimum.reduceat(length, mesh.start[:-1])
+    edges, bottom, top, blank, flush = [], [], [], [], []
     for f, (s, e) in enumerate(zip(mesh.start[:-1], mesh.start[1:])):
-        kept, faces = _panel_faces(planes, f, m[s:e], midpoint[s:e], gap, thickness, names[f],
-                                   length[s:e])
+        try:
+            kept, faces = _panel_faces(planes, f, m[s:e], midpoint[s:e], gap, thickness,
+                                       names[f], length[s:e])
+        except ValueError:
+            if gap == 0 or gap > 0.5 * np.median(shortest):
+                raise
+            kept, faces = _panel_faces(planes, f, m[s:e], midpoint[s:e], 0.0, thickness,
+                                       names[f], length[s:e])
+            flush.append(names[f])
         edges.append(kept)
         bottom.append(faces[0])
         top.append(faces[1])
         blank.append(faces[2])
     return PanelCuts(twin, neighbour, m, midpoint, bevel, dihedral, length,
-                     mesh.start[:-1].copy(), edges, bottom, top, blank, thickness)
+                     mesh.start[:-1].copy(), edges, bottom, top, blank, thickness, flush)
 
 
 def panel_outlines(mesh, planes, gap=0.0, thickness=0.0, boundary_cut=DEFAULT_BOUNDARY_CUT):

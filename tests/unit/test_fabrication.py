@@ -313,6 +313,18 @@ def test_iteration_limit_is_reported():
 
 # --- panel outlines ------------------------------------------------------------------------
 
+def test_a_sliver_narrower_than_the_gap_is_cut_flush_and_listed():
+    """A 2 mm sliver beside two 800 mm panels takes no 10 mm joint: it is cut without the gap
+    on its side (its neighbour keeps its 5 mm), and is listed, instead of stopping the job."""
+    V = np.array([[0, 0, 0], [800, 0, 0], [800, 500, 0], [0, 500, 0], [1600, 0, 0],
+                  [1600, 500, 0], [800, -2, 0.0]])
+    mesh = sspq.PolygonMesh(V, [0, 4, 8, 11], [0, 1, 2, 3, 1, 4, 5, 2, 0, 6, 1])
+    cuts = panel_cuts(mesh, panel_planes(mesh), gap=10.0)
+    assert cuts.flush_panels == ["P2"]
+    assert polygon_area(cuts.blank[0]) == pytest.approx(790 * 490, rel=1e-9)  # 5 mm each side
+    assert polygon_area(cuts.blank[2]) == pytest.approx(800 * 2 / 2, rel=1e-9)
+
+
 def test_joint_gap_shrinks_a_rectangle_by_the_gap():
     mesh = sspq.PolygonMesh(np.array([[0, 0, 0], [800, 0, 0], [800, 500, 0], [0, 500, 0.0]]),
                             [0, 4], [0, 1, 2, 3])

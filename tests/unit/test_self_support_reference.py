@@ -39,7 +39,7 @@ import pytest
 import scipy.sparse as sp
 
 from sspq_workbench.self_support import check_self_supporting
-from sspq_workbench.self_support import thrust_fit
+from sspq_workbench import _native as native
 from sspq_workbench.self_support.thrust_fit import GAP_RELATIVE, GAP_TOLERANCE, NormalMatrix
 
 REFERENCE = np.load(Path(__file__).resolve().parents[1] / "fixtures" / "self_support_reference.npz")
@@ -95,7 +95,7 @@ def test_the_reference_covers_both_verdicts_and_a_unique_fit():
 
 class CountingCholesky:
     """The helper's SparseCholesky, counting analyses (constructions) and refactorisations."""
-    real = thrust_fit.helper.SparseCholesky
+    real = native.helper.SparseCholesky
     analyses = refactors = 0
 
     def __init__(self, *arrays):
@@ -111,7 +111,7 @@ class CountingCholesky:
 
 
 def test_one_symbolic_analysis_per_fit(monkeypatch):
-    monkeypatch.setattr(thrust_fit, "helper", types.SimpleNamespace(SparseCholesky=CountingCholesky))
+    monkeypatch.setattr(native, "helper", types.SimpleNamespace(SparseCholesky=CountingCholesky))
     CountingCholesky.analyses = CountingCholesky.refactors = 0
     result = check_like_reference(reference("dome_bounded"))
     # The fit: one analysis, then a refactorisation per Newton step and polish round;
