@@ -308,7 +308,7 @@ def report(results):
         info, note = results[label]["machine"], results[label].get("note")
         lines += [f"## {label}", "",
                   f"Commit {info.get('commit', '?')}, run {info.get('date', '?')}"
-                  + (f" (PARTIAL: {note})" if note else "")
+                  + (f" ({note.strip()})" if note else "")
                   + f"; machine: {machine_summary(info)}, load average at the start "
                   f"{info.get('load_average')}.", ""] + _headline(results[label]["rows"]) + [""]
     keyed = {label: {(r["shell"], r["panel_count"]): r for r in results[label]["rows"]}

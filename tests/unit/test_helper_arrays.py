@@ -95,7 +95,7 @@ def test_bad_arrays_are_refused_not_crashing():
     with pytest.raises(InvalidMeshError, match="out of range"):
         helper.validate_mesh(V, F + 2**40)
     start, index = csr(quads)
-    with pytest.raises(InvalidMeshError, match="corner indices entry 0 is 4294967296"):
+    with pytest.raises(InvalidMeshError, match=r"corner 0 of the corner list \(face 0\) is 4294967296"):
         helper.polygon_planes(V, start, index + 2**32)
     with pytest.raises(InvalidMeshError, match="face offsets must be integers"):
         helper.polygon_planes(V, start.astype(float), index)
