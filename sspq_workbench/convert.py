@@ -108,8 +108,6 @@ def convert(source, out_dir, panel_size=None, thickness=DEFAULT_THICKNESS, gap=D
     if units not in MM_PER_UNIT:
         raise ValueError(f"units must be one of {', '.join(MM_PER_UNIT)}, got {units!r}")
     check_sheet_options(sheet_size, sheet_margin, kerf)  # before the work, not after it
-    if step:
-        freecad_modules("FreeCAD", "Part", "Import")   # before the remesh, not after it
     progress = as_progress(progress)
     timings = {}
     with progress.run(STAGES):
@@ -118,6 +116,8 @@ def convert(source, out_dir, panel_size=None, thickness=DEFAULT_THICKNESS, gap=D
         V, F = _read_shell(source)
         V = V * MM_PER_UNIT[units]
         _check_span(V, units)
+        if step:
+            freecad_modules("FreeCAD", "Part", "Import")   # before the remesh, not after it
         if panel_size is None:
             panel_size = default_panel_size(V, F)
         timings["read"] = time.perf_counter() - clock

@@ -107,7 +107,8 @@ def test_face_index_2_to_the_32_is_an_error_naming_the_face_not_vertex_0():
     mesh = sspq.PolygonMesh.from_faces(*small_dome())
     with pytest.raises(sspq.InvalidMeshError, match=r"\(face 7\) is 4294967296"):
         helper.polygon_planes(mesh.V, mesh.start, np.where(np.arange(len(mesh.index)) == 22,
-                                                           2 ** 32, mesh.index))
+                                                           np.int64(2 ** 32),
+                                                           mesh.index.astype(np.int64)))
 
 
 def test_empty_supports_and_huge_supports_file_indices_are_clean_errors(tmp_path, capsys):
