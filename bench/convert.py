@@ -26,7 +26,6 @@ sizes that ran (per shell and panel count). A re-run keeps the hand-written
 
 import argparse
 import json
-import subprocess
 import sys
 import tempfile
 import time
@@ -37,6 +36,7 @@ import numpy as np
 ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT))
 
+from isolated_run import run_isolated  # noqa: E402
 from machine import machine_info, machine_summary  # noqa: E402
 
 SHELLS = ("dome", "lshape")
@@ -116,16 +116,7 @@ def one_run(name, faces, panels):
 
 def run(name, faces, panels, time_limit):
     """One run in a fresh process; a failure or the time limit is recorded as "error"."""
-    command = [sys.executable, __file__, "--one", name, str(faces), str(panels)]
-    clock = time.perf_counter()
-    try:
-        proc = subprocess.run(command, capture_output=True, text=True, timeout=time_limit)
-    except subprocess.TimeoutExpired:
-        return {"error": f"time limit: stopped after {time_limit:.0f} s"}
-    if proc.returncode != 0:
-        last = (proc.stderr.strip().splitlines() or [f"exit status {proc.returncode}"])[-1]
-        return {"error": f"{last} (after {time.perf_counter() - clock:.0f} s)"}
-    return json.loads(proc.stdout.strip().splitlines()[-1])
+    return run_isolated([__file__, "--one", name, str(faces), str(panels)], time_limit)
 
 
 def run_side(side, cases, time_limit):

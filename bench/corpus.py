@@ -50,10 +50,8 @@ import json
 import math
 import os
 import resource
-import subprocess
 import sys
 import tempfile
-import time
 import traceback
 from pathlib import Path
 
@@ -62,6 +60,7 @@ import numpy as np
 ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT))
 
+from isolated_run import run_isolated  # noqa: E402
 from machine import machine_info, machine_summary  # noqa: E402
 
 DOCS = ROOT / "docs" / "benchmarks"
@@ -195,18 +194,7 @@ def _boundary_supported(V, F, supported):
 
 def run(shell, panels, timeout):
     """one_run in a fresh process with a timeout; a crash or timeout is recorded."""
-    args = [sys.executable, __file__, "--one", shell, str(panels or 0)]
-    start = time.perf_counter()
-    try:
-        proc = subprocess.run(args, capture_output=True, text=True, timeout=timeout)
-    except subprocess.TimeoutExpired:
-        return {"error": f"timeout after {timeout:g} s"}
-    if proc.returncode != 0:
-        last = (proc.stderr.strip().splitlines() or [f"exit status {proc.returncode}"])[-1]
-        return {"error": f"process died (exit status {proc.returncode}): {last}"}
-    row = json.loads(proc.stdout.strip().splitlines()[-1])
-    row["wall_s"] = time.perf_counter() - start
-    return row
+    return run_isolated([__file__, "--one", shell, str(panels or 0)], timeout)
 
 
 def children_cpu_s():
