@@ -45,7 +45,6 @@ one under the other. A re-run keeps the hand-written `## Discussion` of corpus.m
 """
 
 import argparse
-import datetime
 import json
 import math
 import os

@@ -25,7 +25,6 @@ from .fabrication.cut_sheets import (DEFAULT_KERF, DEFAULT_MARGIN, DEFAULT_SHEET
                                       check_sheet_options)
 from .fabrication.fabrication import MM_PER_UNIT, fabricate
 from .fabrication.freecad_import import freecad_modules
-from .mesh.mesh_arrays import as_triangle_mesh
 from .fabrication.output_folder import staged_output
 from .fabrication.panel_report import GLASS_DENSITY, write_report_json
 from .fabrication.panel_solids import DEFAULT_GAP, DEFAULT_THICKNESS

@@ -8,7 +8,6 @@ import re
 import shutil
 import zipfile
 
-import pytest
 
 FIXTURE = pathlib.Path(__file__).resolve().parents[1] / "fixtures" / "pre_layout_8c5f003.FCStd"
 SSPQ_TYPES = {"Field": "SSPQ::Field", "FieldFaces": "SSPQ::FieldFaces",
