@@ -164,7 +164,10 @@ def _sector_expressions(F, cut: CutGraph):
             root[s] = start
             rot[s] = _rotation_index(A[s])
             offset[s] = O[s]
-    subst = {}
+    # subst is kept closed: no expression holds a substituted key, so that resolving is one
+    # level deep (chains of substitutions, resolved recursively, grow exponentially on
+    # some orders of the mesh). users: the substitutions whose expression holds each key.
+    subst, users = {}, {}
     for eq in equations:
         eq = _resolve(eq, subst)
         if not eq:
@@ -180,7 +183,18 @@ def _sector_expressions(F, cut: CutGraph):
                 "the seam conditions around a vertex cannot be met with integer "
                 "translations (degenerate cut graph or field)")
         Minv = eq[pivot].T
-        subst[pivot] = {key: -Minv @ M for key, M in eq.items() if key != pivot}
+        expr = {key: -Minv @ M for key, M in eq.items() if key != pivot}
+        for other in users.pop(pivot, ()):
+            E = subst[other]
+            M = E.pop(pivot, None)
+            if M is None:
+                continue
+            for key, N in expr.items():
+                _add(E, key, M @ N)
+                users.setdefault(key, set()).add(other)
+        subst[pivot] = expr
+        for key in expr:
+            users.setdefault(key, set()).add(pivot)
     offset = {s: _resolve(O, subst) for s, O in offset.items()}
     T_keys = sorted({key for O in offset.values() for key in O if key[0] == "T"})
     return root, rot, offset, T_keys
