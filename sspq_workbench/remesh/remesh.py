@@ -33,6 +33,14 @@ field="principal" with direction_weight=1 is the paper's MIQ baseline (its Table
 field="principal" with the default weight is the principal cross with the weighted energy, not
 MIQ. Distances are measured against the reference surface and the input's facets, not
 the remeshed mesh.
+Invariance: every stage from the reference surface to the sliver cleanup runs on the
+canonical copy of the input (sspq_workbench.mesh.canonical_frame: normalised by its
+bounding box, coordinates and panel size rounded to 2^-30 of its span, vertices and faces
+in a canonical order), and the panels are mapped back to the user's frame and unit; so the
+same shell in m and in mm, moved, with its vertices and faces in another order or its
+coordinates changed by an ulp gives the same panels (docs/benchmarks/stability.md), and
+every length threshold of those stages is relative to the span. Measures are taken in the
+user's unit, against the user's mesh.
 Measures: gamma (paper Eq. 9, over the quads, dimensionless), gamma_interior (the same over
 the interior quads, those with no corner on the boundary: the grid's own cells, as in the
 paper; a quad with a corner on the boundary is a cell trimmed by it, and along a straight
@@ -53,6 +61,7 @@ mesh; ValueError for a bad parameter. Nothing partial is returned.
 """
 
 import math
+import re
 import time
 from dataclasses import dataclass, field as dataclass_field
 
@@ -63,6 +72,7 @@ from ..field.conjugate_field import DEFAULT_ALIGNMENT, DEFAULT_EPS, MODES, conju
 from .cut_graph import cut_graph, frame_matching
 from ..errors import InvalidMeshError, ParameterisationError
 from .integer_grid_map import DIRECTION_WEIGHT, integer_grid_map
+from ..mesh.canonical_frame import canonical_frame
 from ..mesh.mesh_arrays import as_triangle_mesh
 from ..mesh.polygon_mesh import PolygonMesh
 from ..progress import as_progress
@@ -107,14 +117,15 @@ def smallest_angles(V, F):
     return smallest
 
 
-def input_remeshing(V, F, panel_size):
+def input_remeshing(V, F, panel_size, unit=1.0):
     """The target edge length for remeshing the input (see the module docstring), and why;
-    (None, None) when the input can be used as it is."""
+    (None, None) when the input can be used as it is. unit: the user's length of one unit
+    of V (for the reason's figures)."""
     edge = float(np.linalg.norm(V[F] - V[F[:, [1, 2, 0]]], axis=2).mean())
     slivers = float(np.mean(smallest_angles(V, F) < SLIVER_ANGLE_DEG))
     if edge > panel_size / COARSE_EDGE_RATIO:
         return panel_size / REMESH_EDGE_RATIO, (
-            f"mean edge {edge:.4g} longer than panel size / {COARSE_EDGE_RATIO:g}")
+            f"mean edge {edge * unit:.4g} longer than panel size / {COARSE_EDGE_RATIO:g}")
     if slivers > MAX_SLIVER_SHARE:
         # Keep the input's resolution: the edge of an equilateral triangle of its mean area.
         area = PolygonMesh.from_faces(V, F).areas().mean()
@@ -135,6 +146,26 @@ def _directions_on(V, F, u, v):
         d = d - np.einsum("ij,ij->i", d, n)[:, None] * n
         out.append(d / np.linalg.norm(d, axis=1, keepdims=True))
     return out
+
+
+def _reference_to_user(reference, frame, V, F):
+    """The ReferenceSurface made on the canonical copy `frame` of the input (V, F), in the
+    user's frame and unit, on the input's own vertices and faces."""
+    if reference.levels:
+        fine_V, fine_F = frame.to_user(reference.V), reference.F
+    else:
+        fine_V, fine_F = V, F
+    return ReferenceSurface(fine_V, fine_F, V, F, reference.levels,
+                            np.sort(frame.vertex_order[reference.corners]), reference.surface)
+
+
+def _user_ids(message, frame):
+    """A helper's message about the canonical copy `frame`, naming the input's faces and
+    vertices instead of the copy's."""
+    message = re.sub(r"\bface (\d+)", lambda m: f"face {frame.face_order[int(m[1])]}", message)
+    vertex = lambda m: str(frame.vertex_order[int(m[0])])  # noqa: E731
+    return re.sub(r"\bvert(?:ex|ices) [\d, ]*\d",
+                  lambda m: re.sub(r"\d+", vertex, m[0]), message)
 
 
 def _extract(V, F, across, cut, grid, panel_size):
@@ -268,13 +299,23 @@ def remesh(V, F=None, panel_size=None, field="conjugate", eps=DEFAULT_EPS,
                 f"panel size {panel_size:g} would make about {panels:.3g} panels on this shell "
                 f"(area / panel size^2), more than the limit of {MAX_PANELS}: choose a larger "
                 "panel size (or check the mesh's length unit)")
-        reference = reference_surface(V0, F0, float(panel_size), surface)
+        # The stages below run on the canonical copy (unit-free, snapped, canonically
+        # ordered): their result is the same in any unit, position and order of the input.
+        frame = canonical_frame(V0, F0)
+        h = frame.length(panel_size)
+        try:
+            across = helper.validate_mesh(frame.V, frame.F)["face_across"]
+        except InvalidMeshError as exc:
+            raise InvalidMeshError(
+                "the mesh has details finer than 2^-30 of its extent, which the remesher's "
+                f"rounded copy of it loses: {_user_ids(str(exc), frame)}") from None
+        reference = reference_surface(frame.V, frame.F, h, surface)
         V1, F1 = reference.V, reference.F
         # origin: per face of the map mesh, the input face it lies on
         origin = parent_faces(len(F0), reference.levels, len(F1)) if reference.levels else None
         if reference.levels:
             across = helper.validate_mesh(V1, F1)["face_across"]
-        target_edge, reason = input_remeshing(V1, F1, float(panel_size))
+        target_edge, reason = input_remeshing(V1, F1, h, frame.scale)
         if target_edge is not None:
             try:  # the mesh is valid: what can fail is the face limit
                 V1, F1, remeshed_origin = helper.isotropic_remesh(
@@ -299,6 +340,7 @@ def remesh(V, F=None, panel_size=None, field="conjugate", eps=DEFAULT_EPS,
             if u.shape != F0.shape or v.shape != F0.shape or not (
                     np.isfinite(u).all() and np.isfinite(v).all()):
                 raise ValueError(f"directions must be two finite arrays of shape {F0.shape}")
+            u, v = u[frame.face_order], v[frame.face_order]
             if origin is not None:
                 u, v = _directions_on(V1, F1, u[origin], v[origin])
             matching = frame_matching(V1, F1, across, u)
@@ -321,7 +363,7 @@ def remesh(V, F=None, panel_size=None, field="conjugate", eps=DEFAULT_EPS,
         for weight in weights:
             progress.stage("parameterisation")
             t = time.perf_counter()
-            grid = integer_grid_map(V1, F1, u, v, cut, float(panel_size),
+            grid = integer_grid_map(V1, F1, u, v, cut, h,
                                     acceptable_flips=int(MAX_FOLDED_SHARE * len(F1)),
                                     direction_weight=weight, progress=progress)
             timings["parameterisation"] += time.perf_counter() - t
@@ -342,9 +384,19 @@ def remesh(V, F=None, panel_size=None, field="conjugate", eps=DEFAULT_EPS,
                 break
         _, weight, grid, quads, extracted = best
         t = time.perf_counter()
-        cleanup = remove_boundary_slivers(quads, float(panel_size), extracted.face,
-                                          extracted.barycentric)
-        quads = cleanup.mesh
+        cleanup = remove_boundary_slivers(quads, h, extracted.face, extracted.barycentric)
+        quads, face, barycentric = cleanup.mesh, cleanup.face, cleanup.barycentric
+        # Back to the user's frame and unit, order and faces. Where the map mesh is the
+        # input itself, the corners are placed on the user's own triangles (the copy's are
+        # rounded to 2^-30 of the span).
+        if origin is None and target_edge is None:
+            V1, F1 = V0, F0
+            face, barycentric = frame.face_rows_to_user(face, barycentric)
+            corners = np.einsum("ij,ijk->ik", barycentric, V0[F0[face]])
+        else:
+            V1, corners = frame.to_user(V1), frame.to_user(quads.V)
+        quads = PolygonMesh(corners, quads.start, quads.index)
+        reference = _reference_to_user(reference, frame, V0, F0)
         timings["extraction"] += time.perf_counter() - t
 
         progress.stage("measures")
@@ -357,7 +409,8 @@ def remesh(V, F=None, panel_size=None, field="conjugate", eps=DEFAULT_EPS,
             "alignment": float(alignment), "direction_weight": weight,
             "input_faces": int(len(F0)), "map_faces": int(len(F1)),
             "input_remeshed": target_edge is not None,
-            "input_remesh_edge": float(target_edge or 0.0), "input_remesh_reason": reason or "",
+            "input_remesh_edge": float(target_edge or 0.0) * frame.scale,
+            "input_remesh_reason": reason or "",
             "singularities": singularities,
             "interior_singularities": int(cut.singular.sum()),
             "cut_edges": cut.cut_edge_count, "integer_variables": grid.integer_variables,
@@ -368,7 +421,7 @@ def remesh(V, F=None, panel_size=None, field="conjugate", eps=DEFAULT_EPS,
         })
         timings["measures"] = time.perf_counter() - t
         timings["total"] = time.perf_counter() - t0
-    return RemeshResult(quads=quads, face=cleanup.face, barycentric=cleanup.barycentric,
+    return RemeshResult(quads=quads, face=face, barycentric=barycentric,
                         measures=measures, timings=timings,
                         singularity_count=singularities,
                         refined_V=V1, refined_F=F1, reference=reference)

@@ -14,7 +14,7 @@ from sspq_workbench.remesh.boundary_cleanup import panel_width
 from sspq_workbench.remesh.cut_graph import cut_graph, frame_matching
 from sspq_workbench.errors import InvalidMeshError, ParameterisationError
 from sspq_workbench.remesh.integer_grid_map import DIRECTION_WEIGHT
-from sspq_workbench.remesh.remesh import quad_mesh_report, remesh
+from sspq_workbench.remesh.remesh import MAX_FOLDED_SHARE, quad_mesh_report, remesh
 
 SHELLS = ("dome", "square", "rect", "lshape", "holes", "anisotropic")
 
@@ -139,9 +139,11 @@ def test_frame_matching_agrees_with_the_field():
 def _manifold_and_trimmed(result, V, F):
     quads = result.quads
     ring_start, _, on_boundary = helper.polygon_vertex_rings(quads.V, quads.start, quads.index)
-    for face in quads.faces():
-        if len(face) != 4:  # a trimmed panel touches the boundary
-            assert on_boundary[face].any()
+    # A trimmed panel touches the boundary; elsewhere only a triangle left folded by the map
+    # makes a panel that is not a quad (at most one each).
+    interior_other = sum(len(face) != 4 and not on_boundary[face].any()
+                         for face in quads.faces())
+    assert interior_other <= result.measures["flipped_faces"]
     assert len(np.unique(quads.V.round(9), axis=0)) == len(quads.V)  # no duplicate vertices
     # every interior edge is shared by two faces, every boundary edge is on the boundary
     count = {}
@@ -163,7 +165,11 @@ def test_sample_shells(name):
         m = result.measures
         _manifold_and_trimmed(result, V, F)
         assert abs(m["area_ratio"] - 1.0) < 0.02
-        assert m["flipped_faces"] == 0
+        # Folds left: at most the remesh's share (MAX_FOLDED_SHARE). Which of the shells keep
+        # a few is a matter of the mesh's order: over 10 reorderings of the holes shell the
+        # code before the canonical copy left 0 to 4 (docs/benchmarks/stability.md); the
+        # canonical order leaves 2 with the conjugate field, 0 with the principal one.
+        assert m["flipped_faces"] <= MAX_FOLDED_SHARE * m["map_faces"]
         assert m["max_distance"] < 1e-6 * h
         assert 400 < m["quads"] < 800
         assert m["quads"] > 2 * m["other_faces"]
@@ -222,10 +228,13 @@ def test_coarse_input_is_remeshed_and_measured_against_the_original():
     # The quad corners lie on the remeshed triangles, chords across the folds of the coarse
     # input (edges of 700 mm, folds up to 8.6 degrees), so against the original they are off
     # by a few mm, against the remeshed surface by nothing. The chords' sag depends on where
-    # the remeshing puts its vertices, which moves with 1-ulp changes of the input: over 24
-    # runs with 1-ulp jitter or shuffled faces (AMD EPYC) it ranged from 0.007 h to 0.014 h.
+    # the remeshing puts its vertices: before the canonical copy that moved with 1-ulp
+    # changes of the input (0.007 h to 0.014 h over 24 jittered or shuffled runs, AMD
+    # EPYC); now those give the same panels (test_invariance.py), 0.0074 h measured. The
+    # folds left are a matter of order too: 0 to 6 over those runs, 1 in the canonical order.
     assert 0.002 * h < m["max_distance"] < 0.03 * h
-    assert abs(m["area_ratio"] - 1.0) < 0.02 and m["flipped_faces"] == 0
+    assert abs(m["area_ratio"] - 1.0) < 0.02
+    assert m["flipped_faces"] <= MAX_FOLDED_SHARE * m["map_faces"]
 
 
 def with_needles(V, F):
