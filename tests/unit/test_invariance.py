@@ -10,25 +10,7 @@ import pytest
 import sspq_workbench as sspq
 from sspq_workbench.mesh.canonical_frame import SNAP_BITS, canonical_frame
 from sspq_workbench.remesh.remesh import remesh
-
-
-def reordered(V, F, rng):
-    """The same mesh with its vertices and faces permuted and every face rotated."""
-    perm = rng.permutation(len(V))
-    inverse = np.empty_like(perm)
-    inverse[perm] = np.arange(len(V))
-    G = inverse[F][rng.permutation(len(F))]
-    shift = rng.integers(0, 3, len(G))
-    return V[perm], np.take_along_axis(G, (shift[:, None] + np.arange(3)) % 3, axis=1)
-
-
-def jittered(V, rng):
-    """Every coordinate moved to its neighbouring double, up or down, or left."""
-    step = rng.integers(-1, 2, V.shape)
-    out = V.copy()
-    out[step > 0] = np.nextafter(V[step > 0], np.inf)
-    out[step < 0] = np.nextafter(V[step < 0], -np.inf)
-    return out
+from sspq_workbench.samples.perturb import jittered, reordered
 
 
 def span(V):
@@ -107,7 +89,8 @@ def test_the_same_panels_for_reordered_and_jittered_input(name, panels, surface,
     variants += [(jittered(V, rng), F) for _ in range(runs)]
     for W, G in variants:
         other = remesh(W, G, panel_size=h, surface=surface)
-        assert abs(other.measures["quads"] - base.measures["quads"]) <= 0.01 * base.measures["quads"]
+        quads = base.measures["quads"]
+        assert abs(other.measures["quads"] - quads) <= 0.01 * quads
         assert other.measures["max_facet_distance"] == pytest.approx(
             base.measures["max_facet_distance"], rel=0.1)
 
@@ -129,8 +112,9 @@ def test_results_refer_to_the_users_vertices_and_faces():
 def test_a_detail_below_the_copys_resolution_is_refused_naming_the_users_face():
     V, F = sspq.sample("dome", faces=2000)
     n = len(V)
-    tiny = V[0] + np.array([[0, 0, 0], [1e-7, 0, 0], [0, 1e-7, 0]]) + [0, 0, 50.0]  # 1e-11 of the span
+    # a separate triangle 1e-11 of the span across
+    tiny = V[0] + np.array([[0, 0, 0], [1e-7, 0, 0], [0, 1e-7, 0]]) + [0, 0, 50.0]
     V, F = np.vstack([V, tiny]), np.vstack([F, [[n, n + 1, n + 2]]])
-    with pytest.raises(sspq.InvalidMeshError,
-                       match=rf"finer than 2\^-30 .* face {len(F) - 1} \(vertices {n}, {n + 1}, {n + 2}\)"):
+    named = rf"finer than 2\^-30 .* face {len(F) - 1} \(vertices {n}, {n + 1}, {n + 2}\)"
+    with pytest.raises(sspq.InvalidMeshError, match=named):
         remesh(V, F, panel_size=500.0)
