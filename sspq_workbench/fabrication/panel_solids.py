@@ -11,11 +11,20 @@ so neighbours never overlap): the glass lies on the side the normal points to
 (counter-clockwise corners: for the sample shells, above). Solid f is panel f
 (panel_geometry.panel_names); each solid's faces are its bottom, its top and its sides,
 k + 2 planar faces for k kept edges. Lengths in mm.
+
+How: the solids are written as one compound in OCCT's BRep text format (BRepTools'
+"CASCADE Topology V1": vertices, edges on lines, wires, faces on planes, a shell and a
+solid per panel, every edge shared by its two faces) and read by OCCT in one call. Made
+face by face through Part.Face and Part.Shell the same solids took 12 times longer, most
+of it in the full validity check Part.Shell runs on every shell
+(docs/benchmarks/fabrication.md, "Panel solids"). The faces are simple polygons
+(panel_cuts checks), so the solids are valid by construction (tests/freecad/test_panels.py
+and bench/step_overlaps.py check them with OCCT).
 """
 
-from ..errors import InvalidMeshError
+import numpy as np
+
 from .freecad_import import freecad_modules
-from .panel_geometry import panel_names
 from .planarize import check_positive_length
 
 DEFAULT_THICKNESS = 10.0  # mm
@@ -25,6 +34,8 @@ DEFAULT_THICKNESS = 10.0  # mm
 # is the standard guide to sealant joints). 10 mm adds the glass's cutting (+-1 to 2 mm per
 # edge) and setting tolerances to that least width.
 DEFAULT_GAP = 10.0
+# OCCT's Precision::Confusion, the tolerance OCCT gives new vertices and edges (mm).
+TOLERANCE = 1e-7
 
 
 def check_thickness(thickness):
@@ -33,34 +44,104 @@ def check_thickness(thickness):
 
 
 def panel_solids(planes, cuts):
-    """One Part.Solid per panel from PanelPlanes `planes` and their PanelCuts `cuts`: the
-    bottom and top faces and one side face per kept edge, each on its own plane (the
-    panel's, or the edge's cut plane, normal outwards), bounded by line segments shared
-    between neighbouring faces. The faces are simple polygons (panel_cuts checks), so the
-    solids are valid by construction; OCCT's full isValid check would cost more than the
-    rest. Raises InvalidMeshError if FreeCAD cannot make a face of a panel."""
-    FreeCAD, Part = freecad_modules("FreeCAD", "Part")
-    Vector = FreeCAD.Vector
-    names = panel_names(len(cuts.bottom))
-    solids = []
-    for f, (bottom, top) in enumerate(zip(cuts.bottom, cuts.top)):
-        normal = planes.normal[f]
-        low = [Vector(*p) for p in planes.to_3d(f, bottom).tolist()]
-        high = [Vector(*p) for p in (planes.to_3d(f, top) + cuts.thickness * normal).tolist()]
-        k = len(low)
-        around_low = [Part.LineSegment(low[i], low[(i + 1) % k]).toShape() for i in range(k)]
-        around_high = [Part.LineSegment(high[i], high[(i + 1) % k]).toShape() for i in range(k)]
-        up = [Part.LineSegment(low[i], high[i]).toShape() for i in range(k)]
-        sides = cuts.cut_normal[cuts.first_corner[f] + cuts.edges[f]]
-        try:
-            faces = [Part.Face(Part.Plane(low[0], Vector(*(-normal))), Part.Wire(around_low)),
-                     Part.Face(Part.Plane(high[0], Vector(*normal)), Part.Wire(around_high))]
-            faces += [Part.Face(Part.Plane(low[i], Vector(*sides[i])),
-                                Part.Wire([around_low[i], up[(i + 1) % k], around_high[i], up[i]]))
-                      for i in range(k)]
-            solid = Part.Solid(Part.Shell(faces))
-        except Part.OCCError as exc:
-            raise InvalidMeshError(f"panel {names[f]}: FreeCAD cannot make its faces ({exc}); "
-                                   "is its outline self-intersecting?") from None
-        solids.append(solid)
-    return solids
+    """One Part.Solid per panel from PanelPlanes `planes` and their PanelCuts `cuts` (made
+    with a thickness > 0, else ValueError): the bottom and top faces and one side face per
+    kept edge, each on its own plane (the panel's, or the edge's cut plane, normal
+    outwards), bounded by line segments shared between neighbouring faces."""
+    check_thickness(cuts.thickness)
+    _, Part = freecad_modules("FreeCAD", "Part")
+    if not cuts.bottom:
+        return []
+    compound = Part.Shape()
+    compound.importBrepFromString(panels_brep(planes, cuts), False)
+    return compound.Solids
+
+
+def panels_brep(planes, cuts):
+    """The panel solids of panel_solids as one compound in OCCT's BRep text format (str)."""
+    m = len(cuts.bottom)
+    k = np.array([len(b) for b in cuts.bottom])
+    face = np.repeat(np.arange(m), k)        # corners in all: n; corner c of panel face[c]
+    first = np.r_[0, np.cumsum(k)]           # panel f's corners: first[f]:first[f + 1]
+    n = int(first[-1])
+    nxt = np.arange(n) + 1                   # the next corner of the same panel
+    nxt[first[1:] - 1] = first[:-1]
+    low = _to_3d(planes, face, np.concatenate(cuts.bottom))
+    high = _to_3d(planes, face, np.concatenate(cuts.top)) + cuts.thickness * planes.normal[face]
+    side = np.concatenate([cuts.cut_normal[cuts.first_corner[f] + cuts.edges[f]]
+                           for f in range(m)])
+    # Curves (lines) per corner c: c low[c] -> low[nxt c], n + c the same on top,
+    # 2n + c low[c] -> high[c]. Surfaces (planes): f panel f's bottom (normal -n, through
+    # its first corner), m + f its top, 2m + c the side on edge c (through low[c]).
+    start = np.concatenate([low, high, low])
+    end = np.concatenate([low[nxt], high[nxt], high])
+    length = np.linalg.norm(end - start, axis=1)
+    origin = np.concatenate([low[first[:-1]], high[first[:-1]], low])
+    axis = np.concatenate([-planes.normal, planes.normal, side])
+    x_axis, y_axis = _plane_axes(axis)
+    # Shapes, children before parents, numbered from 1 in the order written: vertices
+    # (low, high: 2n), edges (one per curve: 3n), wires and then faces (one per surface:
+    # 2m + n each), shells (m), solids (m), the compound. BRep refers to the shape
+    # numbered p of `count` as count - p + 1.
+    count = 7 * n + 6 * m + 1
+    corner = np.arange(n)
+    vertex_low, vertex_high = count - corner, count - n - corner
+    edge = count - 2 * n - np.arange(3 * n)
+    wire = count - 5 * n - np.arange(2 * m + n)
+    face_ref = count - 6 * n - 2 * m - np.arange(2 * m + n)
+    shell = count - 7 * n - 4 * m - np.arange(m)
+    solid = shell - m
+    e_low, e_high, e_up = edge[:n], edge[n:2 * n], edge[2 * n:]
+
+    def numbers(rows):
+        return [" ".join(map(repr, row)) for row in rows.tolist()]
+
+    def children(signed):
+        return " ".join(f"{r:+d} 0" for r in signed)
+
+    lines = ["CASCADE Topology V1, (c) Matra-Datavision", "Locations 0", "Curve2ds 0",
+             f"Curves {3 * n}"]
+    lines += [f"1 {p} {d}" for p, d in zip(numbers(start),
+                                           numbers((end - start) / length[:, None]))]
+    lines += ["Polygon3D 0", "PolygonOnTriangulations 0", f"Surfaces {2 * m + n}"]
+    lines += [f"1 {o} {a} {x} {y}" for o, a, x, y in zip(
+        numbers(origin), numbers(axis), numbers(x_axis), numbers(y_axis))]
+    lines += ["Triangulations 0", "", f"TShapes {count}"]
+    tol = repr(TOLERANCE)
+    lines += [f"Ve\n{tol}\n{p}\n0 0\n\n0101101\n*" for p in numbers(np.concatenate([low, high]))]
+    a = np.concatenate([vertex_low, vertex_high, vertex_low]).tolist()
+    b = np.concatenate([vertex_low[nxt], vertex_high[nxt], vertex_high]).tolist()
+    lines += [f"Ed\n {tol} 1 1 0\n1  {i + 1} 0 0 {length[i]!r}\n0\n\n0101000\n+{a[i]} 0 -{b[i]} 0 *"
+              for i in range(3 * n)]
+    # Bottom wires run like the outline (counter-clockwise about n: reversed in their
+    # faces, whose normal is -n), tops the same way, the side on edge c round
+    # low[c] -> low[nxt c] -> high[nxt c] -> high[c], counter-clockwise about its outward
+    # normal; so every edge runs one way in one face and the other way in the other.
+    wires = [children(e_low[s:e]) for s, e in zip(first[:-1], first[1:])]
+    wires += [children(e_high[s:e]) for s, e in zip(first[:-1], first[1:])]
+    wires += [children(w) for w in zip(e_low, e_up[nxt], -e_high, -e_up)]
+    lines += [f"Wi\n\n0101100\n{w} *" for w in wires]
+    sign = np.r_[-np.ones(m, int), np.ones(m + n, int)]
+    lines += [f"Fa\n0  {tol} {i + 1} 0\n\n0101000\n{w:+d} 0 *"
+              for i, w in enumerate((sign * wire).tolist())]
+    lines += [f"Sh\n\n0101100\n{children([face_ref[f], face_ref[m + f], *face_ref[2 * m + s:2 * m + e]])} *"
+              for f, (s, e) in enumerate(zip(first[:-1], first[1:]))]
+    lines += [f"So\n\n0100000\n+{r} 0 *" for r in shell.tolist()]
+    lines += [f"Co\n\n1100000\n{children(solid)} *", "", "+1 0 ", ""]
+    return "\n".join(lines)
+
+
+def _to_3d(planes, face, points):
+    """(n, 3) points of the (n, 2) `points`, point i in the frame of face[i]
+    (PanelPlanes.to_3d, the same arithmetic, for many faces at once)."""
+    return (planes.origin[face] + points[:, :1] * planes.e1[face] +
+            points[:, 1:2] * planes.e2[face])
+
+
+def _plane_axes(axis):
+    """(x, y): per unit normal in `axis` (n, 3), unit in-plane axes with x x y = axis."""
+    helper = np.zeros_like(axis)
+    helper[np.arange(len(axis)), np.argmin(np.abs(axis), axis=1)] = 1.0
+    x = np.cross(helper, axis)
+    x /= np.linalg.norm(x, axis=1)[:, None]
+    return x, np.cross(axis, x)
