@@ -13,6 +13,8 @@
   left, crossings close to one outer node are merged into one point, and the few faces
   still smaller than 2% of a cell are dropped. Every vertex lies on the shell.
 - `perturb(mesh, sigma, seed)`: adds independent N(0, sigma^2) noise to every coordinate.
+- `folded_sliver(fold_deg, width)`: an 800 x 500 panel and a sliver triangle on one edge,
+  folded against it.
 
 Lengths in the shells' unit (mm).
 """
@@ -45,6 +47,16 @@ def grid_triangles(n, width, height, z=lambda x, y: 0.0 * x):
 def perturb(mesh, sigma, seed=1):
     noise = np.random.default_rng(seed).normal(0.0, sigma, mesh.V.shape)
     return PolygonMesh(mesh.V + noise, mesh.start, mesh.index)
+
+
+def folded_sliver(fold_deg=12.0, width=0.3):
+    """An 800 x 500 mm panel and a triangle `width` mm wide on its right edge, folded up by
+    fold_deg: a valley, where the glass's top faces lean towards each other (a remesh sliver
+    at a plan corner, as on the square sample)."""
+    angle = np.radians(fold_deg)
+    V = np.array([[0, 0, 0], [800, 0, 0], [800, 500, 0], [0, 500, 0],
+                  [800 + width * np.cos(angle), 250, width * np.sin(angle)]])
+    return PolygonMesh.from_faces(V, [[0, 1, 2, 3], [1, 4, 2]])
 
 
 def _boundary_segments(V, F):

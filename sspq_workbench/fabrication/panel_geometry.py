@@ -109,7 +109,8 @@ class PanelCuts:
     bottom and top ((len(edges), 2)
     corners of the two faces in f's frame, counter-clockwise, corner i where kept edges
     i - 1 and i meet), blank (the outline), thickness; flush_panels: the names of the panels
-    too narrow for the joint gap, cut without it on their own side (panel_cuts)."""
+    too narrow for the joint gap, cut without it on their own side; square_panels: the names
+    of the panels too narrow for the bevels of their joints, cut square (panel_cuts)."""
 
     twin: np.ndarray
     neighbour: np.ndarray
@@ -125,6 +126,7 @@ class PanelCuts:
     blank: list
     thickness: float
     flush_panels: list
+    square_panels: list
 
 
 def edge_twins(mesh):
@@ -152,7 +154,12 @@ def panel_cuts(mesh, planes, gap=0.0, thickness=0.0, boundary_cut=DEFAULT_BOUNDA
     would vanish (the message names the panel and its shortest edge). A panel narrower than
     the gap while the gap is below half the median panel's shortest edge (a sliver along the
     boundary, not a wrong gap) is cut flush on its own side instead, its neighbours keeping
-    their half of the gap, so solids still never overlap; it is named in flush_panels."""
+    their half of the gap, so solids still never overlap; it is named in flush_panels. A
+    panel that cannot be cut even so, because its cut planes lean over it by more than its
+    width within the glass thickness (a sliver folded against its neighbour), is cut square
+    instead: each of its joints on the plane through the edge that contains the sliver's own
+    normal, shared with the neighbour, which takes the whole fold as its bevel (square
+    boundary edges too); it is named in square_panels."""
     gap = check_gap(gap)
     thickness = float(thickness)
     if not np.isfinite(thickness) or thickness < 0:
@@ -184,11 +191,46 @@ def panel_cuts(mesh, planes, gap=0.0, thickness=0.0, boundary_cut=DEFAULT_BOUNDA
         plumb = (~inner & (size > MIN_VERTICAL_CUT_SINE) &
                  (tilt < np.sin(np.radians(MAX_VERTICAL_CUT_BEVEL_DEG))))
         within[plumb] = vertical
-    m = np.cross(t, within)
-    m /= np.linalg.norm(m, axis=1)[:, None]
-    # outwards from the panel: t x n points out of a counter-clockwise face
-    flip = np.einsum("ij,ij->i", m, np.cross(t, normal)) < 0
-    m[flip] *= -1
+    shortest = np.minimum.reduceat(length, mesh.start[:-1])
+    sliver_gap = 0.5 * float(np.median(shortest))
+
+    def cut(f, m):
+        """(kept edges, faces, flush) of panel f with cut normals m: with the gap, else
+        (a sliver) flush on its own side; ValueError if neither can be cut."""
+        s, e = mesh.start[f], mesh.start[f + 1]
+        try:
+            return (*_panel_faces(planes, f, m[s:e], midpoint[s:e], gap, thickness, names[f],
+                                  length[s:e]), False)
+        except ValueError:
+            if gap == 0 or gap > sliver_gap:
+                raise
+        return (*_panel_faces(planes, f, m[s:e], midpoint[s:e], 0.0, thickness, names[f],
+                              length[s:e]), True)
+
+    m = _cut_normals(t, within, normal)
+    panels = [None] * mesh.face_count
+    square = []
+    for f in range(mesh.face_count):
+        try:
+            panels[f] = cut(f, m)
+        except ValueError:
+            if gap > sliver_gap:
+                raise
+            square.append(f)
+    if square:
+        # Panels too narrow for the lean of their cut planes over the glass thickness (a
+        # sliver folded against its neighbour) are cut square: each of their joints on the
+        # plane through the edge that contains the sliver's own normal, shared with the
+        # neighbour, which takes the whole fold as its bevel.
+        is_square = np.zeros(mesh.face_count, bool)
+        is_square[square] = True
+        own = is_square[face] & ~(inner & is_square[np.maximum(neighbour, 0)])
+        across = inner & is_square[np.maximum(neighbour, 0)] & ~is_square[face]
+        within[own] = normal[own]
+        within[across] = planes.normal[neighbour[across]]
+        m = _cut_normals(t, within, normal)
+        for f in sorted(set(square) | set(neighbour[is_square[face] & inner].tolist())):
+            panels[f] = cut(f, m)
     cos_bevel = np.abs(np.einsum("ij,ij->i", m, normal))
     bevel = np.degrees(np.arcsin(np.clip(cos_bevel, 0.0, 1.0)))
     dihedral = np.full(len(a), np.nan)
@@ -198,24 +240,12 @@ def panel_cuts(mesh, planes, gap=0.0, thickness=0.0, boundary_cut=DEFAULT_BOUNDA
     side = np.einsum("ij,ij->i", planes.origin[neighbour[inner]] - midpoint[inner], normal[inner])
     angle = np.degrees(np.arccos(np.clip(fold, -1.0, 1.0)))
     dihedral[inner] = 180.0 + np.where(side > 0, angle, -angle)
-    shortest = np.minimum.reduceat(length, mesh.start[:-1])
-    edges, bottom, top, blank, flush = [], [], [], [], []
-    for f, (s, e) in enumerate(zip(mesh.start[:-1], mesh.start[1:])):
-        try:
-            kept, faces = _panel_faces(planes, f, m[s:e], midpoint[s:e], gap, thickness,
-                                       names[f], length[s:e])
-        except ValueError:
-            if gap == 0 or gap > 0.5 * np.median(shortest):
-                raise
-            kept, faces = _panel_faces(planes, f, m[s:e], midpoint[s:e], 0.0, thickness,
-                                       names[f], length[s:e])
-            flush.append(names[f])
-        edges.append(kept)
-        bottom.append(faces[0])
-        top.append(faces[1])
-        blank.append(faces[2])
+    edges = [p[0] for p in panels]
+    bottom, top, blank = ([p[1][i] for p in panels] for i in range(3))
+    flush = [names[f] for f, p in enumerate(panels) if p[2]]
     return PanelCuts(twin, neighbour, m, midpoint, bevel, dihedral, length,
-                     mesh.start[:-1].copy(), edges, bottom, top, blank, thickness, flush)
+                     mesh.start[:-1].copy(), edges, bottom, top, blank, thickness, flush,
+                     [names[f] for f in square])
 
 
 def panel_outlines(mesh, planes, gap=0.0, thickness=0.0, boundary_cut=DEFAULT_BOUNDARY_CUT):
@@ -224,6 +254,16 @@ def panel_outlines(mesh, planes, gap=0.0, thickness=0.0, boundary_cut=DEFAULT_BO
     corners projected onto the plane with each edge moved inwards by gap / 2. Raises as
     panel_cuts."""
     return panel_cuts(mesh, planes, gap, thickness, boundary_cut).blank
+
+
+def _cut_normals(t, within, normal):
+    """(corners, 3) unit normals, outwards from the panel (normal: its panel's normal), of
+    the cut planes through the edges along t that contain `within`."""
+    m = np.cross(t, within)
+    m /= np.linalg.norm(m, axis=1)[:, None]
+    # outwards from the panel: t x n points out of a counter-clockwise face
+    m[np.einsum("ij,ij->i", m, np.cross(t, normal)) < 0] *= -1
+    return m
 
 
 def _check_simple(mesh, planes, names):

@@ -7,7 +7,7 @@ import numpy as np
 import pytest
 
 import sspq_workbench as sspq
-from lifted_quad_grids import grid_triangles, lifted_quad_grid, perturb, quad_grid
+from lifted_quad_grids import folded_sliver, grid_triangles, lifted_quad_grid, perturb, quad_grid
 from sspq_workbench.fabrication.fabrication import fabricate
 from sspq_workbench.fabrication.panel_export import ASSEMBLY_NAME, export_step, step_product_names
 from sspq_workbench.fabrication.panel_geometry import (panel_cuts, panel_names, panel_outlines,
@@ -78,10 +78,11 @@ def test_panel_solids_lie_on_the_panel_planes(freecad, dome_case):
 @pytest.mark.parametrize("gap", [0.0, 10.0])
 def test_neighbouring_panel_solids_never_overlap(freecad, dome_case, gap):
     # OCCT's boolean common of every pair of neighbouring solids has no volume, on the
-    # dome's panels (folded 3 to 6 degrees at the joints) with 40 mm glass and on two
-    # panels folded 30 degrees.
+    # dome's panels (folded 3 to 6 degrees at the joints) with 40 mm glass, on two
+    # panels folded 30 degrees and on a sliver cut square beside its neighbour (flush at a
+    # gap: its neighbour keeps its half).
     quads, V, F = dome_case
-    for mesh in (quads, folded_pair(30.0)):
+    for mesh in (quads, folded_pair(30.0), folded_sliver(12.0)):
         planes = panel_planes(mesh)
         cuts = panel_cuts(mesh, planes, gap=gap, thickness=40.0)
         solids = panel_solids(planes, cuts)
@@ -89,10 +90,12 @@ def test_neighbouring_panel_solids_never_overlap(freecad, dome_case, gap):
             np.repeat(np.arange(mesh.face_count), mesh.corner_counts()), cuts.neighbour)
             if g >= 0}
         assert len(pairs) >= 1
+        flush = {int(name[1:]) for name in cuts.flush_panels}
         for f, g in sorted(pairs):
             assert solids[f].common(solids[g]).Volume < 1e-6, (f, g)
             if gap > 0:
-                assert solids[f].distToShape(solids[g])[0] >= gap * 0.999
+                width = gap / 2 if flush & {f, g} else gap
+                assert solids[f].distToShape(solids[g])[0] >= width * 0.999
 
 
 def folded_pair(fold_deg):

@@ -14,7 +14,7 @@ import numpy as np
 import pytest
 
 import sspq_workbench as sspq
-from lifted_quad_grids import grid_triangles, lifted_quad_grid, perturb, quad_grid
+from lifted_quad_grids import folded_sliver, grid_triangles, lifted_quad_grid, perturb, quad_grid
 from sspq_workbench._native import helper
 from sspq_workbench.fabrication.cut_sheets import layout_cut_sheets, write_cut_sheets_dxf, write_cut_sheets_svg
 from sspq_workbench.errors import FreeCADMissingError, InvalidMeshError
@@ -323,6 +323,30 @@ def test_a_sliver_narrower_than_the_gap_is_cut_flush_and_listed():
     assert cuts.flush_panels == ["P2"]
     assert polygon_area(cuts.blank[0]) == pytest.approx(790 * 490, rel=1e-9)  # 5 mm each side
     assert polygon_area(cuts.blank[2]) == pytest.approx(800 * 2 / 2, rel=1e-9)
+
+
+@pytest.mark.parametrize("gap", [0.0, 10.0])
+def test_a_sliver_too_narrow_for_its_bevels_is_cut_square(gap):
+    """Cut on the bisector of a 12 degree fold, 10 mm glass leans 1.05 mm over a 0.3 mm
+    sliver: it has no top face. It is cut square instead, its neighbour taking the whole
+    fold, on the same plane (so the two still never overlap)."""
+    mesh = folded_sliver()
+    cuts = panel_cuts(mesh, panel_planes(mesh), gap=gap, thickness=10.0)
+    assert cuts.square_panels == ["P1"]
+    assert cuts.flush_panels == (["P1"] if gap else [])
+    shared = mesh.start[1] + 2                   # the sliver's corner on edge 2 -> 1
+    big = cuts.twin[shared]
+    assert big == 1
+    assert cuts.bevel_deg[mesh.start[1]:mesh.start[2]] == pytest.approx([0, 0, 0], abs=1e-6)
+    assert cuts.bevel_deg[big] == pytest.approx(12.0, abs=1e-6)
+    np.testing.assert_allclose(cuts.cut_normal[big], -cuts.cut_normal[shared], atol=1e-15)
+    np.testing.assert_allclose(cuts.bottom[1], cuts.top[1], atol=1e-6)   # square edges
+    # the big panel keeps its half gap (normal to the cut plane, 12 degrees off its own
+    # normal) on that edge at the bottom face, 10 tan 12 degrees less on top (its bevel)
+    right = [cuts.bottom[0][:, 0].max(), cuts.top[0][:, 0].max()]
+    inset = gap / 2 / np.cos(np.radians(12)) + panel_planes(mesh).origin[0, 0]
+    assert right == pytest.approx([800 - inset, 800 - inset - 10 * np.tan(np.radians(12))],
+                                  abs=1e-6)
 
 
 def test_joint_gap_shrinks_a_rectangle_by_the_gap():
