@@ -153,6 +153,7 @@ def fabricate(quads, reference_V, reference_F, out_dir=None, thickness=DEFAULT_T
         joints, nodes = joint_table(after, cuts, planes, gap)
         summary["joints"] = joint_summary(joints, nodes)
         summary["flush_panels"] = cuts.flush_panels
+        summary["square_panels"] = cuts.square_panels
         timings["measures"] = time.perf_counter() - clock
 
         progress.stage("cut_sheets")

@@ -26,7 +26,12 @@ and the mean of the two panel normals: the plane that bisects the two panel plan
 panels whose planes meet along the edge, exactly the bisector through their intersection).
 Both panels use the same plane, computed from the same numbers, each moved gap / 2 away
 from it to its own side, so neighbouring solids never overlap for any gap >= 0 (at gap 0
-they touch in one face). A boundary edge is cut on the plane through it that contains the
+they touch in one face). Panels that share only a node are not kept apart by these planes:
+where the node has torsion (the joints' cut planes there do not meet in one line, as on any
+PQ mesh that is not conical or circular), their corners can overlap near the node at
+small gaps (docs/benchmarks/step_overlaps.md: none at the default gap on the sample shells;
+at gap 0 up to 0.07 mm^3 on the domes, 230 mm^3 at a fan of split triangles on a vault).
+A boundary edge is cut on the plane through it that contains the
 panel normal (boundary_cut "normal": a square edge) or the vertical, z (boundary_cut
 "vertical": a plumb edge, where the edge is not itself near vertical), moved gap / 2
 inwards. The joint gap is the width of the joint measured normal to the cut plane.
