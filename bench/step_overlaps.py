@@ -1,7 +1,7 @@
 """Panel solids in the STEP file: valid, and no two neighbours overlapping; glass use of the
 cut sheets (issue 15, "What it must show").
 
-    /usr/bin/python3 bench/step_overlaps.py                 # every shell: docs/benchmarks/step_overlaps.md
+    /usr/bin/python3 bench/step_overlaps.py      # every shell: docs/benchmarks/step_overlaps.md
     /usr/bin/python3 bench/step_overlaps.py --shells bundled lshape --outdir out/bench
 
 Shells: the bundled dome (resources/samples/dome.obj, what `make demo` converts) and the six

@@ -111,8 +111,8 @@ def panels_brep(planes, cuts):
     lines += [f"Ve\n{tol}\n{p}\n0 0\n\n0101101\n*" for p in numbers(np.concatenate([low, high]))]
     a = np.concatenate([vertex_low, vertex_high, vertex_low]).tolist()
     b = np.concatenate([vertex_low[nxt], vertex_high[nxt], vertex_high]).tolist()
-    lines += [f"Ed\n {tol} 1 1 0\n1  {i + 1} 0 0 {length[i]!r}\n0\n\n0101000\n+{a[i]} 0 -{b[i]} 0 *"
-              for i in range(3 * n)]
+    lines += [f"Ed\n {tol} 1 1 0\n1  {i + 1} 0 0 {size!r}\n0\n\n0101000\n+{a[i]} 0 -{b[i]} 0 *"
+              for i, size in enumerate(length.tolist())]
     # Bottom wires run like the outline (counter-clockwise about n: reversed in their
     # faces, whose normal is -n), tops the same way, the side on edge c round
     # low[c] -> low[nxt c] -> high[nxt c] -> high[c], counter-clockwise about its outward
@@ -124,8 +124,9 @@ def panels_brep(planes, cuts):
     sign = np.r_[-np.ones(m, int), np.ones(m + n, int)]
     lines += [f"Fa\n0  {tol} {i + 1} 0\n\n0101000\n{w:+d} 0 *"
               for i, w in enumerate((sign * wire).tolist())]
-    lines += [f"Sh\n\n0101100\n{children([face_ref[f], face_ref[m + f], *face_ref[2 * m + s:2 * m + e]])} *"
+    shells = [[face_ref[f], face_ref[m + f], *face_ref[2 * m + s:2 * m + e]]
               for f, (s, e) in enumerate(zip(first[:-1], first[1:]))]
+    lines += [f"Sh\n\n0101100\n{children(faces)} *" for faces in shells]
     lines += [f"So\n\n0100000\n+{r} 0 *" for r in shell.tolist()]
     lines += [f"Co\n\n1100000\n{children(solid)} *", "", "+1 0 ", ""]
     return "\n".join(lines)
