@@ -153,6 +153,19 @@ def _sheet_options(args):
             "kerf": args.kerf}
 
 
+def _warn_special_cuts(summary):
+    """A warning line per kind of panel not cut on its joints' bisecting planes, naming the
+    first ten."""
+    for key, what in (("flush_panels", "are narrower than the joint gap and are cut without "
+                       "it on their side"),
+                      ("square_panels", "are too narrow for their bevels and are cut square, "
+                       "their neighbours taking the whole fold")):
+        names = summary.get(key) or []
+        if names:
+            print(f"warning: {len(names)} panels {what}: {', '.join(names[:10])}"
+                  f"{', ...' if len(names) > 10 else ''} (report.json, {key})")
+
+
 def _report_cut_sheets(summary, args):
     """Print the cut sheets' line (and a warning for oversize panels); the exit status."""
     c = summary["cut_sheets"]
@@ -216,10 +229,7 @@ def run_convert(args):
     if s["split_panels"]:
         print(f"{len(s['split_panels'])} panels split into triangles: no planar panel there "
               f"keeps within the tolerance and {_shown(s['split_distance_mm'])} mm of the shell")
-    if s.get("flush_panels"):
-        print(f"warning: {len(s['flush_panels'])} panels are narrower than the joint gap and "
-              f"are cut without it on their side: {', '.join(s['flush_panels'][:10])}"
-              f"{', ...' if len(s['flush_panels']) > 10 else ''} (report.json, flush_panels)")
+    _warn_special_cuts(s)
     print("self-supporting (max relative residual): " + ", ".join(
         f"{label} {checks[key]['self_supporting']} "
         f"({_shown(checks[key]['max_rel_residual'], '.2g')})"
@@ -440,6 +450,7 @@ def run_panels(args):
     if s["within_tolerance"] < s["panels"]:
         print(f"warning: {s['panels'] - s['within_tolerance']} panels are not within the "
               "tolerance (report.html marks them)")
+    _warn_special_cuts(s)
     print("time: " + ", ".join(f"{k} {_shown(v, '.2f')} s" for k, v in s["timings_s"].items()))
     status = _report_cut_sheets(s, args)
     print(f"results in {os.path.abspath(args.output)}: "

@@ -747,6 +747,23 @@ def test_sheet_options_on_the_command_line_reach_the_cut_sheets(tmp_path, capsys
     assert "OVERSIZE" in (tmp_path / "c" / "cutsheets.dxf").read_text()
 
 
+def test_the_command_line_warns_of_panels_cut_square_or_flush(tmp_path, capsys):
+    from sspq_workbench.cli import main
+    from sspq_workbench.mesh.polygon_mesh import write_polygon_mesh
+
+    mesh = folded_sliver()
+    write_polygon_mesh(str(tmp_path / "q.obj"), mesh)
+    sspq.write_mesh(str(tmp_path / "ref.obj"), mesh.V, np.array([[0, 1, 2], [0, 2, 3], [1, 4, 2]]))
+    capsys.readouterr()
+    assert main(["panels", str(tmp_path / "q.obj"), "--reference", str(tmp_path / "ref.obj"),
+                 "--no-step", "-o", str(tmp_path / "out")]) == 0
+    out = capsys.readouterr().out
+    assert "warning: 1 panels are too narrow for their bevels and are cut square" in out
+    assert "warning: 1 panels are narrower than the joint gap" in out
+    report = json.loads((tmp_path / "out" / "report.json").read_text())
+    assert report["square_panels"] == report["flush_panels"] == ["P1"]
+
+
 def dxf_polylines(path, layer):
     """Vertex lists of the DXF's POLYLINEs on `layer`."""
     lines = [line.strip() for line in open(path)]
