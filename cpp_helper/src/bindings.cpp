@@ -489,13 +489,15 @@ py::dict planarize(const py::array& V_in, const py::array& start, const py::arra
                    const py::array& reference_V, const py::array& reference_F,
                    double tolerance, int max_iterations, double planarity_weight,
                    double closeness_weight, double boundary_weight, double fairness_weight,
-                   double position_weight, int history, const py::object& progress,
+                   double position_weight, int history, double distance_slack,
+                   double boundary_slack, const py::object& progress,
                    double progress_interval) {
   const PolygonMesh mesh = polygon_mesh_from(V_in, start, index);
   const TriangleArrays reference_mesh = triangles_from(reference_V, reference_F);
   const PlanarizeParameters parameters{tolerance,       max_iterations,  planarity_weight,
                                        closeness_weight, boundary_weight, fairness_weight,
-                                       position_weight, history};
+                                       position_weight, history,         distance_slack,
+                                       boundary_slack};
   PythonProgress reporter(progress, "planarisation", progress_interval);
   PlanarizeResult result;
   reporter.run([&](const Progress& p) {
@@ -737,12 +739,13 @@ PYBIND11_MODULE(_sspq, m) {
         py::arg("reference_V"), py::arg("reference_F"), py::arg("tolerance"),
         py::arg("max_iterations"), py::arg("planarity_weight"), py::arg("closeness_weight"),
         py::arg("boundary_weight"), py::arg("fairness_weight"),
-        py::arg("position_weight"), py::arg("history"), py::arg("progress") = py::none(),
+        py::arg("position_weight"), py::arg("history"), py::arg("distance_slack") = 0.0,
+        py::arg("boundary_slack") = 0.0, py::arg("progress") = py::none(),
         py::arg("progress_interval") = kProgressInterval,
         with_progress(
             "Planarises a polygon mesh (V, face offsets, corner indices) near the triangle "
-            "surface (reference_V, reference_F): dict with V and, per iteration (0: the "
-            "input), max_deviation, mean_distance, max_distance (length unit of V) and "
+            "surface (reference_V, reference_F; closeness pulls only beyond distance_slack "
+            "from it, the boundary beyond boundary_slack): dict with V and, per iteration (0: the input), max_deviation, mean_distance, max_distance (length unit of V) and "
             "planarity_weight; stop_reason ('tolerance', 'stalled': no progress at the "
             "largest planarity weight, 'folding': the next step would have folded a face, "
             "'iteration limit'); held_boundary (n,) bool: the vertices kept on the "

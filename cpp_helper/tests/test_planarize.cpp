@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/Geometry>
+#include <algorithm>
 #include <cmath>
 #include <random>
 
@@ -311,7 +312,7 @@ TEST(PlanarizeQuadMesh, PlanarMeshIsLeftUnchanged) {
 TEST(PlanarizeQuadMesh, FlatEnoughFacesAreNotPulledFlatter) {
   // One vertex of the cylinder grid lifted by 4 mm: its four quads deviate by about 1 mm.
   // The planariser stops as soon as they are within the tolerance, and the vertices far from
-  // the bump hardly move.
+  // the bump hardly move (0.02 mm beyond 1000 mm, 0.09 mm at 800 mm).
   PolygonMesh mesh = quad_grid(15, 10, 3000, 2000, cylinder);
   const int bump = 5 * 16 + 7;
   mesh.V(bump, 2) += 4.0;
@@ -324,7 +325,43 @@ TEST(PlanarizeQuadMesh, FlatEnoughFacesAreNotPulledFlatter) {
   EXPECT_GT(after.deviation.maxCoeff(), 0.1);  // not flatter than asked
   const Eigen::VectorXd moved = (result.V - mesh.V).rowwise().norm();
   for (int v = 0; v < mesh.V.rows(); ++v)
-    if ((mesh.V.row(v) - mesh.V.row(bump)).norm() > 800) EXPECT_LT(moved(v), 0.05) << v;
+    if ((mesh.V.row(v) - mesh.V.row(bump)).norm() > 1000) EXPECT_LT(moved(v), 0.05) << v;
+  // The other faces were planar (1e-9): they end at most 10% of the tolerance from flat
+  // (each is held to its input deviation + 5% of the tolerance; 0.034 mm measured).
+  const PolygonPlanes before = polygon_planes(mesh);
+  int flat_faces = 0;
+  for (int f = 0; f < mesh.face_count(); ++f)
+    if (before.deviation(f) < 1e-6) {
+      ++flat_faces;
+      EXPECT_LE(after.deviation(f), 0.05) << f;
+    }
+  EXPECT_EQ(flat_faces, mesh.face_count() - 4);
+}
+
+TEST(PlanarizeQuadMesh, ClosenessPullsOnlyBeyondTheDistanceSlack) {
+  // A planar grid 6 mm above a flat reference that reaches 200 mm beyond it on every side (so
+  // no vertex is held on the boundary), one vertex lifted 4 mm more so that there is work to
+  // do. Closeness as strong as planarity: with a slack of 5 mm the vertices far from the bump
+  // come down to 5 mm from the reference, no nearer; with a slack of 7 mm they stay at 6 mm.
+  const auto lifted = [](double, double) { return 6.0; };
+  PolygonMesh mesh = quad_grid(12, 12, 1200, 1200, lifted);
+  mesh.V.leftCols(2).array() += 200;
+  const int bump = 6 * 13 + 6;
+  mesh.V(bump, 2) += 4.0;
+  const test::Mesh plane = reference_grid(16, 1600, 1600, [](double, double) { return 0.0; });
+  const ReferenceSurface reference(plane.V, plane.F);
+  for (const double slack : {5.0, 7.0}) {
+    PlanarizeParameters parameters;
+    parameters.closeness_weight = parameters.planarity_weight;
+    parameters.distance_slack = slack;
+    const PlanarizeResult result = planarize_quad_mesh(mesh, reference, parameters);
+    ASSERT_EQ(result.stop, PlanarizeStop::tolerance) << slack;
+    EXPECT_EQ(std::count(result.held.begin(), result.held.end(), 1), 0);
+    EXPECT_LE(polygon_planes(with_positions(mesh, result.V)).deviation.maxCoeff(), 0.5);
+    for (int v = 0; v < mesh.V.rows(); ++v)
+      if ((mesh.V.row(v) - mesh.V.row(bump)).norm() > 500)
+        EXPECT_NEAR(result.V(v, 2), std::min(slack, 6.0), 0.05) << slack << " " << v;
+  }
 }
 
 TEST(PlanarizeQuadMesh, TrimmedBoundaryPolygonsArePlanarised) {
@@ -401,6 +438,9 @@ TEST(PlanarizeQuadMesh, RejectsBadParametersAndMeshes) {
     EXPECT_THROW(planarize_quad_mesh(mesh, reference, parameters), std::invalid_argument);
     parameters = PlanarizeParameters{};
     parameters.closeness_weight = bad;
+    EXPECT_THROW(planarize_quad_mesh(mesh, reference, parameters), std::invalid_argument);
+    parameters = PlanarizeParameters{};
+    parameters.distance_slack = bad == 0.0 ? -1.0 : bad;
     EXPECT_THROW(planarize_quad_mesh(mesh, reference, parameters), std::invalid_argument);
   }
   PlanarizeParameters parameters;

@@ -26,7 +26,10 @@ input's facets (max_facet_distance_mm, mean_facet_distance_mm) and how far they 
 the panels split into
 triangles because no planar panel could keep its corners within split_distance_mm of the
 surface, or within the tolerance at all (split_panels: the name of each split panel -> the
-names of its triangles, the first keeping the panel's name; planarize); glass area (m^2)
+names of its triangles, the first keeping the panel's name; split_reasons: why, "distance",
+"stalled", "folding" or "crossing"; planarize); the panels that came within the tolerance
+and end less flat than they came by more than a tenth of it, with why ("boundary" or
+"closeness": less_flat_panels; planarize); glass area (m^2)
 and mass (kg, area x thickness x density); a histogram of the deviations after, in tenths
 of the tolerance with one bin for everything above it.
 """
@@ -179,6 +182,10 @@ def fabrication_summary(table, before, after, vertex_distance, boundary_distance
         "split_panels": {table.names[f]: [table.names[g] for g in
                                           np.flatnonzero(planarization.split_from == f)]
                          for f in planarization.split_faces},
+        "split_reasons": {table.names[f]: planarization.split_reasons[int(f)]
+                          for f in planarization.split_faces},
+        "less_flat_panels": {table.names[f]: reason
+                             for f, reason in sorted(planarization.less_flat.items())},
         "boundary_vertices": int(np.count_nonzero(held)),
         "max_boundary_distance_mm": float(boundary_distance[held].max()) if held.any() else 0.0,
         "max_displacement_mm": float(moved.max()),

@@ -10,26 +10,34 @@
 The solver (cpp_helper/src/fabrication/planarize_quad_mesh.h) is a local-global projection in the style
 of Shape-Up/ShapeOp with Anderson acceleration. Every face (quads and trimmed polygons of
 any corner count) is projected onto "flat enough": its corners within tolerance / 2 of its
-best-fit plane, so faces that are flat enough are not pulled flatter; vertices are kept
-near their closest points on the reference surface, boundary vertices that start on the
-reference's boundary at their points on it, all vertices near their input positions
-(closeness alone would let the mesh slide along the surface), and the change smooth along
-the polylines. Planarity is the requirement: when progress stalls the planarity weight grows
-(x4, the boundary weight x2), so the tolerance is reached at the cost of distance where the
-input is far from any planar-quad mesh; the result reports that distance. Where even the
-largest weight makes no progress it stops "stalled" (a boundary that forbids planar panels,
-a grid far from any conjugate net).
+best-fit plane, so faces that are flat enough are not pulled flatter, and a face that came
+flatter than that within its input deviation + 5% of the tolerance, so that planarisation
+does not make a panel less flat than it came (the faces that still end less flat by more
+than LESS_FLAT_MARGIN x the tolerance are listed in `less_flat`, with why). Vertices are
+held within a distance slack (default half the split distance) of the reference surface,
+and boundary vertices that start on the reference's boundary within the slack of their
+points on it: inside the slack nothing pulls them, so planar panels may lie off the shell
+by up to the slack everywhere instead of far off at a few corners (where the split rule
+below would cut them). The moves along the surface are held back (closeness alone would let
+the mesh slide and shrink), and the change is smooth along the polylines. Planarity is the
+requirement: when progress stalls the planarity weight grows (x4, the boundary weight x2),
+so the tolerance is reached at the cost of distance where the input is far from any
+planar-quad mesh; the result reports that distance. Where even the largest weight makes no
+progress it stops "stalled" (a boundary that forbids planar panels, a grid far from any
+conjugate net).
 
 Panels that cannot stay on the shell: where the shell curves too sharply for the panel size,
 planar panels end up far from it. When a vertex ends farther than `split_distance` from the
 reference (default: the span / 500, the span being the reference's largest bounding-box
-extent), the panel around it (of four or more corners) that deviates most from its plane in
-the input, the one that pulled it off, is cut into triangles (always planar;
-panel_splitting); so is every panel still above the tolerance when the planariser stalls or
-stops before a fold. Then the mesh is planarised again from its input positions, up to
-SPLIT_ROUNDS times (a panel at a time per far vertex splits about half as many panels as all
-of its panels at once: 13 against 20 on the L-shape vault's 1949, 6 against 15 of 59 on a
-coarse dome). split_from says which input face each output face comes from.
+extent), or a held boundary vertex that far from the reference's boundary, the panel around
+it (of four or more corners) that deviates most from its plane in the input, the one that
+pulled it off, is cut into triangles (always planar; panel_splitting); so is every panel
+still above the tolerance when the planariser stalls or stops before a fold, and every
+panel whose outline crosses itself in its plane. Then the mesh is planarised again from its
+input positions, up to SPLIT_ROUNDS times (a panel at a time per far vertex splits about
+half as many panels as all of its panels at once). split_from says which input face each
+output face comes from, split_reasons why it was split. Why panels were split on coarse
+shells, and what the slack changed: docs/benchmarks/fabrication.md.
 
 Planarity deviation of a panel: the largest distance of a corner from the panel's
 least-squares plane, in the mesh's length unit (mm).
@@ -50,6 +58,11 @@ DEFAULT_MAX_ITERATIONS = 1000
 # A vertex farther from the shell than span / this (L/500, a usual limit for the deviation of
 # a built surface from its design) has its panels split into triangles.
 SPAN_PER_SPLIT_DISTANCE = 500.0
+SLACK_PER_SPLIT_DISTANCE = 0.5
+# A face within the tolerance before planarisation should not end less flat than it came by
+# more than this share of the tolerance (the solver holds such a face to its input deviation +
+# 5% of the tolerance; Planarization.less_flat lists the exceptions).
+LESS_FLAT_MARGIN = 0.1
 SPLIT_ROUNDS = 8               # split and planarise again at most this many times
 
 
@@ -58,20 +71,24 @@ class PlanarizeWeights:
     """Weights of the solver's energy terms (dimensionless: every term is a squared length).
 
     planarity: start value of the planarity weight (x4 whenever progress stalls, up to 1e4
-        times this). 200 x closeness: the first steps already aim at the planar solution;
-        starting weak and growing takes more iterations and moves the mesh farther.
-    closeness: pull of each vertex to its closest point on the reference surface. At 1
-        (planarity / 1000) the remesh stage's anisotropic vault, 2016 panels, ended 20.6 mm
-        (0.21% of the span) from the shell, at 5 15.8 mm; at 30 the L-shape stalled.
+        times this). Strong from the start: the first steps already aim at the planar
+        solution; starting weak and growing takes more iterations and moves the mesh farther.
+    closeness: pull of each vertex that is farther than the distance slack (planarize's
+        distance_slack, default half the split distance) from the reference surface back to
+        that distance; within it a vertex is free. As strong as planarity: a planar panel
+        mesh may then lie up to the slack off the shell everywhere, instead of far off at a
+        few vertices where the split rule would cut panels. Measured on six coarse shells at
+        convert's default panel size (docs/benchmarks/fabrication.md, "Why panels are
+        split"): without slack, closeness 5, 45 to 176 panels split of 560 to 600; with the
+        slack and closeness 50, 200, 1000: fewer each step (tripod 45 -> 12, anisotropic
+        80 -> 3, canopy 25 -> 0).
     boundary: pull of the boundary vertices that start on the reference's boundary back to
-        their (fixed) boundary points; start value, x2 whenever planarity grows, so that
-        planarity wins a conflict in the end while the boundary still beats closeness.
-        3 x planarity: at 10 x (planarity 100, boundary 1000) the boundary held 1 to 6
-        corner panels of the remesh stage's vaults 0.55 to 0.87 mm off planar ("stalled");
-        at 1 x the lifted dome grid's boundary drifted 0.43 mm at a 0.5 mm tolerance, at
-        3 x 0.04 mm.
-    position: pull to the input position, 6% of closeness: enough that the mesh does not
-        slide (or shrink) along the surface to flatten its panels (the asymptotic grid of
+        their (fixed) boundary points; start value, x2 whenever planarity grows. 100 (a
+        tenth of closeness): held exactly (3000) the boundary forced panels with two or
+        three corners on a curved support off planar and they were split; at 1000 two to
+        eight times as many panels split as at 100 on four of five shells.
+    position: pull to the input position (the only pull on a vertex within the slack):
+        enough that the mesh does not slide (or shrink) along the surface to flatten its panels (the asymptotic grid of
         the hyperbolic-paraboloid test moves 0.1 x its needed normal offset in plan).
     fairness: second differences of the change along the polylines.
     history: Anderson acceleration depth (0: plain local-global).
@@ -79,9 +96,9 @@ class PlanarizeWeights:
     """
 
     planarity: float = 1000.0
-    closeness: float = 5.0
-    boundary: float = 3000.0
-    position: float = 0.3
+    closeness: float = 1000.0
+    boundary: float = 100.0
+    position: float = 30.0
     fairness: float = 0.01
     history: int = 5
 
@@ -103,7 +120,13 @@ class Planarization(NamedTuple):
     held_boundary: the boundary vertices that started on the reference's boundary (closer
     than a quarter of their shortest edge) and were kept near it. split_distance_mm: the
     distance beyond which panels were split; split_from: per face of mesh, the input face it
-    comes from (the identity unless panels were split). The per-iteration arrays are those
+    comes from (the identity unless panels were split); split_reasons: per split input face
+    why: "distance" (a corner of it ended farther than split_distance from the reference) or
+    the stop reason ("stalled", "folding") that left it above the tolerance. less_flat: the
+    faces of mesh that came within the tolerance and end less flat than they came by more
+    than LESS_FLAT_MARGIN x the tolerance, with why: "boundary" (a corner of it is held on
+    the reference's boundary) or "closeness" (held near the surface). The per-iteration
+    arrays are those
     of the last planarisation."""
 
     mesh: PolygonMesh
@@ -116,6 +139,8 @@ class Planarization(NamedTuple):
     held_boundary: np.ndarray  # (n,) bool: vertices kept on the reference's boundary
     split_distance_mm: float
     split_from: np.ndarray     # (faces of mesh,) int
+    split_reasons: dict        # input face -> "distance", "stalled" or "folding"
+    less_flat: dict            # face of mesh -> "boundary" or "closeness"
 
     @property
     def split_faces(self):
@@ -136,16 +161,19 @@ class Planarization(NamedTuple):
         split_text = (f"; {len(split)} panels split into triangles (no planar panel there "
                       f"within the tolerance and {self.split_distance_mm:.3g} mm of the surface)"
                       if len(split) else "")
+        less_flat_text = (f"; {len(self.less_flat)} panels less flat than they came by more "
+                          f"than {LESS_FLAT_MARGIN:g} x the tolerance (held by the boundary or "
+                          "near the surface)" if self.less_flat else "")
         return (f"planarisation: {self.iterations} iterations, {STOP_REASONS[self.stop_reason]}; "
                 f"largest deviation {self.max_deviation_mm[0]:.3g} -> "
                 f"{self.max_deviation_mm[-1]:.3g} mm (tolerance {self.tolerance_mm:g} mm), "
                 f"distance to the surface mean {self.mean_distance_mm[-1]:.3g}, "
-                f"max {self.max_distance_mm[-1]:.3g} mm{split_text}")
+                f"max {self.max_distance_mm[-1]:.3g} mm{split_text}{less_flat_text}")
 
 
 def planarize(mesh, reference_V, reference_F, tolerance=DEFAULT_TOLERANCE,
               max_iterations=DEFAULT_MAX_ITERATIONS, weights=PlanarizeWeights(),
-              split_distance=None, progress=None):
+              split_distance=None, distance_slack=None, boundary_slack=None, progress=None):
     """Planarise the PolygonMesh `mesh` near the triangle surface (reference_V, reference_F),
     all in the same length unit (mm), until every panel deviates at most `tolerance` from
     its best-fit plane or max_iterations iterations have run; panels with a corner ending
@@ -172,31 +200,69 @@ def planarize(mesh, reference_V, reference_F, tolerance=DEFAULT_TOLERANCE,
         split_distance = float(np.ptp(reference_V, axis=0).max()) / SPAN_PER_SPLIT_DISTANCE
     elif split_distance != np.inf:
         split_distance = check_positive_length(split_distance, "split_distance")
+    if distance_slack is None:
+        distance_slack = SLACK_PER_SPLIT_DISTANCE * min(
+            split_distance, float(np.ptp(reference_V, axis=0).max()) / SPAN_PER_SPLIT_DISTANCE)
+    distance_slack = check_length(distance_slack, "distance_slack")
+    boundary_slack = check_length(distance_slack if boundary_slack is None else boundary_slack,
+                                  "boundary_slack")
     from .._native import helper
     split_from = np.arange(mesh.face_count)
+    split_reasons = {}
     with reporting(progress) as report:
         for split_round in range(SPLIT_ROUNDS + 1):
             out = helper.planarize_polygon_mesh(
                 mesh.V, mesh.start, mesh.index, reference_V, reference_F, tolerance,
                 int(max_iterations), weights.planarity, weights.closeness, weights.boundary,
-                weights.fairness, weights.position, weights.history, progress=report)
+                weights.fairness, weights.position, weights.history, float(distance_slack),
+                float(boundary_slack), progress=report)
             unreachable = (np.zeros(mesh.face_count, dtype=bool)
                            if out["stop_reason"] not in ("stalled", "folding") else
                            helper.polygon_planes(out["V"], mesh.start, mesh.index)[2] > tolerance)
-            if split_distance == np.inf or split_round == SPLIT_ROUNDS or (
-                    out["max_distance"][-1] <= split_distance and not unreachable.any()):
+            if split_distance == np.inf or split_round == SPLIT_ROUNDS:
                 break
-            distance, _ = helper.reference_distances(out["V"], reference_V, reference_F)
-            to_split = np.union1d(_faces_to_split(mesh, distance > split_distance),
-                                  np.flatnonzero(unreachable))
+            distance, to_boundary = helper.reference_distances(out["V"], reference_V,
+                                                               reference_F)
+            far = (distance > split_distance) | (out["held_boundary"] &
+                                                 (to_boundary > split_distance))
+            crossing = _crossing_faces(PolygonMesh(out["V"], mesh.start, mesh.index))
+            if not far.any() and not unreachable.any() and len(crossing) == 0:
+                break
+            far = _faces_to_split(mesh, far)
+            to_split = np.union1d(np.union1d(far, np.flatnonzero(unreachable)), crossing)
             if len(to_split) == 0:
                 break
+            for f in np.flatnonzero(unreachable):
+                split_reasons[int(split_from[f])] = out["stop_reason"]
+            for f in crossing:
+                split_reasons[int(split_from[f])] = "crossing"
+            for f in far:
+                split_reasons[int(split_from[f])] = "distance"
             mesh, origin = split_into_triangles(mesh, to_split, reference_V, reference_F)
             split_from = split_from[origin]
-    return Planarization(PolygonMesh(out["V"], mesh.start, mesh.index),
+    after = PolygonMesh(out["V"], mesh.start, mesh.index)
+    return Planarization(after,
                          out["stop_reason"], tolerance, out["max_deviation"],
                          out["mean_distance"], out["max_distance"], out["planarity_weight"],
-                         out["held_boundary"], float(split_distance), split_from)
+                         out["held_boundary"], float(split_distance), split_from,
+                         split_reasons, _less_flat(mesh, after, out["held_boundary"], tolerance))
+
+
+def _crossing_faces(mesh):
+    """The faces of four or more corners whose outline, laid into their best-fit plane,
+    crosses itself (no glass panel has such an outline)."""
+    from .._native import helper
+    from .panel_geometry import is_simple_polygon
+    centroid, normal, _ = helper.polygon_planes(mesh.V, mesh.start, mesh.index)
+    crossing = []
+    for f in np.flatnonzero(mesh.corner_counts() > 3):
+        n = normal[f]
+        e1 = np.cross(n, [1.0, 0, 0] if abs(n[0]) < 0.9 else [0, 1.0, 0])
+        e1 /= np.linalg.norm(e1)
+        P = mesh.V[mesh.index[mesh.start[f]:mesh.start[f + 1]]] - centroid[f]
+        if not is_simple_polygon(np.c_[P @ e1, P @ np.cross(n, e1)]):
+            crossing.append(f)
+    return np.asarray(crossing, dtype=int)
 
 
 def _faces_to_split(mesh, far):
@@ -214,6 +280,30 @@ def _faces_to_split(mesh, far):
         if v not in worst or deviation[f] > deviation[worst[v]]:
             worst[v] = f
     return np.unique(list(worst.values())).astype(int)
+
+
+def _less_flat(before, after, held, tolerance):
+    """{face: reason} of the faces within `tolerance` in `before` that deviate from their
+    plane in `after` by more than their deviation before + LESS_FLAT_MARGIN x tolerance;
+    reason "boundary" where a corner is in `held`, else "closeness"."""
+    from .._native import helper
+    deviation_before = helper.polygon_planes(before.V, before.start, before.index)[2]
+    deviation_after = helper.polygon_planes(after.V, after.start, after.index)[2]
+    worse = np.flatnonzero((deviation_before <= tolerance) & (
+        deviation_after > deviation_before + LESS_FLAT_MARGIN * tolerance))
+    held_corner = np.logical_or.reduceat(held[before.index], before.start[:-1])
+    return {int(f): "boundary" if held_corner[f] else "closeness" for f in worse}
+
+
+def check_length(value, name):
+    """value as a float, or ValueError unless it is a finite number >= 0."""
+    try:
+        value = float(value)
+    except (TypeError, ValueError):
+        raise ValueError(f"{name} must be a length in mm >= 0, got {value!r}") from None
+    if not np.isfinite(value) or value < 0:
+        raise ValueError(f"{name} must be a length in mm >= 0, got {value!r}")
+    return value
 
 
 def check_positive_length(value, name):

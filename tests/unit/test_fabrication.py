@@ -23,7 +23,7 @@ from sspq_workbench.fabrication.freecad_import import freecad_modules
 from sspq_workbench.fabrication.joint_table import joint_table
 from sspq_workbench.fabrication.panel_geometry import (panel_cuts, panel_names, panel_outlines,
                                                        panel_planes, polygon_area)
-from sspq_workbench.fabrication.planarize import planarize
+from sspq_workbench.fabrication.planarize import PlanarizeWeights, planarize
 
 
 # --- independent recomputation helpers ---------------------------------------------------
@@ -168,25 +168,34 @@ def test_perturbed_flat_grid_is_planarised_to_the_tolerance():
     np.testing.assert_array_equal(result.mesh.index, noisy.index)
 
 
+# The planariser's weights before the distance slack: every vertex pulled onto the surface,
+# the boundary held exactly.
+EXACT_HOLD = dict(weights=PlanarizeWeights(closeness=5.0, boundary=3000.0, position=0.3),
+                  distance_slack=0.0, boundary_slack=0.0)
+
+
 def test_twisted_grid_is_planarised_and_boundary_of_a_covering_mesh_stays():
     # The dome's lifted grid, 500 mm panels: twisted quads (the plan grid is no conjugate net
     # of the dome) and trimmed boundary polygons whose outer corners lie on the boundary.
+    # By default the boundary may give way by up to the slack (half the split distance, 10
+    # mm), held exactly it stays within a quarter of the tolerance.
     V, F = sspq.sample("dome", faces=3000)
     quads = lifted_quad_grid(V, F, 500.0)
     _, _, on_boundary = helper.polygon_vertex_rings(quads.V, quads.start, quads.index)
-    result = planarize(quads, V, F, tolerance=0.5)
-    assert result.reached_tolerance
-    assert result.max_deviation_mm[0] > 2.0
-    assert max(plane_deviation(result.mesh.V[f])[0] for f in result.mesh.faces()) <= 0.5
-    np.testing.assert_array_equal(result.held_boundary, on_boundary)
-    _, to_boundary = helper.reference_distances(result.mesh.V[on_boundary], V, F)
-    assert to_boundary.max() < 0.25 * 0.5
+    for options, boundary_limit in (({}, 20.0), (EXACT_HOLD, 0.25 * 0.5)):
+        result = planarize(quads, V, F, tolerance=0.5, **options)
+        assert result.reached_tolerance
+        assert result.max_deviation_mm[0] > 2.0
+        assert max(plane_deviation(result.mesh.V[f])[0] for f in result.mesh.faces()) <= 0.5
+        np.testing.assert_array_equal(result.held_boundary, on_boundary)
+        _, to_boundary = helper.reference_distances(result.mesh.V[on_boundary], V, F)
+        assert to_boundary.max() < boundary_limit   # 13.1 and 0.04 mm measured
 
 
 def test_remesh_output_of_the_square_vault_reaches_the_tolerance():
     # 1000 panels on the 10 m vault, slivers collapsed by the remesh stage: the default
-    # weights reach 0.5 mm everywhere; with the old ones (planarity 100, boundary 1000) the
-    # held boundary stalled 4 corner panels above it.
+    # weights reach 0.5 mm everywhere, the boundary within the split distance (20 mm) of
+    # the supports.
     V, F = sspq.sample("square", faces=8000)
     area = 0.5 * np.linalg.norm(np.cross(V[F[:, 1]] - V[F[:, 0]], V[F[:, 2]] - V[F[:, 0]]),
                                 axis=1).sum()
@@ -196,7 +205,7 @@ def test_remesh_output_of_the_square_vault_reaches_the_tolerance():
     assert max(plane_deviation(result.mesh.V[f])[0] for f in result.mesh.faces()) <= 0.5
     distance, to_boundary = helper.reference_distances(result.mesh.V, V, F)
     assert distance.max() < 0.0025 * 10000.0
-    assert to_boundary[result.held_boundary].max() < 3.0   # 2.1 mm measured
+    assert to_boundary[result.held_boundary].max() < 20.0   # 8.4 mm measured
 
 
 HYPAR_C = 2000.0 ** 2 / 600.0  # z = (x - 1000) (y - 1000) / c over a 2 m square, mm
@@ -218,13 +227,16 @@ def test_asymptotic_grid_leaves_the_surface_rather_than_shrinking(tolerance):
     # lines, twist tau = h^2 / c each. Planar within t needs the vertices to move along the
     # normal by (tau - 2 t) (i - 5) (j - 5), 25 (tau - 2 t) at the corners; shrinking the
     # grid in plan would flatten it too, at the cost of the panel layout.
+    # With a distance slack of 1 m nothing holds the grid to the surface but its tangential
+    # position.
     grid, V, F = asymptotic_hypar_grid()
-    result = planarize(grid, V, F, tolerance=tolerance, split_distance=math.inf)
+    result = planarize(grid, V, F, tolerance=tolerance, split_distance=math.inf,
+                       distance_slack=1000.0)
     assert result.stop_reason == "tolerance"
     assert len(result.split_faces) == 0
     needed = (160.0 ** 2 / HYPAR_C - 2 * tolerance) * 25
-    assert 0.5 * needed < result.max_distance_mm[-1] < 1.5 * needed   # 0.85 to 0.93 measured
-    assert np.abs(result.mesh.V[:, :2] - grid.V[:, :2]).max() < 0.25 * needed   # 0.1 to 0.12
+    assert 0.5 * needed < result.max_distance_mm[-1] < 1.5 * needed   # 1.03 to 1.07 measured
+    assert np.abs(result.mesh.V[:, :2] - grid.V[:, :2]).max() < 0.25 * needed   # 0.09 to 0.1
 
 
 def test_panels_that_cannot_stay_on_the_surface_are_split_into_triangles():
@@ -256,21 +268,71 @@ def test_panels_that_cannot_stay_on_the_surface_are_split_into_triangles():
 
 
 def test_panels_that_stall_above_the_tolerance_are_split_into_triangles():
-    # 580 mm panels on the 8000-face L-shape: unsplit, the planariser stalls 1.1 mm from
-    # planar with corners 47 mm off the shell; split where it stalls or strays, every panel
-    # ends within the tolerance and the span / 500 of the shell.
+    # 580 mm panels on the 8000-face L-shape, its boundary held exactly: unsplit, the
+    # planariser stalls 1.1 mm from planar; split where it stalls or strays, every panel ends
+    # within the tolerance and the span / 500 of the shell (50 of 362 panels split).
     V, F = sspq.sample("lshape", faces=8000)
     quads = sspq.remesh(V, F, panel_size=580.0).quads
-    unsplit = planarize(quads, V, F, tolerance=0.5, split_distance=math.inf)
+    unsplit = planarize(quads, V, F, tolerance=0.5, split_distance=math.inf, **EXACT_HOLD)
     assert unsplit.stop_reason == "stalled" and unsplit.max_deviation_mm[-1] > 0.5
     assert len(unsplit.split_faces) == 0
-    result = planarize(quads, V, F, tolerance=0.5)
+    result = planarize(quads, V, F, tolerance=0.5, **EXACT_HOLD)
     assert result.stop_reason == "tolerance"
     assert max(plane_deviation(result.mesh.V[f])[0] for f in result.mesh.faces()) <= 0.5
     distance, _ = helper.reference_distances(result.mesh.V, V, F)
     assert distance.max() <= 10000.0 / 500
     assert 0 < len(result.split_faces) < 0.2 * quads.face_count
     assert all(len(f) == 3 for f in (result.mesh.faces()[g] for g in result.split_faces))
+    assert set(result.split_reasons) == set(result.split_faces.tolist())
+    assert set(result.split_reasons.values()) == {"stalled", "distance"}
+
+
+def test_with_the_distance_slack_few_panels_are_split():
+    # The same 580 mm panels with the default weights: the boundary may give way and the
+    # panels lie off the shell by up to half the split distance everywhere rather than far
+    # off at a few corners. Unsplit they reach the tolerance 24 mm (more than the span / 500)
+    # off the shell; 3 panels split (against 50 held exactly) bring every corner within it.
+    V, F = sspq.sample("lshape", faces=8000)
+    quads = sspq.remesh(V, F, panel_size=580.0).quads
+    unsplit = planarize(quads, V, F, tolerance=0.5, split_distance=math.inf)
+    assert unsplit.stop_reason == "tolerance" and len(unsplit.split_faces) == 0
+    assert unsplit.max_distance_mm[-1] > 10000.0 / 500
+    result = planarize(quads, V, F, tolerance=0.5)
+    assert result.stop_reason == "tolerance"
+    distance, to_boundary = helper.reference_distances(result.mesh.V, V, F)
+    assert distance.max() <= 10000.0 / 500
+    assert to_boundary[result.held_boundary].max() <= 10000.0 / 500
+    assert 0 < len(result.split_faces) <= 0.05 * quads.face_count
+    assert set(result.split_reasons.values()) == {"distance"}
+
+
+@pytest.mark.parametrize("shell", ["bundled dome", "canopy"])
+def test_a_panel_within_the_tolerance_ends_at_most_a_tenth_of_it_less_flat(shell):
+    # Issue 15: at convert's default panel size on the bundled dome (500 panels) and on the
+    # corpus canopy (558), a panel that came within the tolerance ends at most 10% of it less
+    # flat than it came, or is listed with why. Before each face was held to its input
+    # deviation, 85 of the dome's 501 panels and 55 of the canopy's 593 ended up to 0.40 mm
+    # less flat; now 4 and 8 are listed.
+    from sspq_workbench.convert import default_panel_size
+    from sspq_workbench.fabrication.fabrication import _reference
+    from sspq_workbench.mesh.mesh_io import read_mesh
+    from sspq_workbench.samples import bundled_sample_path, corpus_shell
+    if shell == "bundled dome":
+        V, F = read_mesh(str(bundled_sample_path("dome")))
+    else:
+        V, F = corpus_shell(shell).V * 1000.0, corpus_shell(shell).F
+    remeshed = sspq.remesh(V, F, panel_size=default_panel_size(V, F))
+    reference = _reference(remeshed.reference, V, F, remeshed.quads)
+    result = planarize(remeshed.quads, reference.V, reference.F, tolerance=0.5)
+    mesh = result.mesh
+    before = helper.polygon_planes(remeshed.quads.V, mesh.start, mesh.index)[2]
+    after = helper.polygon_planes(mesh.V, mesh.start, mesh.index)[2]
+    came_flat = before <= 0.5
+    worse = np.flatnonzero(came_flat & (after > before + 0.05))
+    assert sorted(result.less_flat) == worse.tolist()
+    assert len(worse) <= 0.03 * mesh.face_count
+    assert set(result.less_flat.values()) <= {"boundary", "closeness"}
+    assert after.max() <= 0.5
 
 
 def test_a_quad_is_split_along_the_diagonal_on_the_surface():
@@ -419,13 +481,16 @@ def test_report_matches_a_recomputation_from_quads_obj(dome_result):
 
 
 def test_distances_in_the_report_match_a_flat_reference(tmp_path):
-    # Reference z = 0: a vertex's distance to it is |z|.
+    # Reference z = 0, 200 mm wider than the grid on every side: a vertex's distance to it is
+    # |z|.
     noisy = perturb(quad_grid(8, 6, 1600, 1200), 1.5, seed=9)
-    V, F = grid_triangles(16, 1600, 1200)
+    noisy = sspq.PolygonMesh(noisy.V + [200.0, 200.0, 0.0], noisy.start, noisy.index)
+    V, F = grid_triangles(20, 2000, 1600)
     result = fabricate(noisy, V, F, out_dir=tmp_path, step=False)
     Q, faces = read_obj(tmp_path / "quads.obj")
     summary = json.loads((tmp_path / "report.json").read_text())
-    inner = (Q[:, 0] > 0) & (Q[:, 0] < 1600) & (Q[:, 1] > 0) & (Q[:, 1] < 1200)
+    inner = (Q[:, 0] > 0) & (Q[:, 0] < 2000) & (Q[:, 1] > 0) & (Q[:, 1] < 1600)
+    assert inner.all()
     assert summary["max_distance_mm"] >= np.abs(Q[inner, 2]).max() - 1e-9
     per_panel = [np.abs(Q[f, 2]).max() for f in faces]
     got = [r["distance_mm"] for r in summary["panel_records"]]

@@ -35,6 +35,9 @@ constexpr double stall_ratio = 0.9;
 // than 1% in 30 iterations.
 constexpr int final_window = 30;
 constexpr double final_ratio = 0.99;
+// Once every face is within the tolerance, the faces that came within it and are now above
+// their limit (face_limits) get this many more iterations to come back; the weights stay.
+constexpr int settle_iterations = 30;
 // A step that would fold a face is halved up to this many times before the iteration stops.
 constexpr int max_step_halvings = 6;
 // Below this many faces or vertices a loop of one iteration takes about a millisecond, and on
@@ -56,6 +59,10 @@ void check_parameters(const PlanarizeParameters& p) {
   require(std::isfinite(p.position_weight) && p.position_weight >= 0,
           "position_weight must be >= 0", p.position_weight);
   require(p.history >= 0, "history must be >= 0", p.history);
+  require(std::isfinite(p.distance_slack) && p.distance_slack >= 0,
+          "distance_slack must be a length >= 0", p.distance_slack);
+  require(std::isfinite(p.boundary_slack) && p.boundary_slack >= 0,
+          "boundary_slack must be a length >= 0", p.boundary_slack);
 }
 
 // The boundary vertices that lie on the reference's boundary: closer to it than a quarter of
@@ -90,14 +97,36 @@ Sparse planarity_matrix(const PolygonMesh& mesh) {
   return A;
 }
 
+// Per face, how far its corners may end from its plane: tolerance / 2, and for a face flatter
+// than that in the input its input deviation plus keep_margin x tolerance, so that a face
+// that came within the tolerance is not pushed less flat by its neighbours.
+constexpr double keep_margin = 0.05;
+Eigen::VectorXd face_slabs(const Scalars& input_deviation, double tolerance) {
+  return (input_deviation.array() + keep_margin * tolerance).min(0.5 * tolerance);
+}
+
+// Per face, the deviation at which it is done: the tolerance, or for a face within the
+// tolerance in the input its input deviation + 2 keep_margin x tolerance where that is less.
+Eigen::VectorXd face_limits(const Scalars& input_deviation, double tolerance) {
+  Eigen::VectorXd limit(input_deviation.size());
+  for (Eigen::Index f = 0; f < limit.size(); ++f)
+    limit(f) = input_deviation(f) > tolerance
+                   ? tolerance
+                   : std::min(tolerance, input_deviation(f) + 2 * keep_margin * tolerance);
+  return limit;
+}
+
 // Everything the local step finds at X.
 struct LocalStep {
   Eigen::MatrixXd planarity_rhs;  // sum_f S_f^T T_f (n x 3)
   Vertices anchor;                // s_v or b_v
+  Vertices position_target;       // t_v: x_in + n_v n_v^T (x_v - x_in)
   Scalars distance;               // to the reference surface
   double max_deviation = 0;       // largest corner distance from a best-fit plane
+  double worst_ratio = 0;         // largest deviation / limit over the faces
   double planarity_energy = 0;    // sum_f |C_f X_f - T_f|^2
   double anchor_energy = 0;       // sum_v w_v |x_v - anchor_v|^2
+  double position_energy = 0;     // w_x sum_v |x_v - t_v|^2
   int folded_faces = 0;           // input faces now turned over or crossing themselves
 };
 
@@ -107,23 +136,34 @@ struct Problem {
   const std::vector<char>& held;
   Vertices boundary_point;        // held vertices: the input's closest boundary point
   Vectors3 input_normal;          // per face: its best-fit normal in the input
+  Vectors3 vertex_normal;         // per vertex: the mean of its faces' input normals
   std::vector<char> input_simple; // per face: its input outline does not cross itself
   Eigen::VectorXd anchor_weight;  // w_b (grown) on held vertices, w_c elsewhere
   double position_weight;         // w_x
   Sparse fairness;                // w_f D^T D
-  Eigen::MatrixXd fixed_rhs;      // w_f D^T D X_in + w_x X_in
-  double slab;
+  Eigen::MatrixXd fixed_rhs;      // w_f D^T D X_in
+  Eigen::VectorXd slab;           // per face: how far a corner may be from its plane
+  Eigen::VectorXd limit;          // per face: the deviation at which it is done
+  double slack;                   // how far a free vertex may be from the surface
+  double boundary_slack;          // how far a held vertex may be from its boundary point
 };
+
+// The point nearest x within `radius` of `centre`.
+Eigen::Vector3d within(const Eigen::Vector3d& x, const Eigen::Vector3d& centre, double radius) {
+  const Eigen::Vector3d offset = x - centre;
+  const double length = offset.norm();
+  return length <= radius ? x : Eigen::Vector3d(centre + (radius / length) * offset);
+}
 
 void local_step(const Problem& problem, const Vertices& X, Vectors3& corner_target,
                 LocalStep& out) {
   const PolygonMesh& mesh = problem.mesh;
   const int m = mesh.face_count(), n = static_cast<int>(X.rows());
-  double max_deviation = 0, planarity_energy = 0;
+  double max_deviation = 0, worst_ratio = 0, planarity_energy = 0;
   int folded_faces = 0;
   ParallelExceptions errors;
 #pragma omp parallel for schedule(static) if (m > parallel_size) \
-    reduction(max : max_deviation) reduction(+ : planarity_energy, folded_faces)
+    reduction(max : max_deviation, worst_ratio) reduction(+ : planarity_energy, folded_faces)
   for (int f = 0; f < m; ++f)
     errors.run([&] {
       const int k = mesh.corner_count(f), first = mesh.start[f];
@@ -134,19 +174,22 @@ void local_step(const Problem& problem, const Vertices& X, Vectors3& corner_targ
       for (int c = 0; c < k; ++c) area += P.row(c).transpose().cross(P.row((c + 1) % k).transpose());
       const Eigen::Vector3d normal = best_fit_normal(P, area);
       const Eigen::VectorXd height = P * normal;
-      max_deviation = std::max(max_deviation, height.cwiseAbs().maxCoeff());
+      const double deviation = height.cwiseAbs().maxCoeff();
+      max_deviation = std::max(max_deviation, deviation);
+      worst_ratio = std::max(worst_ratio, deviation / problem.limit(f));
       if (problem.input_simple[f] && (normal.dot(problem.input_normal.row(f)) <= 0 ||
                                       polygon_crosses_itself(P, normal)))
         ++folded_faces;
       Eigen::VectorXd excess(k);
       for (int c = 0; c < k; ++c)
-        excess(c) = height(c) - std::clamp(height(c), -problem.slab, problem.slab);
+        excess(c) = height(c) - std::clamp(height(c), -problem.slab(f), problem.slab(f));
       excess.array() -= excess.mean();  // the targets stay centred
       planarity_energy += excess.squaredNorm();
       corner_target.middleRows(first, k) = P - excess * normal.transpose();
     });
   errors.rethrow();
   out.max_deviation = max_deviation;
+  out.worst_ratio = worst_ratio;
   out.planarity_energy = planarity_energy;
   out.folded_faces = folded_faces;
   out.planarity_rhs.setZero(n, 3);
@@ -155,29 +198,38 @@ void local_step(const Problem& problem, const Vertices& X, Vectors3& corner_targ
       out.planarity_rhs.row(mesh.index[a]) += corner_target.row(a);
 
   out.anchor.resize(n, 3);
+  out.position_target.resize(n, 3);
   out.distance.resize(n);
-  double anchor_energy = 0;
-#pragma omp parallel for schedule(static) if (n > parallel_size) reduction(+ : anchor_energy)
+  double anchor_energy = 0, position_energy = 0;
+#pragma omp parallel for schedule(static) if (n > parallel_size) \
+    reduction(+ : anchor_energy, position_energy)
   for (int v = 0; v < n; ++v)
     errors.run([&] {
       const Eigen::Vector3d x = X.row(v).transpose();
+      const Eigen::Vector3d x_in = problem.mesh.V.row(v).transpose();
+      const Eigen::Vector3d normal = problem.vertex_normal.row(v).transpose();
+      const Eigen::Vector3d target = x_in + normal.dot(x - x_in) * normal;
+      out.position_target.row(v) = target.transpose();
+      position_energy += problem.position_weight * (x - target).squaredNorm();
       const Eigen::Vector3d on_surface = problem.reference.closest_point(x);
       const Eigen::Vector3d anchor =
-          problem.held[v] ? Eigen::Vector3d(problem.boundary_point.row(v).transpose()) : on_surface;
+          problem.held[v] ? within(x, problem.boundary_point.row(v).transpose(),
+                                   problem.boundary_slack)
+                          : within(x, on_surface, problem.slack);
       out.distance(v) = (on_surface - x).norm();
       out.anchor.row(v) = anchor.transpose();
       anchor_energy += problem.anchor_weight(v) * (anchor - x).squaredNorm();
     });
   errors.rethrow();
   out.anchor_energy = anchor_energy;
+  out.position_energy = position_energy;
 }
 
 // The energy at X whose local step is `local`, for planarity weight w_p.
 double energy(const Problem& problem, const Vertices& X, const LocalStep& local, double w_p) {
   const Eigen::MatrixXd change = X - problem.mesh.V;
   const double fairness = (change.transpose() * (problem.fairness * change)).trace();
-  return w_p * local.planarity_energy + local.anchor_energy + fairness +
-         problem.position_weight * change.squaredNorm();
+  return w_p * local.planarity_energy + local.anchor_energy + fairness + local.position_energy;
 }
 
 }  // namespace
@@ -192,9 +244,12 @@ PlanarizeResult planarize_quad_mesh(const PolygonMesh& mesh, const ReferenceSurf
   const int n = static_cast<int>(mesh.V.rows());
   const std::vector<char> held = boundary_on_reference(mesh, rings, reference);
 
-  Problem problem{mesh,       reference, held, Vertices::Zero(n, 3), input_planes.normal,
+  Problem problem{mesh,       reference, held, Vertices::Zero(n, 3), input_planes.normal, {},
                   std::vector<char>(mesh.face_count()), Eigen::VectorXd(n),
-                  parameters.position_weight, {}, {}, 0.5 * parameters.tolerance};
+                  parameters.position_weight, {}, {},
+                  face_slabs(input_planes.deviation, parameters.tolerance),
+                  face_limits(input_planes.deviation, parameters.tolerance),
+                  parameters.distance_slack, parameters.boundary_slack};
   for (int f = 0; f < mesh.face_count(); ++f) {
     Vectors3 P(mesh.corner_count(f), 3);
     for (int c = 0; c < P.rows(); ++c) P.row(c) = mesh.V.row(mesh.index[mesh.start[f] + c]);
@@ -209,7 +264,12 @@ PlanarizeResult planarize_quad_mesh(const PolygonMesh& mesh, const ReferenceSurf
     problem.anchor_weight(v) = held[v] ? parameters.boundary_weight : parameters.closeness_weight;
   const Sparse D = polyline_fairness(rings);
   problem.fairness = parameters.fairness_weight * Sparse(D.transpose() * D);
-  problem.fixed_rhs = problem.fairness * mesh.V + parameters.position_weight * mesh.V;
+  problem.fixed_rhs = problem.fairness * mesh.V;
+  problem.vertex_normal.setZero(n, 3);
+  for (int f = 0; f < mesh.face_count(); ++f)
+    for (int a = mesh.start[f]; a < mesh.start[f + 1]; ++a)
+      problem.vertex_normal.row(mesh.index[a]) += input_planes.normal.row(f);
+  problem.vertex_normal.rowwise().normalize();
   const Sparse planarity = planarity_matrix(mesh);
 
   double w_p = parameters.planarity_weight;
@@ -230,6 +290,7 @@ PlanarizeResult planarize_quad_mesh(const PolygonMesh& mesh, const ReferenceSurf
   auto global_step = [&](const LocalStep& local) -> Vertices {
     const Eigen::MatrixXd rhs = w_p * local.planarity_rhs +
                                 problem.anchor_weight.asDiagonal() * local.anchor +
+                                problem.position_weight * local.position_target +
                                 problem.fixed_rhs;
     return solver.solve(rhs);
   };
@@ -252,10 +313,13 @@ PlanarizeResult planarize_quad_mesh(const PolygonMesh& mesh, const ReferenceSurf
   local_step(problem, X, corner_target, local);
   double E = energy(problem, X, local, w_p);
   int last_growth = 0;
+  int reached = -1;  // the first iteration with every face within the tolerance
   for (int k = 0;; ++k) {
     result.history.push_back(
         {local.max_deviation, local.distance.mean(), local.distance.maxCoeff(), w_p});
-    if (local.max_deviation <= parameters.tolerance) {
+    const bool within_tolerance = local.max_deviation <= parameters.tolerance;
+    if (within_tolerance && reached < 0) reached = k;
+    if (within_tolerance && (local.worst_ratio <= 1.0 || k - reached >= settle_iterations)) {
       result.stop = PlanarizeStop::tolerance;
       break;
     }
@@ -268,7 +332,7 @@ PlanarizeResult planarize_quad_mesh(const PolygonMesh& mesh, const ReferenceSurf
             std::log(parameters.tolerance / result.history[0].max_deviation),
         static_cast<double>(k) / parameters.max_iterations));
     auto stalled_over = [&](int window, double ratio) {
-      return k - last_growth >= window &&
+      return !within_tolerance && k - last_growth >= window &&
              local.max_deviation > ratio * result.history[k - window].max_deviation;
     };
     const bool at_cap = w_p * weight_growth > max_weight_growth * parameters.planarity_weight;

@@ -7,21 +7,33 @@
 // (so the weights are dimensionless):
 //   w_p sum_f |C_f X_f - T_f|^2        planarity: C_f centres the corners of face f; T_f are
 //                                        the centred corners moved along the face's best-fit
-//                                        normal until each is within slab = tolerance / 2 of
-//                                        the plane (the projection onto "flat enough": a face
-//                                        already that flat is not pulled flatter, so the mesh
-//                                        moves only where it must);
-//   w_c sum_(free v) |x_v - s_v|^2      closeness: s_v the closest point of the reference;
-//   w_b sum_(held v) |x_v - b_v|^2      boundary: b_v the point of the reference's boundary
-//                                        polyline closest to the input x_v, fixed. Held are the
+//                                        normal until each is within slab_f of the plane (the
+//                                        projection onto "flat enough": a face already that
+//                                        flat is not pulled flatter, so the mesh moves only
+//                                        where it must). slab_f = tolerance / 2, or its input
+//                                        deviation + 5% of the tolerance where that is less:
+//                                        a face that came flat is held about as flat against
+//                                        the pull of its neighbours;
+//   w_c sum_(free v) |x_v - s_v|^2      closeness: s_v the point within distance_slack of
+//                                        the reference's closest point nearest x_v (so a
+//                                        vertex that near the surface is free: planar panels
+//                                        may take an offset of up to the slack everywhere
+//                                        rather than a large one at a few vertices);
+//   w_b sum_(held v) |x_v - b_v|^2      boundary: b_v the point within boundary_slack of p_v
+//                                        nearest x_v, p_v the (fixed) point of the reference's
+//                                        boundary polyline closest to the input x_v. Held are the
 //                                        boundary vertices that start on it (closer than a
 //                                        quarter of their shortest edge; where the mesh covers
 //                                        only part of the reference its boundary is free).
 //                                        Sliding along the boundary gains little and collapses
 //                                        short trimmed edges and plan corners;
-//   w_x |X - X_in|^2                    position: closeness alone lets the mesh slide along
+//   w_x sum_v |P_v (x_v - x_in_v)|^2   position: P_v = I - n_v n_v^T, n_v the mean of the
+//                                        input normals of v's faces: the move along the
+//                                        surface. Closeness alone lets the mesh slide along
 //                                        the surface, and shrinking a grid flattens its panels
-//                                        (the twist of a quad goes with its area);
+//                                        (the twist of a quad goes with its area); the move
+//                                        off it is closeness's (local step: the target
+//                                        x_in + n n^T (x - x_in) at the current X);
 //   w_f |D (X - X_in)|^2                fairness of the change: D the second differences
 //                                        along the polylines (polyline_fairness). Penalising
 //                                        D X itself would pull a curved shell inwards by about
@@ -34,9 +46,11 @@
 // grows). Anderson acceleration combines the last `history` steps into the one whose fixed-
 // point residual is smallest, and falls back to the plain step whenever that would raise the
 // energy.
-// Weights (defaults, the same as sspq_workbench.planarize.PlanarizeWeights, which says how
-// they were chosen): planarity starts 200 times stronger than closeness, so that the first
-// steps already aim at the constrained solution (starting weak and growing slowly takes many
+// Weights: the defaults here hold every vertex to its anchor exactly (no distance slack);
+// sspq_workbench.planarize passes a slack of half its split distance and the weights that go
+// with it (PlanarizeWeights says how they were chosen: with the slack, closeness as strong as
+// planarity and a weaker boundary). Planarity starts 200 times stronger than closeness here,
+// so that the first steps already aim at the constrained solution (starting weak and growing slowly takes many
 // more iterations and moves the mesh farther). Planarity is the fabrication requirement:
 // when the largest deviation has fallen by less than 10% in 10 iterations, w_p is multiplied
 // by 4 and w_b by 2 (up to w_p = 1e4 times its start). At that largest weight the iteration
@@ -51,7 +65,11 @@
 // if it still would, the iteration stops there ("folding"); no face that was a simple
 // polygon comes out turned over or crossing itself.
 // Stops when every face deviates at most `tolerance` from its best-fit plane (deviation as in
-// polygon_planes), when stalled or folding, or after max_iterations global steps.
+// polygon_planes) and every face that came within the tolerance at most its input deviation +
+// 10% of the tolerance (planarisation does not make a panel less flat than it came), or 30
+// iterations after the first held (what is left is the pull of closeness or the boundary;
+// sspq_workbench.planarize reports those faces); when stalled or folding; or after
+// max_iterations global steps.
 //
 // Progress, per iteration: the share of the largest deviation's way down to the tolerance (on
 // a log scale), or of max_iterations when that is more.
@@ -80,6 +98,8 @@ struct PlanarizeParameters {
   double fairness_weight = 0.01;     // w_f, >= 0
   double position_weight = 0.3;      // w_x, >= 0
   int history = 5;                  // Anderson acceleration depth; 0: plain local-global
+  double distance_slack = 0.0;      // mesh units, >= 0: closeness pulls only beyond
+  double boundary_slack = 0.0;      // mesh units, >= 0: the boundary pulls only beyond
 };
 
 struct PlanarizeIteration {
