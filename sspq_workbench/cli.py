@@ -214,8 +214,17 @@ def run_convert(args):
           f"{_shown(s['max_facet_distance_mm'])} mm); glass "
           f"{_shown(s['glass_area_m2'], '.2f')} m^2, {_shown(s['glass_mass_kg'], '.0f')} kg")
     if s["split_panels"]:
+        reasons = {}
+        for reason in s["split_reasons"].values():
+            reasons[reason] = reasons.get(reason, 0) + 1
         print(f"{len(s['split_panels'])} panels split into triangles: no planar panel there "
-              f"keeps within the tolerance and {_shown(s['split_distance_mm'])} mm of the shell")
+              f"keeps within the tolerance and {_shown(s['split_distance_mm'])} mm of the shell "
+              f"({', '.join(f'{n} {reason}' for reason, n in sorted(reasons.items()))}; "
+              "report.json, split_reasons)")
+    if s["less_flat_panels"]:
+        print(f"{len(s['less_flat_panels'])} panels end less flat than they came by more than "
+              "a tenth of the tolerance, held by the boundary or near the surface "
+              "(report.json, less_flat_panels)")
     if s.get("flush_panels"):
         print(f"warning: {len(s['flush_panels'])} panels are narrower than the joint gap and "
               f"are cut without it on their side: {', '.join(s['flush_panels'][:10])}"

@@ -319,7 +319,10 @@ def write_report_html(path, summary, table, mesh):
              f'{summary["mean_facet_distance_mm"]:.4g} / {summary["max_facet_distance_mm"]:.4g} mm'),
             ("panels split into triangles (no planar panel there within the tolerance and "
              f'{summary["split_distance_mm"]:.4g} mm of the surface)',
-             ", ".join(f"{k} into {' '.join(v)}" for k, v in summary["split_panels"].items())
+             ", ".join(f"{k} into {' '.join(v)} ({summary['split_reasons'][k]})"
+                       for k, v in summary["split_panels"].items()) or "none"),
+            ("panels less flat than they came, by more than a tenth of the tolerance",
+             ", ".join(f"{k} ({reason})" for k, reason in summary["less_flat_panels"].items())
              or "none"),
             ("boundary vertices: largest distance from the input's boundary",
              f'{summary["max_boundary_distance_mm"]:.4g} mm ({summary["boundary_vertices"]} '

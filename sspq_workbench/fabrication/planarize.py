@@ -58,6 +58,7 @@ DEFAULT_MAX_ITERATIONS = 1000
 # A vertex farther from the shell than span / this (L/500, a usual limit for the deviation of
 # a built surface from its design) has its panels split into triangles.
 SPAN_PER_SPLIT_DISTANCE = 500.0
+# Closeness (and the boundary) pull a vertex only beyond this share of the split distance.
 SLACK_PER_SPLIT_DISTANCE = 0.5
 # A face within the tolerance before planarisation should not end less flat than it came by
 # more than this share of the tolerance (the solver holds such a face to its input deviation +
@@ -179,13 +180,18 @@ def planarize(mesh, reference_V, reference_F, tolerance=DEFAULT_TOLERANCE,
     its best-fit plane or max_iterations iterations have run; panels with a corner ending
     farther than split_distance from the surface, or that stay above the tolerance where the
     planariser stalls, are split into triangles (module docstring; None: span /
-    SPAN_PER_SPLIT_DISTANCE; math.inf: no panel is ever split). Returns a Planarization.
+    SPAN_PER_SPLIT_DISTANCE; math.inf: no panel is ever split). distance_slack: how far a
+    vertex may lie off the surface before closeness pulls it back (None:
+    SLACK_PER_SPLIT_DISTANCE x the split distance, or x the default one when it is
+    math.inf); boundary_slack: the same for a held boundary vertex and its point on the
+    reference's boundary (None: distance_slack; 0 with PlanarizeWeights(boundary=3000) holds
+    the boundary exactly). Returns a Planarization.
     progress: an optional sspq_workbench.progress.Progress, told per iteration the share done
     (the largest deviation's way down to the tolerance, on a log scale) as the fraction of
     its current stage.
     Raises InvalidMeshError for an unusable mesh or reference (empty, NaN, bad indices,
-    non-manifold, degenerate faces), ValueError for a bad tolerance, iteration count or
-    weight, TypeError for weights that are not a PlanarizeWeights or a progress that is not
+    non-manifold, degenerate faces), ValueError for a bad tolerance, iteration count,
+    slack or weight, TypeError for weights that are not a PlanarizeWeights or a progress that is not
     a Progress, Cancelled when progress was cancelled (or what its reporter raised)."""
     if not isinstance(mesh, PolygonMesh):
         raise TypeError(f"mesh must be a PolygonMesh, got {type(mesh).__name__}")
@@ -200,9 +206,10 @@ def planarize(mesh, reference_V, reference_F, tolerance=DEFAULT_TOLERANCE,
         split_distance = float(np.ptp(reference_V, axis=0).max()) / SPAN_PER_SPLIT_DISTANCE
     elif split_distance != np.inf:
         split_distance = check_positive_length(split_distance, "split_distance")
-    if distance_slack is None:
-        distance_slack = SLACK_PER_SPLIT_DISTANCE * min(
-            split_distance, float(np.ptp(reference_V, axis=0).max()) / SPAN_PER_SPLIT_DISTANCE)
+    if distance_slack is None:   # never-split keeps the default distance's slack
+        distance_slack = SLACK_PER_SPLIT_DISTANCE * (
+            split_distance if split_distance != np.inf else
+            float(np.ptp(reference_V, axis=0).max()) / SPAN_PER_SPLIT_DISTANCE)
     distance_slack = check_length(distance_slack, "distance_slack")
     boundary_slack = check_length(distance_slack if boundary_slack is None else boundary_slack,
                                   "boundary_slack")

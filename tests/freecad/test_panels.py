@@ -16,7 +16,8 @@ from sspq_workbench.fabrication.panel_solids import panel_solids
 from sspq_workbench.fabrication.planarize import planarize
 from sspq_workbench.freecad.panel_object import PROXY_TYPE, input_quads, output_quads
 from sspq_workbench.freecad.panels import face_colors, make_panels, make_report_spreadsheet
-from sspq_workbench.mesh.freecad_mesh import add_mesh_object
+from sspq_workbench.mesh.freecad_mesh import add_mesh_object, mesh_to_arrays
+from sspq_workbench.mesh.reference_surface import reference_surface
 
 
 @pytest.fixture(scope="module")
@@ -113,11 +114,14 @@ def test_panel_object_recomputes_and_survives_save(freecad, doc, dome_case, tmp_
     assert "reached the tolerance" in obj.Status
     assert obj.PanelNames == panel_names(quads.face_count)
     np.testing.assert_array_equal(input_quads(obj).V, quads.V)
-    # The default limit (span / 500 = 20 mm) splits the panels whose planar corners would
-    # end farther from the shell; raising it again brings the quads back.
-    obj.SplitDistance = 0.0
+    # A limit of 10 mm (half the default span / 500, within which these panels stay)
+    # splits the panels whose planar corners would end farther from the shell; raising it
+    # again brings the quads back.
+    obj.SplitDistance = 10.0
     doc.recompute()
-    split = planarize(quads, V, F, tolerance=0.5)
+    # The object's reference: the smooth surface of the shell as FreeCAD stores it (float32).
+    reference = reference_surface(*mesh_to_arrays(shell), float(np.median(quads.edge_lengths())))
+    split = planarize(quads, reference.V, reference.F, tolerance=0.5, split_distance=10.0)
     assert 0 < len(split.split_faces) and "split into triangles" in obj.Status
     assert len(obj.Shape.Solids) == len(obj.PanelNames) == split.mesh.face_count
     assert output_quads(obj).faces() == split.mesh.faces()

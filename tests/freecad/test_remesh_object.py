@@ -8,7 +8,7 @@ import pytest
 from sspq_workbench.freecad.document import make_sample_shell
 from sspq_workbench.errors import Cancelled, SSPQError
 from sspq_workbench.mesh.freecad_mesh import arrays_to_mesh, mesh_to_arrays
-from sspq_workbench.freecad.panel_object import input_quads, make_panels
+from sspq_workbench.freecad.panel_object import input_quads, make_panels, output_quads
 from sspq_workbench.progress import CallbackProgress, Progress
 from sspq_workbench.remesh.remesh import STAGES, remesh
 from sspq_workbench.freecad.remesh_object import (REMESH_TYPE, default_panel_size,
@@ -49,10 +49,12 @@ def test_remesh_object_holds_the_remesh_of_its_shell(doc, dome):
 
 def test_panel_size_and_input_changes_recompute_the_chain(doc, dome):
     obj = make_remesh(doc, dome, panel_size=800.0)
-    # No splitting into triangles (test_panels checks that): one panel per remesh face.
+    # No splitting for distance (test_panels checks that): one panel per remesh face, but
+    # for a panel or two the planariser may stall on and split (a 9 mm twisted quad here).
     panels = make_panels(doc, obj, thickness=10.0, gap=0.0, tolerance=0.5, split_distance=1e6)
-    count = len(panels.Shape.Solids)
+    count = input_quads(panels).face_count
     assert count == obj.Quads + obj.OtherFaces
+    assert len(panels.Shape.Solids) == output_quads(panels).face_count <= count + 4
     # Planarised from deviations of about 25 mm to about the tolerance (the planariser
     # can stall a little above it: its Status says so).
     assert panels.Source == obj and panels.Status.startswith("planarisation: ")
@@ -60,7 +62,8 @@ def test_panel_size_and_input_changes_recompute_the_chain(doc, dome):
     obj.PanelSize = 1200.0
     doc.recompute()
     assert 55 <= obj.Quads + obj.OtherFaces <= 85   # area / h^2 = 67
-    assert len(panels.Shape.Solids) == obj.Quads + obj.OtherFaces < count
+    assert input_quads(panels).face_count == obj.Quads + obj.OtherFaces < count
+    assert len(panels.Shape.Solids) == output_quads(panels).face_count
     np.testing.assert_array_equal(input_quads(panels).start, remesh_quads(obj).start)
     obj.Field = "principal"
     doc.recompute()
@@ -77,7 +80,8 @@ def test_panel_size_and_input_changes_recompute_the_chain(doc, dome):
     doc.recompute()
     assert remesh_quads(obj).V[:, 0].max() == pytest.approx(1.5 * V[:, 0].max(), rel=0.01)
     assert panels.Shape.BoundBox.XLength == pytest.approx(1.5 * np.ptp(V[:, 0]), rel=0.01)
-    assert len(panels.Shape.Solids) == obj.Quads + obj.OtherFaces
+    assert input_quads(panels).face_count == obj.Quads + obj.OtherFaces
+    assert len(panels.Shape.Solids) == output_quads(panels).face_count
 
 
 def test_remesh_and_panels_survive_save_and_reopen(freecad, doc, dome, tmp_path):

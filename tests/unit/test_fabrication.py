@@ -373,6 +373,15 @@ def test_iteration_limit_is_reported():
     assert result.iterations == 4 and len(result.mean_distance_mm) == 5
 
 
+@pytest.mark.parametrize("slack", ["distance_slack", "boundary_slack"])
+@pytest.mark.parametrize("value", [-1.0, math.nan, math.inf, "far"])
+def test_a_bad_slack_is_a_clear_error(slack, value):
+    grid = quad_grid(2, 2, 400, 400)
+    V, F = grid_triangles(4, 400, 400)
+    with pytest.raises(ValueError, match=f"{slack} must be a length in mm >= 0"):
+        planarize(grid, V, F, **{slack: value})
+
+
 # --- panel outlines ------------------------------------------------------------------------
 
 def test_a_sliver_narrower_than_the_gap_is_cut_flush_and_listed():

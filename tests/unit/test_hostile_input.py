@@ -160,6 +160,7 @@ def test_convert_summary_with_undefined_measures_prints_without_a_type_error(
                "cut_sheets": {"sheets": 1, "sheet_size_mm": [6000.0, 3210.0],
                               "utilisation": 0.5, "oversize_panels": [], "margin_mm": 20.0},
                "split_panels": list(range(10)), "split_distance_mm": 1e-9,
+               "split_reasons": dict.fromkeys(range(10), "distance"), "less_flat_panels": {},
                "self_support": {key: {"self_supporting": False, "max_rel_residual": None}
                                 for key in ("input", "panels", "panels_as_plates")},
                "timings_s": dict.fromkeys(("read", "remesh", "fabricate", "self_support"), 0.1)}
@@ -172,6 +173,7 @@ def test_convert_summary_with_undefined_measures_prints_without_a_type_error(
     assert cli.main(["convert", "-o", str(tmp_path), "--split-distance", "1e-9"]) == 0
     out = capsys.readouterr().out
     assert "gamma n/a, phi n/a" in out and "10 panels split into triangles" in out
+    assert "(10 distance; report.json, split_reasons)" in out
 
 
 # --- scale: relative units or clear errors ---
