@@ -122,8 +122,10 @@ class Planarization(NamedTuple):
     than a quarter of their shortest edge) and were kept near it. split_distance_mm: the
     distance beyond which panels were split; split_from: per face of mesh, the input face it
     comes from (the identity unless panels were split); split_reasons: per split input face
-    why: "distance" (a corner of it ended farther than split_distance from the reference) or
-    the stop reason ("stalled", "folding") that left it above the tolerance. less_flat: the
+    why: "distance" (a corner of it ended farther than split_distance from the reference, or
+    from the reference's boundary), "stalled" (above the tolerance where the planariser
+    stalled or stopped before a fold: "folding") or "crossing" (its outline crossed itself in
+    its plane). less_flat: the
     faces of mesh that came within the tolerance and end less flat than they came by more
     than LESS_FLAT_MARGIN x the tolerance, with why: "boundary" (a corner of it is held on
     the reference's boundary) or "closeness" (held near the surface). The per-iteration
@@ -140,7 +142,7 @@ class Planarization(NamedTuple):
     held_boundary: np.ndarray  # (n,) bool: vertices kept on the reference's boundary
     split_distance_mm: float
     split_from: np.ndarray     # (faces of mesh,) int
-    split_reasons: dict        # input face -> "distance", "stalled" or "folding"
+    split_reasons: dict        # input face -> "distance", "stalled", "folding", "crossing"
     less_flat: dict            # face of mesh -> "boundary" or "closeness"
 
     @property
