@@ -78,19 +78,20 @@ class PlanarizeWeights:
         distance_slack, default half the split distance) from the reference surface back to
         that distance; within it a vertex is free. As strong as planarity: a planar panel
         mesh may then lie up to the slack off the shell everywhere, instead of far off at a
-        few vertices where the split rule would cut panels. Measured on six coarse shells at
-        convert's default panel size (docs/benchmarks/fabrication.md, "Why panels are
-        split"): without slack, closeness 5, 45 to 176 panels split of 560 to 600; with the
-        slack and closeness 50, 200, 1000: fewer each step (tripod 45 -> 12, anisotropic
-        80 -> 3, canopy 25 -> 0).
+        few vertices where the split rule would cut panels. On six coarse shells at
+        convert's default panel size, main's weights (closeness 5, no slack) split 26 to
+        426 of 558 to 600 panels; with the slack and closeness 50, 200 and 1000, fewer at
+        each step (docs/benchmarks/fabrication.md, "Why panels are split").
     boundary: pull of the boundary vertices that start on the reference's boundary back to
-        their (fixed) boundary points; start value, x2 whenever planarity grows. 100 (a
-        tenth of closeness): held exactly (3000) the boundary forced panels with two or
-        three corners on a curved support off planar and they were split; at 1000 two to
-        eight times as many panels split as at 100 on four of five shells.
-    position: pull to the input position (the only pull on a vertex within the slack):
-        enough that the mesh does not slide (or shrink) along the surface to flatten its panels (the asymptotic grid of
-        the hyperbolic-paraboloid test moves 0.1 x its needed normal offset in plan).
+        within the boundary slack of their (fixed) boundary points; start value, x2 whenever
+        planarity grows. 100, with the slack: held exactly (slack 0, 3000) the boundary
+        forces panels with two or three corners on a curved support off planar, and 1.5 to
+        15 times as many panels were split; boundary 1000 with the slack split up to 8 times
+        as many as 100 (cross vault 164 against 20).
+    position: pull back along the surface towards the input position (the move off the
+        surface is closeness's): 30. With closeness strong the mesh would otherwise slide
+        and shrink along the surface to flatten its panels: at 0.3 a cross vault vertex
+        moved 630 mm; at 300 the cross vault split 172 panels against 117.
     fairness: second differences of the change along the polylines.
     history: Anderson acceleration depth (0: plain local-global).
     How they were chosen: docs/benchmarks/fabrication.md.

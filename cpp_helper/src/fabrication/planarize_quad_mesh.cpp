@@ -26,7 +26,7 @@ using Sparse = Eigen::SparseMatrix<double>;
 // largest deviation has fallen by less than stall_ratio over stall_window iterations.
 constexpr double weight_growth = 4.0;
 // The boundary weight grows at half that rate: planarity (the fabrication requirement) wins a
-// conflict with the boundary in the end, and the boundary still wins against closeness.
+// conflict with the boundary in the end.
 constexpr double boundary_growth = 2.0;
 constexpr double max_weight_growth = 1e4;
 constexpr int stall_window = 10;

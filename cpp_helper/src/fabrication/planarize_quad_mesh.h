@@ -50,8 +50,8 @@
 // sspq_workbench.planarize passes a slack of half its split distance and the weights that go
 // with it (PlanarizeWeights says how they were chosen: with the slack, closeness as strong as
 // planarity and a weaker boundary). Planarity starts 200 times stronger than closeness here,
-// so that the first steps already aim at the constrained solution (starting weak and growing slowly takes many
-// more iterations and moves the mesh farther). Planarity is the fabrication requirement:
+// so that the first steps already aim at the constrained solution (starting weak and growing
+// slowly takes many more iterations and moves the mesh farther). Planarity is the fabrication requirement:
 // when the largest deviation has fallen by less than 10% in 10 iterations, w_p is multiplied
 // by 4 and w_b by 2 (up to w_p = 1e4 times its start). At that largest weight the iteration
 // stops as "stalled" once the deviation falls by less than 1% in 30 iterations: the input is
@@ -67,9 +67,9 @@
 // Stops when every face deviates at most `tolerance` from its best-fit plane (deviation as in
 // polygon_planes) and every face that came within the tolerance at most its input deviation +
 // 10% of the tolerance (planarisation does not make a panel less flat than it came), or 30
-// iterations after the first held (what is left is the pull of closeness or the boundary;
-// sspq_workbench.planarize reports those faces); when stalled or folding; or after
-// max_iterations global steps.
+// iterations after every face was first within the tolerance (what holds the rest is
+// closeness or the boundary; sspq_workbench.planarize reports those faces); when stalled or
+// folding; or after max_iterations global steps.
 //
 // Progress, per iteration: the share of the largest deviation's way down to the tolerance (on
 // a log scale), or of max_iterations when that is more.
