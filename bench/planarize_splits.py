@@ -95,7 +95,8 @@ def topology(mesh):
 
 
 def diagnose(mesh, RV, RF, tolerance=0.5, **planarize_options):
-    """planarize, replayed round by round: (rows per split panel, the final Planarization)."""
+    """planarize with its defaults (or planarize_options): (one row per split panel, the
+    Planarization)."""
     from sspq_workbench._native import helper
     from sspq_workbench.fabrication.planarize import planarize
 
@@ -114,20 +115,31 @@ def diagnose(mesh, RV, RF, tolerance=0.5, **planarize_options):
     return rows, result
 
 
+def _counts(rows, key):
+    """{value: how many rows have it} of key(row), sorted by value."""
+    values = [key(r) for r in rows]
+    return {v: values.count(v) for v in sorted(set(values))}
+
+
 def summary(shell, mesh, RV, RF, rows, result):
+    """One line: what was split, why and where, and the final mesh's figures."""
     from sspq_workbench._native import helper
 
     counts = result.mesh.corner_counts()
     distance, _ = helper.reference_distances(result.mesh.V, RV, RF)
-    deviation = helper.polygon_planes(result.mesh.V, result.mesh.start, result.mesh.index)[2]
-    by = lambda key: {k: sum(1 for r in rows if key(r) == k) for k in sorted({key(r) for r in rows})}
+    after = result.mesh
+    deviation = helper.polygon_planes(after.V, after.start, after.index)[2]
+    median = np.median([r["deviation_over_tol"] for r in rows]) if rows else 0.0
     return (f"{shell}: {mesh.face_count} panels in, {len(rows)} split "
-            f"({100 * np.mean(counts == 4):.0f}% quads of {len(counts)}); reasons {by(lambda r: r['reason'])}; "
-            f"boundary corners {by(lambda r: r['boundary'])}; at a hole {sum(r['hole'] for r in rows)}; "
+            f"({100 * np.mean(counts == 4):.0f}% quads of {len(counts)}); "
+            f"reasons {_counts(rows, lambda r: r['reason'])}; "
+            f"boundary corners {_counts(rows, lambda r: r['boundary'])}; "
+            f"at a hole {sum(r['hole'] for r in rows)}; "
             f"at an irregular vertex {sum(r['irregular'] for r in rows)}; "
-            f"deviation before / tol median {np.median([r['deviation_over_tol'] for r in rows]) if rows else 0:.1f}; "
-            f"stop {result.stop_reason}, within tol {100 * np.mean(deviation <= result.tolerance_mm):.1f}%, "
-            f"max distance {distance.max():.1f} mm (split distance {result.split_distance_mm:.1f})")
+            f"deviation before / tol median {median:.1f}; stop {result.stop_reason}, "
+            f"within tol {100 * np.mean(deviation <= result.tolerance_mm):.1f}%, "
+            f"max distance {distance.max():.1f} mm "
+            f"(split distance {result.split_distance_mm:.1f})")
 
 
 def main():
