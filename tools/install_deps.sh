@@ -11,6 +11,7 @@ packages=(
   libopenmesh-dev                          # mesh file I/O (OBJ, PLY, OFF, STL)
   libcgal-dev                              # AABB trees, remeshing (later stages)
   libsuitesparse-dev                       # CHOLMOD sparse Cholesky (later stages)
+  libopenblas0-serial                      # BLAS for CHOLMOD's supernodes: about 2x the reference BLAS
   libgtest-dev                             # C++ unit tests (make test only)
   python3-numpy python3-scipy python3-matplotlib python3-pytest python3-venv
   xvfb xauth                               # FreeCAD GUI tests without a display
