@@ -206,14 +206,34 @@ py::dict validate(const py::array& V_in, const py::array& F_in) {
 
 py::tuple remesh_isotropically(const py::array& V_in, const py::array& F_in,
                                 double target_edge_length, int iterations,
-                                long long max_faces) {
+                                long long max_faces, const py::object& progress,
+                                double progress_interval) {
   const TriangleArrays mesh = triangles_from(V_in, F_in);
+  PythonProgress reporter(progress, "isotropic remeshing", progress_interval);
   IsotropicRemesh out;
+  reporter.run([&](const Progress& p) {
+    py::gil_scoped_release release;
+    p.report(0.0);  // a cancel asked for before the call stops it before any work
+    out = isotropic_remesh(mesh.V, mesh.F, target_edge_length, iterations, max_faces, p);
+    p.finish();
+  });
+  return py::make_tuple(out.V, out.F, out.origin_face);
+}
+
+py::dict remesh_size(const py::array& V_in, const py::array& F_in, double target_edge_length) {
+  if (!(std::isfinite(target_edge_length) && target_edge_length > 0.0))
+    throw std::invalid_argument("the target edge length must be a positive number, got " +
+                                std::to_string(target_edge_length));
+  const TriangleArrays mesh = triangles_from(V_in, F_in);
+  IsotropicRemeshSize size;
   {
     py::gil_scoped_release release;
-    out = isotropic_remesh(mesh.V, mesh.F, target_edge_length, iterations, max_faces);
+    size = isotropic_remesh_size(mesh.V, mesh.F, target_edge_length);
   }
-  return py::make_tuple(out.V, out.F, out.origin_face);
+  py::dict d;
+  d["faces"] = size.faces;
+  d["peak_faces"] = size.peak_faces;
+  return d;
 }
 
 py::tuple read_mesh_file(const std::string& path) {
@@ -672,6 +692,8 @@ PYBIND11_MODULE(_sspq, m) {
       raise(mesh_io, e.what());
     } catch (const Cancelled& e) {
       raise(cancelled, e.what());
+    } catch (const ResourceLimitError& e) {
+      raise(out_of_memory, e.what());
     } catch (const std::bad_alloc&) {
       raise(out_of_memory, "the helper ran out of memory: the input is too large for the "
                            "memory available to this process");
@@ -694,11 +716,22 @@ PYBIND11_MODULE(_sspq, m) {
         "Per-face principal curvatures: (k1, k2, d1, d2, support), k1 <= k2, C dr = dn.");
   m.def("isotropic_remesh", &remesh_isotropically, py::arg("V"), py::arg("F"),
         py::arg("target_edge_length"), py::arg("iterations") = 5,
-        py::arg("max_faces") = 2000000,
-        "CGAL's isotropic remeshing to the target edge length (unit of V): (V, F, "
-        "origin_face: per new face the input face nearest its centroid). Interior "
-        "vertices on the input surface, boundary split to the target and then kept on the "
-        "input's boundary polyline. Raises InvalidMeshError for a bad mesh or parameter.");
+        py::arg("max_faces") = 2000000, py::arg("progress") = py::none(),
+        py::arg("progress_interval") = kProgressInterval,
+        with_progress(
+            "CGAL's isotropic remeshing to the target edge length (unit of V): (V, F, "
+            "origin_face: per new face the input face nearest its centroid). Interior "
+            "vertices on the input surface, boundary split to the target and then kept on "
+            "the input's boundary polyline. Raises InvalidMeshError for a bad mesh or "
+            "parameter, ResourceLimitError when the estimated size "
+            "(isotropic_remesh_size) or the mesh after an iteration exceeds max_faces "
+            "faces; progress is told after each iteration.")
+            .c_str());
+  m.def("isotropic_remesh_size", &remesh_size, py::arg("V"), py::arg("F"),
+        py::arg("target_edge_length"),
+        "The estimated size of isotropic_remesh (faces, as floats): {'faces': at the end "
+        "(area over an equilateral triangle of the target, plus the kept boundary "
+        "vertices), 'peak_faces': after the long edges are split to 4/3 of the target}.");
   m.def("read_mesh", &read_mesh_file, py::arg("path"),
         "Reads OBJ/PLY/OFF/STL: (V, F, number of polygons that were triangulated).");
   m.def("write_mesh", &write_mesh_file, py::arg("path"), py::arg("V"), py::arg("F"),

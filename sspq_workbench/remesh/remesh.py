@@ -37,7 +37,7 @@ Measures: gamma (paper Eq. 9, over the quads, dimensionless), gamma_interior (th
 the interior quads, those with no corner on the boundary: the grid's own cells, as in the
 paper; a quad with a corner on the boundary is a cell trimmed by it, and along a straight
 support, which is an asymptotic line of the shell, such a panel is twisted whatever the
-field), interior_quads, phi (Eq. 8, radians, over interior valence-4 vertices), quads, other_faces, valence histogram, max_distance and
+field; NaN without an interior quad), interior_quads, phi (Eq. 8, radians, over interior valence-4 vertices), quads, other_faces, valence histogram, max_distance and
 mean_distance of the vertices to the reference surface, max_facet_distance and
 mean_facet_distance to the input's facets (model units), per-panel planarity
 deviation (largest vertex distance to the best-fit plane, model units) and its ratio to the
@@ -45,9 +45,9 @@ panel's longest diagonal (max over panels), area_ratio (panel area / input area)
 flipped_faces (triangles with non-positive (s, t) area left after the repair), singularities,
 slivers_removed and slivers_left (boundary_cleanup: trimmed panels narrower than h / 3).
 Errors: ParameterisationError for a panel size the shell cannot hold (larger than half its
-extent, so small that it would make more than MAX_PANELS panels or that the input would
-have to be remeshed to more than MAX_REMESHED_FACES triangles, or no interior quad comes
-out), a degenerate field, or a map whose remaining fold-overs make the panel mesh
+extent, so small that it would make more than MAX_PANELS panels, or no interior quad comes
+out); ResourceLimitError when the input would have to be remeshed to more than
+MAX_REMESHED_FACES triangles (at the end or on the way: helper.isotropic_remesh_size), a degenerate field, or a map whose remaining fold-overs make the panel mesh
 non-manifold even with plain MIQ; InvalidMeshError for a bad
 mesh; ValueError for a bad parameter. Nothing partial is returned.
 """
@@ -61,11 +61,11 @@ import numpy as np
 from .boundary_cleanup import remove_boundary_slivers
 from ..field.conjugate_field import DEFAULT_ALIGNMENT, DEFAULT_EPS, MODES, conjugate_field
 from .cut_graph import cut_graph, frame_matching
-from ..errors import InvalidMeshError, ParameterisationError
+from ..errors import InvalidMeshError, ParameterisationError, ResourceLimitError
 from .integer_grid_map import DIRECTION_WEIGHT, integer_grid_map
 from ..mesh.mesh_arrays import as_triangle_mesh
 from ..mesh.polygon_mesh import PolygonMesh
-from ..progress import as_progress
+from ..progress import as_progress, reporting
 from .quad_extraction import extract_quads
 from ..mesh.reference_surface import (COARSE_EDGE_RATIO, EDGE_RATIO as REMESH_EDGE_RATIO,
                                      ReferenceSurface, parent_faces, reference_surface)
@@ -75,7 +75,13 @@ SLIVER_ANGLE_DEG = 10.0     # a triangle with a smaller angle is a sliver
 MAX_SLIVER_SHARE = 0.01     # an input with more slivers than this share is badly shaped
 MAX_REMESH_EDGE_RATIO = 10.0  # remeshed to their own resolution, but not below panel_size / this
 MAX_FOLDED_SHARE = 1e-3     # more triangles left folded than this share: try plain MIQ
-MAX_REMESHED_FACES = 2_000_000  # a larger remeshed input would take minutes and gigabytes
+# CGAL's isotropic remeshing of the input: a fixed number of iterations (progress and a
+# chance to cancel after each), and at most this many faces, estimated before it starts (at
+# the end, and on the way: a needle's long edges are split to the target first) and checked
+# after each iteration; a larger remesh would take many minutes and gigabytes (CGAL's
+# Surface_mesh and the map after it), and is refused with ResourceLimitError.
+REMESH_ITERATIONS = 5
+MAX_REMESHED_FACES = 2_000_000
 # The most panels a remesh makes: about area / panel_size^2 is estimated before any work,
 # so that a panel size far too small for the shell (or coordinates of 1e300, whose area
 # overflows) is refused at once instead of running for hours. A glazed shell has hundreds
@@ -276,12 +282,14 @@ def remesh(V, F=None, panel_size=None, field="conjugate", eps=DEFAULT_EPS,
             across = helper.validate_mesh(V1, F1)["face_across"]
         target_edge, reason = input_remeshing(V1, F1, float(panel_size))
         if target_edge is not None:
-            try:  # the mesh is valid: what can fail is the face limit
-                V1, F1, remeshed_origin = helper.isotropic_remesh(
-                    reference.V, reference.F, target_edge, max_faces=MAX_REMESHED_FACES)
+            try:  # the mesh is valid: what can fail is the face limit (or a cancel)
+                with reporting(progress) as report:
+                    V1, F1, remeshed_origin = helper.isotropic_remesh(
+                        reference.V, reference.F, target_edge, iterations=REMESH_ITERATIONS,
+                        max_faces=MAX_REMESHED_FACES, progress=report)
                 origin = remeshed_origin if origin is None else origin[remeshed_origin]
-            except InvalidMeshError as exc:
-                raise ParameterisationError(
+            except ResourceLimitError as exc:
+                raise ResourceLimitError(
                     f"panel size {panel_size:g} is too small for this input ({reason}): "
                     f"{exc}; choose a larger panel size or give a finer mesh") from None
             across = helper.validate_mesh(V1, F1)["face_across"]

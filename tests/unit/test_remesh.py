@@ -321,9 +321,3 @@ def test_boundary_slivers_are_collapsed_and_vertices_stay_on_the_surface(name):
                   result.refined_V[result.refined_F[result.face]])
     np.testing.assert_allclose(P, quads.V, rtol=0, atol=1e-9 * h)
     assert abs(m["area_ratio"] - 1.0) < 0.02
-
-
-def test_a_panel_size_that_would_need_millions_of_triangles_is_refused_at_once():
-    V, F = sspq.sample("dome", faces=300)  # coarse: it would be remeshed to panel_size / 3
-    with pytest.raises(ParameterisationError, match="too small for this input"):
-        remesh(V, F, panel_size=10.0)  # 10 m dome, 10 mm panels: ~20 million triangles

@@ -17,4 +17,10 @@ struct MeshIOError : std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+// The work asked for would exceed a documented size limit (estimated before it starts, or
+// found on the way); the message says what and by how much.
+struct ResourceLimitError : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
 }  // namespace sspq
