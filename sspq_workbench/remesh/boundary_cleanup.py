@@ -32,7 +32,12 @@ made only if
   plane). Corners on straight support lines are free: the panels along one are coplanar
   whatever their corner count; so are boundary vertices that the collapse leaves in that
   panel alone (they are dissolved, below).
-Faces reduced to two corners disappear. Then vertices the collapses left with two edges
+Faces reduced to two corners disappear. Then the short edges: an edge with an end on the
+boundary shorter than min_edge_ratio x panel_size (a grid line that meets the boundary a
+fraction of a millimetre from a shell corner or from another grid line leaves such an edge on
+a panel that is not thin: the square vault at 20000 faces had one of 0.3 mm at h = 487 mm,
+which no bevelled joint can be cut along) is collapsed the same way and under the same
+conditions, however wide its panel. Then vertices the collapses left with two edges
 are dropped from their faces, as the extraction does: an interior one would join two panels
 along a kinked edge and so force them into one plane (on the holes shell such vertices held
 four panels 0.55 to 0.86 mm off planar).
@@ -49,8 +54,8 @@ counter-clockwise, manifold), the target panel size h in the same unit, and opti
 (face (n,), barycentric (n, 3)) of its vertices on the input surface.
 Output: a SliverCleanup with the cleaned PolygonMesh, the kept vertices' face and
 barycentric rows (None if none were given), kept_vertices (old index of each new vertex),
-the numbers of collapsed and dissolved vertices and of removed panels, and the slivers that
-are left.
+the numbers of collapsed and dissolved vertices and of removed panels, and the slivers and
+the panels with short edges that are left.
 """
 
 import math
@@ -69,6 +74,7 @@ COLLINEAR_RATIO = 1e-3        # a boundary vertex this close (x h) to its neighb
                               # is on a straight stretch
 MAX_TWIST_RATIO = 0.01        # no collapse leaves a panel farther than this x its size from
                               # planar, or than twice as far as it was
+MIN_EDGE_RATIO = 0.05         # an edge with a boundary end shorter than this x h goes
 MAX_PASSES = 10
 
 
@@ -82,6 +88,7 @@ class SliverCleanup:
     dissolved_vertices: int     # vertices left with two edges, dropped from their faces
     removed_faces: int          # panels that the collapses reduced to nothing
     slivers_left: int           # boundary panels still narrower than the threshold
+    short_edges_left: int       # panels with an edge (a boundary end) still below min_edge
 
 
 def panel_width(P):
@@ -316,6 +323,40 @@ class _Mesh:
             dropped += 1
         return dropped
 
+    def collapse_candidates(self, loop, max_length):
+        """(length, (gone, kept)) for the edges of the face `loop` no longer than
+        max_length that may be collapsed, shortest first: an edge from an interior vertex to
+        a boundary vertex (the interior end goes), or one along the boundary (the end that
+        is not a shell corner goes)."""
+        candidates = []
+        for x, y in zip(loop, loop[1:] + loop[:1]):
+            length = float(np.linalg.norm(self.V[x] - self.V[y]))
+            if length > max_length:
+                continue
+            bx, by = self.on_boundary[x], self.on_boundary[y]
+            if bx != by:      # snap the interior end onto the boundary
+                candidates.append((length, (y, x) if bx else (x, y)))
+            elif bx and by and self.is_boundary_edge(x, y):
+                if not self.corner[x]:
+                    candidates.append((length, (x, y)))
+                elif not self.corner[y]:
+                    candidates.append((length, (y, x)))
+        return sorted(candidates)
+
+    def short_edges(self, min_edge):
+        """The faces with an edge that has an end on the boundary and is shorter than
+        min_edge."""
+        out = []
+        for f, loop in enumerate(self.faces):
+            if loop is None:
+                continue
+            for x, y in zip(loop, loop[1:] + loop[:1]):
+                if (self.on_boundary[x] or self.on_boundary[y]) and \
+                        float(np.linalg.norm(self.V[x] - self.V[y])) < min_edge:
+                    out.append(f)
+                    break
+        return out
+
     def is_sliver(self, f, min_width):
         loop = self.faces[f]
         return loop is not None and bool(self.on_boundary[loop].any()) and \
@@ -323,9 +364,11 @@ class _Mesh:
 
 
 def remove_boundary_slivers(mesh, panel_size, face=None, barycentric=None,
-                            min_width_ratio=MIN_WIDTH_RATIO, max_snap_ratio=MAX_SNAP_RATIO):
+                            min_width_ratio=MIN_WIDTH_RATIO, max_snap_ratio=MAX_SNAP_RATIO,
+                            min_edge_ratio=MIN_EDGE_RATIO):
     """The PolygonMesh `mesh` without boundary panels narrower than min_width_ratio x
-    panel_size, by edge collapses (module docstring). face, barycentric: the vertices'
+    panel_size nor edges with a boundary end shorter than min_edge_ratio x panel_size, by
+    edge collapses (module docstring). face, barycentric: the vertices'
     points on the input surface, returned for the kept vertices. Returns a SliverCleanup.
     Raises InvalidMeshError for a mesh with an edge in more than two faces, ValueError for
     a panel size that is not a positive length."""
@@ -343,26 +386,25 @@ def remove_boundary_slivers(mesh, panel_size, face=None, barycentric=None,
         progress = False
         for f in sorted(slivers, key=lambda f: panel_width(work.V[work.faces[f]])):
             while work.is_sliver(f, min_width):
-                loop = work.faces[f]
-                candidates = []
-                for x, y in zip(loop, loop[1:] + loop[:1]):
-                    length = float(np.linalg.norm(work.V[x] - work.V[y]))
-                    if length > max_snap:
-                        continue
-                    bx, by = work.on_boundary[x], work.on_boundary[y]
-                    if bx != by:      # snap the interior end onto the boundary
-                        candidates.append((length, (y, x) if bx else (x, y)))
-                    elif bx and by and work.is_boundary_edge(x, y):
-                        if not work.corner[x]:
-                            candidates.append((length, (x, y)))
-                        elif not work.corner[y]:
-                            candidates.append((length, (y, x)))
-                for _, (gone, kept) in sorted(candidates):
+                for _, (gone, kept) in work.collapse_candidates(work.faces[f], max_snap):
                     if work.collapse(gone, kept):
                         collapsed += 1
                         progress = True
                         break
                 else:
+                    break
+        if not progress:
+            break
+    min_edge = min_edge_ratio * panel_size
+    for _ in range(MAX_PASSES):
+        progress = False
+        for f in work.short_edges(min_edge):
+            if work.faces[f] is None:
+                continue
+            for length, (gone, kept) in work.collapse_candidates(work.faces[f], min_edge):
+                if length < min_edge and work.collapse(gone, kept):
+                    collapsed += 1
+                    progress = True
                     break
         if not progress:
             break
@@ -377,9 +419,11 @@ def remove_boundary_slivers(mesh, panel_size, face=None, barycentric=None,
     cleaned = PolygonMesh.from_faces(mesh.V[kept_vertices],
                                      [new_index[loop].tolist() for loop in kept_faces])
     left = sum(work.is_sliver(f, min_width) for f in range(len(work.faces)))
+    short_left = len(work.short_edges(min_edge))
     return SliverCleanup(
         mesh=cleaned,
         face=None if face is None else np.asarray(face)[kept_vertices],
         barycentric=None if barycentric is None else np.asarray(barycentric)[kept_vertices],
         kept_vertices=kept_vertices, collapsed_vertices=collapsed, dissolved_vertices=dissolved,
-        removed_faces=mesh.face_count - cleaned.face_count, slivers_left=int(left))
+        removed_faces=mesh.face_count - cleaned.face_count, slivers_left=int(left),
+        short_edges_left=short_left)

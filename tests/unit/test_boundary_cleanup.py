@@ -4,7 +4,8 @@ import numpy as np
 import pytest
 
 from sspq_workbench._native import helper
-from sspq_workbench.remesh.boundary_cleanup import panel_width, remove_boundary_slivers
+from sspq_workbench.remesh.boundary_cleanup import (MIN_EDGE_RATIO, panel_width,
+                                                   remove_boundary_slivers)
 from sspq_workbench.mesh.polygon_mesh import PolygonMesh
 
 
@@ -122,3 +123,49 @@ def test_bad_input():
         remove_boundary_slivers(mesh, float("nan"))
     with pytest.raises(TypeError, match="PolygonMesh"):
         remove_boundary_slivers(mesh.V, 1.0)
+
+
+def corner_pentagon(scale=1.0):
+    """Four panels on the square [0, 2]^2 (h = 1), the corner one a wide pentagon whose
+    first edge, along the boundary from the shell corner (0, 0), is 0.01 h long: a grid line
+    that meets the boundary next to a corner (the square vault at 20000 faces: 0.3 mm at
+    h = 487 mm)."""
+    V = scale * np.array([[0, 0, 0], [0.01, 0, 0], [0.7, 0.5, 0], [0.5, 1.2, 0], [0, 1, 0],
+                          [2, 0, 0], [2, 0.9, 0], [2, 2, 0], [0, 2, 0]], dtype=float)
+    faces = [[0, 1, 2, 3, 4], [1, 5, 6, 2], [2, 6, 7, 3], [4, 3, 7, 8]]
+    return PolygonMesh.from_faces(V, faces)
+
+
+@pytest.mark.parametrize("scale", [1.0, 1000.0])
+def test_an_edge_far_shorter_than_the_panel_size_goes_even_on_a_wide_panel(scale):
+    mesh = corner_pentagon(scale)
+    assert min(panel_width(mesh.V[f]) for f in mesh.faces()) > scale / 3   # no sliver
+    result = remove_boundary_slivers(mesh, scale)      # the same relative to h at any unit
+    out = result.mesh
+    check_valid(out)
+    # the vertex 0.01 h from the corner is collapsed into it: the pentagon becomes a quad
+    assert result.collapsed_vertices == 1 and result.short_edges_left == 0
+    assert np.array_equal(result.kept_vertices, [0, 2, 3, 4, 5, 6, 7, 8])
+    assert out.face_count == 4 and sorted(out.corner_counts()) == [4, 4, 4, 4]
+    edges = [np.linalg.norm(out.V[f] - out.V[np.roll(f, -1)], axis=1).min()
+             for f in out.faces()]
+    assert min(edges) > 0.5 * scale
+    assert area(out) == pytest.approx(4.0 * scale ** 2, rel=1e-12)
+    # a shorter threshold leaves it
+    kept = remove_boundary_slivers(mesh, scale, min_edge_ratio=0.005)
+    assert kept.collapsed_vertices == 0 and kept.mesh.face_count == 4
+
+
+def test_the_square_vault_at_20000_faces_keeps_no_sub_millimetre_boundary_edge():
+    # The corpus benchmark's one failing run (square@20000, default panels): a panel with a
+    # 0.3 mm boundary edge at the shell corner, which fabrication could not cut.
+    import sspq_workbench as sspq
+    from sspq_workbench.convert import default_panel_size
+    V, F = sspq.sample("square", faces=20000)
+    h = default_panel_size(V, F)
+    quads = sspq.remesh(V, F, panel_size=h).quads
+    _, _, on_boundary = helper.polygon_vertex_rings(quads.V, quads.start, quads.index)
+    shortest = min(np.linalg.norm(quads.V[a] - quads.V[b])
+                   for f in quads.faces() for a, b in zip(f, f[1:] + f[:1])
+                   if on_boundary[a] or on_boundary[b])
+    assert shortest >= MIN_EDGE_RATIO * h
