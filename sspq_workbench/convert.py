@@ -28,6 +28,7 @@ from .fabrication.freecad_import import freecad_modules
 from .fabrication.output_folder import staged_output
 from .fabrication.panel_report import GLASS_DENSITY, write_report_json
 from .fabrication.panel_solids import DEFAULT_GAP, DEFAULT_THICKNESS
+from .errors import ResourceLimitError
 from .fabrication.planarize import DEFAULT_TOLERANCE
 from .mesh.mesh_arrays import as_triangle_mesh
 from .mesh.polygon_mesh import PolygonMesh
@@ -56,6 +57,16 @@ def default_panel_size(V, F, panel_count=DEFAULT_PANEL_COUNT):
     return math.sqrt(PolygonMesh.from_faces(V, F).areas().sum() / panel_count)
 
 
+# The most triangles convert takes. The remesh works at the resolution of a fine input
+# (it is its own reference surface) and the self-support check of the shell on all of it,
+# both growing faster than linearly (docs/benchmarks/convert.md: time ~ faces^1.2 to 1.5):
+# at 200,000 triangles a convert took 119 s of CPU and 0.9 GB (L-shape, AMD EPYC, 2 cores),
+# at 1e6 it ran over 20 minutes and 3.7 GB into the remesh. Within this limit a convert
+# stays within about 5 minutes and 4 GB on such a machine; a finer mesh is refused before the
+# remesh, with a ResourceLimitError saying how to coarsen it (a few triangles per panel are
+# enough: the reference surface is refined where it is coarse).
+MAX_INPUT_FACES = 300_000
+
 # The spans convert accepts, in mm: a glass shell is metres to a few hundred metres across;
 # outside these bounds the input's unit is almost certainly wrong, and near the limits of
 # double precision (1e-84 or 1e156) areas and weights would under- or overflow.
@@ -70,6 +81,20 @@ def _check_span(V, units):
             f"the shell is {span:.3g} mm across (read in {units}); convert takes shells "
             f"{MIN_SPAN_MM:g} mm to {MAX_SPAN_MM / 1e6:g} km across: check the length unit "
             "(units='m' for a mesh in metres) or rescale the mesh")
+
+
+def _check_size(F, panel_size):
+    """ResourceLimitError for a shell of more than MAX_INPUT_FACES triangles."""
+    if len(F) > MAX_INPUT_FACES:
+        edge = (f"about {panel_size / 3:.4g} mm (a third of the panel size)"
+                if isinstance(panel_size, (int, float)) and math.isfinite(panel_size)
+                else "a third of the panel size")
+        raise ResourceLimitError(
+            f"the shell has {len(F):,} triangles, more than convert's limit of "
+            f"{MAX_INPUT_FACES:,} (a convert of 200,000 takes about 2 minutes of CPU and "
+            "1 GB on 2 cores, and the time grows faster than linearly): coarsen the mesh "
+            f"first, to edges of {edge} or longer (FreeCAD: Meshes > Decimation); the panels "
+            "need only a few triangles each")
 
 
 def _read_shell(source):
@@ -101,7 +126,9 @@ def convert(source, out_dir, panel_size=None, thickness=DEFAULT_THICKNESS, gap=D
     (the reference surface, see sspq_workbench.remesh); sheet_size (w, h), sheet_margin and
     kerf (mm): the stock glass sheets of the cut sheets (fabricate). Returns a
     ConvertResult. Raises InvalidMeshError, ParameterisationError, ValueError, TypeError (a
-    source of another kind) or FreeCADMissingError with a message that says what to change;
+    source of another kind), FreeCADMissingError or ResourceLimitError (a shell of more than
+    MAX_INPUT_FACES triangles, refused before the remesh) with a message that says what to
+    change;
     the files appear in out_dir all together at the end, and on an error out_dir is as it
     was."""
     if units not in MM_PER_UNIT:
@@ -119,6 +146,7 @@ def convert(source, out_dir, panel_size=None, thickness=DEFAULT_THICKNESS, gap=D
             freecad_modules("FreeCAD", "Part", "Import")   # before the remesh, not after it
         if panel_size is None:
             panel_size = default_panel_size(V, F)
+        _check_size(F, panel_size)       # before the remesh, not after it
         timings["read"] = time.perf_counter() - clock
 
         progress.stage("remesh")
