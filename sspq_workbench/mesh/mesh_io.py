@@ -21,7 +21,8 @@ def read_mesh(path):
     Raises MeshIOError for a missing, unreadable, malformed, truncated or unknown file (a
     header count the file cannot hold, NaN, a token that is not a number: naming the line),
     and InvalidMeshError for faces that cannot be used (every check of the helper's
-    validate_mesh, done by the reader)."""
+    validate_mesh, done by the reader; a polygon's triangles are named by the polygon, the
+    face as numbered in the file)."""
     from .._native import helper
     path = os.fspath(path)
     V, F, triangulated = helper.read_mesh(path)

@@ -132,6 +132,20 @@ def input_remeshing(V, F, panel_size):
     return None, None
 
 
+def _made_mesh_topology(V, F, what):
+    """The face_across of a triangle mesh made here (not the user's): if it is not valid, a
+    ParameterisationError that names none of its faces or vertices, which are not the
+    user's."""
+    from .._native import helper
+
+    try:
+        return helper.validate_mesh(V, F)["face_across"]
+    except InvalidMeshError:
+        raise ParameterisationError(
+            f"{what} has a degenerate or non-manifold triangle although the input is valid; "
+            "try another panel size, or surface='facets'") from None
+
+
 def _directions_on(V, F, u, v):
     """u, v (per face) projected into the planes of the faces (V, F) and normalised."""
     n = PolygonMesh.from_faces(V, F).vector_areas()
@@ -279,7 +293,7 @@ def remesh(V, F=None, panel_size=None, field="conjugate", eps=DEFAULT_EPS,
         # origin: per face of the map mesh, the input face it lies on
         origin = parent_faces(len(F0), reference.levels, len(F1)) if reference.levels else None
         if reference.levels:
-            across = helper.validate_mesh(V1, F1)["face_across"]
+            across = _made_mesh_topology(V1, F1, "the smooth reference surface")
         target_edge, reason = input_remeshing(V1, F1, float(panel_size))
         if target_edge is not None:
             try:  # the mesh is valid: what can fail is the face limit (or a cancel)
@@ -292,7 +306,8 @@ def remesh(V, F=None, panel_size=None, field="conjugate", eps=DEFAULT_EPS,
                 raise ResourceLimitError(
                     f"panel size {panel_size:g} is too small for this input ({reason}): "
                     f"{exc}; choose a larger panel size or give a finer mesh") from None
-            across = helper.validate_mesh(V1, F1)["face_across"]
+            across = _made_mesh_topology(V1, F1,
+                                         f"the input remeshed to edges of {target_edge:g}")
         timings["refine"] = time.perf_counter() - t0
 
         progress.stage("field")

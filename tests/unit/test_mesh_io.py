@@ -48,6 +48,26 @@ def test_polygons_are_triangulated_with_a_warning(tmp_path):
     assert 0.5 * cross[:, 2].sum() == pytest.approx(2e6)
 
 
+STRIP = "v 0 0 0\nv 1 0 0\nv 2 0 0\nv 3 0 0\nv 0 1 0\nv 1 1 0\nv 2 1 0\nv 3 1 0\n"
+
+
+@pytest.mark.parametrize("faces, message", [
+    # The second face (file face 1) is a hexagon with three collinear corners: its first
+    # fan triangle (1, 2, 3) (triangle 2 of the triangulated mesh) is degenerate.
+    ("f 1 2 6 5\nf 2 3 4 8 7 6\n",
+     r"face 1 \(its fan triangle of vertices 1, 2, 3\) is degenerate"),
+    # Two quads (four triangles) that touch only at vertex 5: the fans are faces 0 and 1.
+    ("v 2 2 0\nv 1 2 0\nf 1 2 6 5\nf 6 7 9 10\n", r"non-manifold vertex 5: .* \(faces 0; 1\)"),
+    # The third quad is flipped against the second (triangles 4, 5 against 2, 3).
+    ("f 1 2 6 5\nf 2 3 7 6\nf 3 7 8 4\n", "inconsistent orientation: faces 1 and 2 "),
+])
+def test_errors_in_triangulated_polygons_name_the_files_faces(tmp_path, faces, message):
+    path = tmp_path / "polygons.obj"
+    path.write_text(STRIP + faces)
+    with pytest.raises(sspq.InvalidMeshError, match=message):
+        sspq.read_mesh(path)
+
+
 def test_missing_file_and_unknown_format(tmp_path):
     with pytest.raises(sspq.MeshIOError, match="cannot open"):
         sspq.read_mesh(tmp_path / "missing.obj")

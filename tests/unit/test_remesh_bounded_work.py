@@ -176,3 +176,21 @@ def test_convert_refuses_a_shell_finer_than_its_limit_before_the_remesh(tmp_path
     with pytest.raises(Remeshed):
         sspq.convert((V, F[:convert_module.MAX_INPUT_FACES]), out, panel_size=500.0,
                      step=False)
+
+
+def test_an_invalid_mesh_made_by_the_remesh_names_no_face_of_its_own(monkeypatch):
+    # The user's ids only: a bad triangle of the remeshed input is not one of the user's.
+    remeshed = helper.isotropic_remesh
+
+    def remesh_with_a_bad_triangle(*args, **kwargs):
+        V1, F1, origin = remeshed(*args, **kwargs)
+        F1 = F1.copy()
+        F1[7, 2] = F1[7, 1]
+        return V1, F1, origin
+
+    monkeypatch.setattr(helper, "isotropic_remesh", remesh_with_a_bad_triangle)
+    V, F = sliver_grid()
+    with pytest.raises(ParameterisationError, match="the input remeshed to edges of 200 has "
+                       "a degenerate or non-manifold triangle") as error:
+        remesh(V, F, panel_size=2000.0)
+    assert "face 7" not in str(error.value) and "vertex" not in str(error.value)

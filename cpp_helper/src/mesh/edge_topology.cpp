@@ -23,7 +23,7 @@ int third_vertex(const Faces& F, int f, int corner) { return F(f, (corner + 2) %
 
 }  // namespace
 
-EdgeTopology edge_topology(const Faces& F, int vertex_count) {
+EdgeTopology edge_topology(const Faces& F, int vertex_count, const FaceIds& ids) {
   const int m = static_cast<int>(F.rows());
   // Bucket the 3m half-edges by min(from, to): counting sort into CSR arrays.
   std::vector<int> start(static_cast<size_t>(vertex_count) + 1, 0);
@@ -59,7 +59,7 @@ EdgeTopology edge_topology(const Faces& F, int vertex_count) {
             const HalfEdge &a = bucket[same[p]], &b = bucket[same[q]];
             if (third_vertex(F, a.face, a.corner) == third_vertex(F, b.face, b.corner)) {
               std::ostringstream s;
-              s << "faces " << a.face << " and " << b.face
+              s << "faces " << face_id(ids, a.face) << " and " << face_id(ids, b.face)
                 << " are duplicates (both use vertices " << a.from << ", " << a.to << ", "
                 << third_vertex(F, a.face, a.corner) << ")";
               throw InvalidMeshError(s.str());
@@ -69,14 +69,19 @@ EdgeTopology edge_topology(const Faces& F, int vertex_count) {
           std::ostringstream s;
           s << "non-manifold " << edge_name(h.from, h.to) << ": shared by " << same.size()
             << " faces (";
-          for (size_t p = 0; p < same.size(); ++p) s << (p ? ", " : "") << bucket[same[p]].face;
+          std::vector<int> faces;
+          for (int j : same) faces.push_back(face_id(ids, bucket[j].face));
+          std::sort(faces.begin(), faces.end());
+          faces.erase(std::unique(faces.begin(), faces.end()), faces.end());
+          for (size_t p = 0; p < faces.size(); ++p) s << (p ? ", " : "") << faces[p];
           s << "); every edge may belong to at most two faces";
           throw InvalidMeshError(s.str());
         }
         const HalfEdge &a = bucket[same[0]], &b = bucket[same[1]];
         if (a.from == b.from) {
           std::ostringstream s;
-          s << "inconsistent orientation: faces " << a.face << " and " << b.face
+          s << "inconsistent orientation: faces " << face_id(ids, a.face) << " and "
+            << face_id(ids, b.face)
             << " both traverse " << edge_name(a.from, a.to)
             << " in the same direction: one of them is flipped; orient all faces consistently";
           throw InvalidMeshError(s.str());

@@ -55,14 +55,18 @@ MeshData read_mesh(const std::string& path) {
     if (polygons.corner_count(f) > 3) ++data.triangulated_polygons;
   }
   data.F.resize(static_cast<Eigen::Index>(triangles), 3);
+  FaceIds polygon_of;  // the messages name the file's faces, not the triangles
+  if (data.triangulated_polygons > 0) polygon_of.reserve(triangles);
   Eigen::Index t = 0;
   for (int f = 0; f < polygons.face_count(); ++f) {
     const int* corner = polygons.index.data() + polygons.start[f];
-    for (int k = 1; k + 1 < polygons.corner_count(f); ++k)
+    for (int k = 1; k + 1 < polygons.corner_count(f); ++k) {
       data.F.row(t++) << corner[0], corner[k], corner[k + 1];
+      if (data.triangulated_polygons > 0) polygon_of.push_back(f);
+    }
   }
   try {
-    validate_mesh(data.V, data.F);
+    validate_mesh(data.V, data.F, polygon_of);
   } catch (const InvalidMeshError& e) {
     throw InvalidMeshError("'" + path + "': " + e.what());
   }

@@ -16,7 +16,8 @@ constexpr size_t kListedFaces = 8;  // per fan, in the message
 
 // Throws InvalidMeshError for the first vertex whose faces are not one fan: a fan is what
 // turning around the vertex across the edges that contain it reaches from one face.
-void check_vertex_fans(const Faces& F, const EdgeTopology& topology, int vertex_count) {
+void check_vertex_fans(const Faces& F, const EdgeTopology& topology, int vertex_count,
+                       const FaceIds& ids) {
   const VertexFaces around = vertex_faces(F, vertex_count);
   std::vector<int> reached_at(static_cast<size_t>(F.rows()), -1);  // the vertex last turned about
   std::vector<int> fan;
@@ -54,7 +55,9 @@ void check_vertex_fans(const Faces& F, const EdgeTopology& topology, int vertex_
     s << "non-manifold vertex " << v << ": its faces form " << fans.size()
       << " fans that meet only at this vertex (faces ";
     for (size_t i = 0; i < fans.size(); ++i) {
+      for (int& f : fans[i]) f = face_id(ids, f);
       std::sort(fans[i].begin(), fans[i].end());
+      fans[i].erase(std::unique(fans[i].begin(), fans[i].end()), fans[i].end());
       s << (i ? "; " : "");
       for (size_t j = 0; j < std::min(fans[i].size(), kListedFaces); ++j)
         s << (j ? ", " : "") << fans[i][j];
@@ -67,7 +70,7 @@ void check_vertex_fans(const Faces& F, const EdgeTopology& topology, int vertex_
 
 }  // namespace
 
-EdgeTopology validate_mesh(const Vertices& V, const Faces& F) {
+EdgeTopology validate_mesh(const Vertices& V, const Faces& F, const FaceIds& ids) {
   const Eigen::Index n = V.rows(), m = F.rows();
   if (n == 0) throw InvalidMeshError("the mesh has no vertices");
   if (m == 0) throw InvalidMeshError("the mesh has no faces");
@@ -82,7 +85,7 @@ EdgeTopology validate_mesh(const Vertices& V, const Faces& F) {
       const int i = F(f, c);
       if (i < 0 || i >= n) {
         std::ostringstream s;
-        s << "face " << f << " refers to vertex " << i << ", but the mesh has " << n
+        s << "face " << face_id(ids, static_cast<int>(f)) << " refers to vertex " << i << ", but the mesh has " << n
           << " vertices (valid indices 0.." << n - 1 << ")";
         throw InvalidMeshError(s.str());
       }
@@ -90,7 +93,8 @@ EdgeTopology validate_mesh(const Vertices& V, const Faces& F) {
     const int a = F(f, 0), b = F(f, 1), c = F(f, 2);
     if (a == b || b == c || c == a) {
       std::ostringstream s;
-      s << "face " << f << " uses a vertex twice (" << a << ", " << b << ", " << c << ")";
+      s << "face " << face_id(ids, static_cast<int>(f)) << " uses a vertex twice (" << a << ", "
+        << b << ", " << c << ")";
       throw InvalidMeshError(s.str());
     }
     // In units of the face's own size, so that neither 1e-84 nor 1e156 under- or overflows.
@@ -106,13 +110,14 @@ EdgeTopology validate_mesh(const Vertices& V, const Faces& F) {
         std::max({e0.squaredNorm(), e1.squaredNorm(), e2.squaredNorm()});
     if (!(size > 0 && std::isfinite(size) && e0.cross(e1).norm() > 1e-12 * longest2)) {
       std::ostringstream s;
-      s << "face " << f << " (vertices " << a << ", " << b << ", " << c
-        << ") is degenerate: its corners are collinear or coincide";
+      s << "face " << face_id(ids, static_cast<int>(f))
+        << (ids.empty() ? " (vertices " : " (its fan triangle of vertices ") << a << ", " << b
+        << ", " << c << ") is degenerate: its corners are collinear or coincide";
       throw InvalidMeshError(s.str());
     }
   }
-  EdgeTopology topology = edge_topology(F, static_cast<int>(n));
-  check_vertex_fans(F, topology, static_cast<int>(n));
+  EdgeTopology topology = edge_topology(F, static_cast<int>(n), ids);
+  check_vertex_fans(F, topology, static_cast<int>(n), ids);
   return topology;
 }
 
