@@ -59,12 +59,14 @@ def default_panel_size(V, F, panel_count=DEFAULT_PANEL_COUNT):
 
 # The most triangles convert takes. The remesh works at the resolution of a fine input
 # (it is its own reference surface) and the self-support check of the shell on all of it,
-# both growing faster than linearly (docs/benchmarks/convert.md: time ~ faces^1.2 to 1.5):
-# at 200,000 triangles a convert took 119 s of CPU and 0.9 GB (L-shape, AMD EPYC, 2 cores),
-# at 1e6 it ran over 20 minutes and 3.7 GB into the remesh. Within this limit a convert
-# stays within about 5 minutes and 4 GB on such a machine; a finer mesh is refused before the
-# remesh, with a ResourceLimitError saying how to coarsen it (a few triangles per panel are
-# enough: the reference surface is refined where it is coarse).
+# both growing faster than linearly (docs/benchmarks/convert.md: time ~ faces^1.2 to 1.7).
+# Measured (AMD EPYC, 2 cores): at 200,000 triangles a convert took 119 s of CPU and 0.9 GB
+# (L-shape; 73 s of it in the three self-support checks); the 998,611-triangle dome peaked
+# at 3.7 GB in the remesh and was still in the self-support check of the shell when stopped
+# after 20 minutes (106 s of CPU until then, at nice 19 on a loaded machine). Within this
+# limit a convert stays within about 5 minutes and 4 GB on such a machine; a finer mesh is
+# refused before the remesh, with a ResourceLimitError saying how to coarsen it (a few
+# triangles per panel are enough: the reference surface is refined where it is coarse).
 MAX_INPUT_FACES = 300_000
 
 # The spans convert accepts, in mm: a glass shell is metres to a few hundred metres across;

@@ -206,15 +206,16 @@ py::dict validate(const py::array& V_in, const py::array& F_in) {
 
 py::tuple remesh_isotropically(const py::array& V_in, const py::array& F_in,
                                 double target_edge_length, int iterations,
-                                long long max_faces, const py::object& progress,
-                                double progress_interval) {
+                                long long max_faces, long long max_peak_faces,
+                                const py::object& progress, double progress_interval) {
   const TriangleArrays mesh = triangles_from(V_in, F_in);
   PythonProgress reporter(progress, "isotropic remeshing", progress_interval);
   IsotropicRemesh out;
   reporter.run([&](const Progress& p) {
     py::gil_scoped_release release;
     p.report(0.0);  // a cancel asked for before the call stops it before any work
-    out = isotropic_remesh(mesh.V, mesh.F, target_edge_length, iterations, max_faces, p);
+    out = isotropic_remesh(mesh.V, mesh.F, target_edge_length, iterations, max_faces,
+                           max_peak_faces, p);
     p.finish();
   });
   return py::make_tuple(out.V, out.F, out.origin_face);
@@ -716,7 +717,8 @@ PYBIND11_MODULE(_sspq, m) {
         "Per-face principal curvatures: (k1, k2, d1, d2, support), k1 <= k2, C dr = dn.");
   m.def("isotropic_remesh", &remesh_isotropically, py::arg("V"), py::arg("F"),
         py::arg("target_edge_length"), py::arg("iterations") = 5,
-        py::arg("max_faces") = 2000000, py::arg("progress") = py::none(),
+        py::arg("max_faces") = 2000000, py::arg("max_peak_faces") = 500000,
+        py::arg("progress") = py::none(),
         py::arg("progress_interval") = kProgressInterval,
         with_progress(
             "CGAL's isotropic remeshing to the target edge length (unit of V): (V, F, "
@@ -724,8 +726,9 @@ PYBIND11_MODULE(_sspq, m) {
             "vertices on the input surface, boundary split to the target and then kept on "
             "the input's boundary polyline. Raises InvalidMeshError for a bad mesh or "
             "parameter, ResourceLimitError when the estimated size "
-            "(isotropic_remesh_size) or the mesh after an iteration exceeds max_faces "
-            "faces; progress is told after each iteration.")
+            "(isotropic_remesh_size: faces, or peak_faces against max_peak_faces) or the "
+            "mesh after an iteration exceeds max_faces faces; progress is told after each "
+            "iteration.")
             .c_str());
   m.def("isotropic_remesh_size", &remesh_size, py::arg("V"), py::arg("F"),
         py::arg("target_edge_length"),

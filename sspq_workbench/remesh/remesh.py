@@ -47,7 +47,8 @@ slivers_removed and slivers_left (boundary_cleanup: trimmed panels narrower than
 Errors: ParameterisationError for a panel size the shell cannot hold (larger than half its
 extent, so small that it would make more than MAX_PANELS panels, or no interior quad comes
 out); ResourceLimitError when the input would have to be remeshed to more than
-MAX_REMESHED_FACES triangles (at the end or on the way: helper.isotropic_remesh_size), a degenerate field, or a map whose remaining fold-overs make the panel mesh
+MAX_REMESHED_FACES triangles, or its long edges split into more than MAX_SPLIT_FACES
+(helper.isotropic_remesh_size), a degenerate field, or a map whose remaining fold-overs make the panel mesh
 non-manifold even with plain MIQ; InvalidMeshError for a bad
 mesh; ValueError for a bad parameter. Nothing partial is returned.
 """
@@ -76,12 +77,16 @@ MAX_SLIVER_SHARE = 0.01     # an input with more slivers than this share is badl
 MAX_REMESH_EDGE_RATIO = 10.0  # remeshed to their own resolution, but not below panel_size / this
 MAX_FOLDED_SHARE = 1e-3     # more triangles left folded than this share: try plain MIQ
 # CGAL's isotropic remeshing of the input: a fixed number of iterations (progress and a
-# chance to cancel after each), and at most this many faces, estimated before it starts (at
-# the end, and on the way: a needle's long edges are split to the target first) and checked
-# after each iteration; a larger remesh would take many minutes and gigabytes (CGAL's
-# Surface_mesh and the map after it), and is refused with ResourceLimitError.
+# chance to cancel after each), and at most MAX_REMESHED_FACES faces, estimated before it
+# starts and checked after each iteration (a larger remesh would take many minutes and
+# gigabytes: CGAL's Surface_mesh and the map after it), and at most MAX_SPLIT_FACES after
+# the first split of the input's long edges (needles; a healthy mesh makes fewer there than
+# at the end): CGAL spends about 100 times longer per face on needles, e.g. a 10,000-triangle
+# fan, 1.2 million faces after the split, took 40 to 110 s of CPU, the test dome with one
+# vertex 1e6 up, 1.6 million, over 200 s (AMD EPYC, loaded). Beyond either: ResourceLimitError.
 REMESH_ITERATIONS = 5
 MAX_REMESHED_FACES = 2_000_000
+MAX_SPLIT_FACES = 500_000
 # The most panels a remesh makes: about area / panel_size^2 is estimated before any work,
 # so that a panel size far too small for the shell (or coordinates of 1e300, whose area
 # overflows) is refused at once instead of running for hours. A glazed shell has hundreds
@@ -300,7 +305,8 @@ def remesh(V, F=None, panel_size=None, field="conjugate", eps=DEFAULT_EPS,
                 with reporting(progress) as report:
                     V1, F1, remeshed_origin = helper.isotropic_remesh(
                         reference.V, reference.F, target_edge, iterations=REMESH_ITERATIONS,
-                        max_faces=MAX_REMESHED_FACES, progress=report)
+                        max_faces=MAX_REMESHED_FACES, max_peak_faces=MAX_SPLIT_FACES,
+                        progress=report)
                 origin = remeshed_origin if origin is None else origin[remeshed_origin]
             except ResourceLimitError as exc:
                 raise ResourceLimitError(

@@ -16,6 +16,8 @@ Groups:
   1e300) for each public function on a good mesh.
 - scale/<function>: a healthy dome scaled by 1e-84, 1e156, (1e6, 1, 1), with one vertex
   moved by 1e6.
+- shape/<function>: badly shaped meshes that are valid: a 40 x 40 grid of 100:1 slivers, a
+  fan of 10,000 triangles around one vertex.
 """
 
 import struct
@@ -262,6 +264,7 @@ FACE_MUTATIONS = ("index 2^32", "index 2^31", "index -1", "index n", "float inte
                   "repeated vertex", "unused vertex", "non-manifold edge")
 SCALE_MUTATIONS = ("scale 1e-84", "scale 1e156", "scale 1e100", "scale (1e6, 1, 1)",
                    "one vertex moved by 1e6", "scale 1e-6")
+SHAPES = ("sliver grid 40 x 40", "fan of 10000 triangles")
 FUNCTIONS = ("curvature", "conjugate_field", "check_self_supporting", "remesh", "planarize",
              "fabricate", "convert", "write_mesh", "polygon_mesh")
 PARAMETERS = {
@@ -309,6 +312,12 @@ def api_cases():
             cases.append(Case(f"{function}: {mutation}", f"scale/{function}", f"api:{function}",
                               args={"vertices": mutation},
                               heavy=function in HEAVY_FUNCTIONS))
+    for function in ("curvature", "conjugate_field", "check_self_supporting", "remesh"):
+        for shape in SHAPES:
+            # The fan is heavy for every function: minutes, not seconds (docs/robustness.md).
+            cases.append(Case(f"{function}: {shape}", f"shape/{function}", f"api:{function}",
+                              args={"shape": shape},
+                              heavy=function in HEAVY_FUNCTIONS or shape.startswith("fan")))
     cli = [("cli:convert", "--split-distance 1e-9"), ("cli:convert", "--tolerance 1e-300"),
            ("cli:convert", "--panel-size nan"), ("cli:convert", "--panel-size 1e300"),
            ("cli:check", "--supports-file huge"), ("cli:check", "--supports-file empty"),
@@ -341,6 +350,6 @@ def fast_subset(cases):
             chosen.append(i)
         elif case.heavy:
             continue
-        elif case.group.startswith(("scale/", "cli/")) or i % 4 == 0:
+        elif case.group.startswith(("scale/", "shape/", "cli/")) or i % 4 == 0:
             chosen.append(i)
     return chosen

@@ -29,6 +29,7 @@ import cases as corpus  # noqa: E402
 # dataclasses): not counted as non-finite output.
 MAY_BE_NAN = {"height_correction", "face_differential_stress", "sigma_D", "theta",
               "deviation_before_mm",
+              "gamma_interior",   # remesh measures: NaN without an interior quad
               # infinite when given so: split_distance=inf means "never split"
               "split_distance", "split_distance_mm"}
 
@@ -151,6 +152,26 @@ def mutate_vertices(V, mutation):
     return W
 
 
+def shaped_mesh(shape):
+    """(V, F) of one of cases.SHAPES."""
+    if shape == "sliver grid 40 x 40":
+        n = 40
+        x, y = np.meshgrid(np.linspace(0, 10000.0, n + 1), np.linspace(0, 100.0, n + 1))
+        V = np.column_stack([x.ravel(), y.ravel(), 100.0 * np.sin(x.ravel() / 3000.0)])
+        a = (np.arange(n)[:, None] * (n + 1) + np.arange(n)[None, :]).ravel()
+        F = np.concatenate([np.column_stack([a, a + 1, a + n + 2]),
+                            np.column_stack([a, a + n + 2, a + n + 1])])
+        return V, F
+    if shape == "fan of 10000 triangles":
+        k = 10000
+        t = 2 * np.pi * np.arange(k) / k
+        V = np.vstack([[0.0, 0.0, 1000.0],
+                       np.column_stack([5000 * np.cos(t), 5000 * np.sin(t), np.zeros(k)])])
+        i = np.arange(k)
+        return V, np.column_stack([np.zeros(k, dtype=np.int64), 1 + i, 1 + (i + 1) % k])
+    raise KeyError(shape)
+
+
 def mutate_faces(F, V, mutation):
     G = F.copy()
     n = len(V)
@@ -227,7 +248,7 @@ def parameter_value(parameter, text, V):
 def run_api(function, args, tmp):
     import sspq_workbench as sspq
 
-    V, F = base_mesh()
+    V, F = shaped_mesh(args["shape"]) if "shape" in args else base_mesh()
     if "vertices" in args:
         V = mutate_vertices(V, args["vertices"])
     if "faces" in args:

@@ -15,7 +15,7 @@ from sspq_workbench._native import helper
 from sspq_workbench.convert import default_panel_size
 from sspq_workbench.errors import Cancelled, ParameterisationError, ResourceLimitError
 from sspq_workbench.progress import CallbackProgress
-from sspq_workbench.remesh.remesh import MAX_REMESHED_FACES, remesh
+from sspq_workbench.remesh.remesh import MAX_SPLIT_FACES, remesh
 
 
 def dome():
@@ -92,9 +92,10 @@ def test_the_stretched_dome_is_refused_before_the_remesh():
     V, F = dome()
     V = V * [1e6, 1.0, 1.0]
     h = default_panel_size(V, F)
-    with pytest.raises(ResourceLimitError, match="after splitting the long edges") as error:
+    with pytest.raises(ResourceLimitError, match="would first split the input's long edges "
+                       r"into about 6.[34]\d*e[+]07 faces") as error:
         remesh(V, F, panel_size=h)
-    assert f"{MAX_REMESHED_FACES}" in str(error.value) and "panel size" in str(error.value)
+    assert f"{MAX_SPLIT_FACES}" in str(error.value) and "panel size" in str(error.value)
     # at a panel size that would make 2e7 panels it is refused even earlier
     with pytest.raises(ParameterisationError, match="panels"):
         remesh(V, F, panel_size=2000.0)
@@ -106,16 +107,24 @@ def test_a_panel_size_that_would_need_millions_of_triangles_is_refused_at_once()
         remesh(V, F, panel_size=10.0)  # 10 m dome, 10 mm panels: ~20 million triangles
 
 
-@pytest.mark.parametrize("shape", (dome_with_a_spike, fan))
-def test_a_needle_or_fan_input_is_remeshed_within_the_limit_and_can_be_cancelled(shape):
-    # Both are remeshed (the spike as a coarse input, the fan as a badly shaped one) within
-    # the size limit, but CGAL takes 1000 times longer per face on them than on a healthy
-    # mesh (15 s and 40 to 110 s of CPU, AMD EPYC): the remesh must be cancellable.
-    V, F = shape()
+def test_the_dome_with_a_spike_is_remeshed_within_the_limits_and_can_be_cancelled():
+    # Remeshed as a coarse input (mean edge 1359 mm against 1793 mm panels): 18,700 faces
+    # expected, 276,000 after the first split, within both limits; but CGAL takes about
+    # 1 ms per face on its needles (15 s of CPU, AMD EPYC), so the remesh must be cancellable.
+    V, F = dome_with_a_spike()
     progress, shown = cancel_on_the_remeshes_first_report()
     with pytest.raises(Cancelled, match="during refine"):
         remesh(V, F, panel_size=default_panel_size(V, F), progress=progress)
     assert shown.count("refine") == 2 and "field" not in shown
+
+
+def test_the_fan_is_refused_before_the_remesh():
+    # 10,000 triangles around one vertex, refined twice by Loop: its 40,000 spokes would be
+    # split into 1.9 million faces first (the issue: a hang; 40 to 110 s of CPU in CGAL here).
+    V, F = fan()
+    with pytest.raises(ResourceLimitError,
+                       match=r"long edges into about 1.[89]\d*e[+]06 faces"):
+        remesh(V, F, panel_size=default_panel_size(V, F))
 
 
 def test_the_sliver_grid_is_remeshed():

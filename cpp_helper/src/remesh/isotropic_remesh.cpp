@@ -70,7 +70,7 @@ IsotropicRemeshSize isotropic_remesh_size(const Vertices& V, const Faces& F,
 
 IsotropicRemesh isotropic_remesh(const Vertices& V, const Faces& F, double target_edge_length,
                                  int iterations, long long max_faces,
-                                 const Progress& progress) {
+                                 long long max_peak_faces, const Progress& progress) {
   const EdgeTopology topology = validate_mesh(V, F);
   if (!(std::isfinite(target_edge_length) && target_edge_length > 0.0))
     throw InvalidMeshError("isotropic remeshing: the target edge length must be a positive "
@@ -78,13 +78,17 @@ IsotropicRemesh isotropic_remesh(const Vertices& V, const Faces& F, double targe
   if (iterations < 1)
     throw InvalidMeshError("isotropic remeshing: at least one iteration is needed");
   const IsotropicRemeshSize size = estimate(V, F, topology, target_edge_length);
-  const double limit = static_cast<double>(max_faces);
-  if (!(size.faces <= limit && size.peak_faces <= limit))
+  if (!(size.faces <= static_cast<double>(max_faces)))
+    throw ResourceLimitError("isotropic remeshing to an edge length of " +
+                             rounded(target_edge_length) + " would make about " +
+                             rounded(size.faces) + " faces, more than the limit of " +
+                             std::to_string(max_faces));
+  if (!(size.peak_faces <= static_cast<double>(max_peak_faces)))
     throw ResourceLimitError(
         "isotropic remeshing to an edge length of " + rounded(target_edge_length) +
-        " would make about " + rounded(size.faces) + " faces (" + rounded(size.peak_faces) +
-        " after splitting the long edges), more than the limit of " +
-        std::to_string(max_faces));
+        " would first split the input's long edges into about " + rounded(size.peak_faces) +
+        " faces (needles: edges far longer than the triangles are wide), more than the limit "
+        "of " + std::to_string(max_peak_faces));
 
   Mesh mesh;
   std::vector<Mesh::Vertex_index> vertex(V.rows());

@@ -5,7 +5,9 @@
 //
 // Input:  V (n x 3), F (m x 3), checked by validate_mesh (length unit L, FreeCAD: mm);
 //         target_edge_length (L, > 0); iterations (>= 1); max_faces, the most faces the
-//         mesh may have, at the end or on the way; a Progress, told after each iteration.
+//         mesh may have at the end or after an iteration; max_peak_faces, the most it may
+//         have after the first split of the long edges (needles: see below); a Progress,
+//         told after each iteration.
 // Output: the new (V, F), counter-clockwise like the input, and per new face the input
 //         face nearest its centroid (origin_face), to carry per-face data over. Interior
 //         vertices are projected onto the input surface; the boundary is first split to the
@@ -13,11 +15,14 @@
 //         every boundary vertex lies on the input's boundary polyline and every input
 //         boundary vertex is kept.
 // Bounded work: the size is estimated before anything is built (isotropic_remesh_size) and
-// a remesh that would exceed max_faces is refused; the iterations run one at a time, each
+// a remesh whose faces would exceed max_faces, or whose peak_faces max_peak_faces, is
+// refused (on a healthy mesh the first split makes fewer faces than the end; where it makes
+// far more, the input's long edges are needles, on which CGAL then spends about 100 times
+// longer per face collapsing them again); the iterations run one at a time, each
 // followed by a progress report (a cancel stops the remesh there) and a check of the face
 // count.
 // Throws InvalidMeshError for a bad mesh or parameter, ResourceLimitError for a remesh that
-// would exceed max_faces, Cancelled when the progress callback asks to stop.
+// would exceed a limit, Cancelled when the progress callback asks to stop.
 #pragma once
 #include "progress_callback.h"
 #include "triangle_mesh.h"
@@ -47,6 +52,7 @@ IsotropicRemeshSize isotropic_remesh_size(const Vertices& V, const Faces& F,
 
 IsotropicRemesh isotropic_remesh(const Vertices& V, const Faces& F, double target_edge_length,
                                  int iterations, long long max_faces,
+                                 long long max_peak_faces,
                                  const Progress& progress = Progress());
 
 }  // namespace sspq
