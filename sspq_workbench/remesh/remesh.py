@@ -46,11 +46,13 @@ flipped_faces (triangles with non-positive (s, t) area left after the repair), s
 slivers_removed and slivers_left (boundary_cleanup: trimmed panels narrower than h / 3).
 Errors: ParameterisationError for a panel size the shell cannot hold (larger than half its
 extent, so small that it would make more than MAX_PANELS panels, or no interior quad comes
-out); ResourceLimitError when the input would have to be remeshed to more than
-MAX_REMESHED_FACES triangles, or its long edges split into more than MAX_SPLIT_FACES
-(helper.isotropic_remesh_size), a degenerate field, or a map whose remaining fold-overs make the panel mesh
-non-manifold even with plain MIQ; InvalidMeshError for a bad
-mesh; ValueError for a bad parameter. Nothing partial is returned.
+out), a degenerate field, a map whose remaining fold-overs make the panel mesh non-manifold
+even with plain MIQ, or an invalid triangle mesh made here from a valid input (named without
+its faces, which are not the user's); ResourceLimitError when the input would have to be
+remeshed to more than MAX_REMESHED_FACES triangles, or its long edges split into more than
+MAX_SPLIT_FACES (helper.isotropic_remesh_size); InvalidMeshError for a bad mesh;
+ValueError for a bad parameter; Cancelled when the progress asks. Nothing partial is
+returned.
 """
 
 import math
