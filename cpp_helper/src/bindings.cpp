@@ -206,14 +206,35 @@ py::dict validate(const py::array& V_in, const py::array& F_in) {
 
 py::tuple remesh_isotropically(const py::array& V_in, const py::array& F_in,
                                 double target_edge_length, int iterations,
-                                long long max_faces) {
+                                long long max_faces, long long max_peak_faces,
+                                const py::object& progress, double progress_interval) {
   const TriangleArrays mesh = triangles_from(V_in, F_in);
+  PythonProgress reporter(progress, "isotropic remeshing", progress_interval);
   IsotropicRemesh out;
+  reporter.run([&](const Progress& p) {
+    py::gil_scoped_release release;
+    p.report(0.0);  // a cancel asked for before the call stops it before any work
+    out = isotropic_remesh(mesh.V, mesh.F, target_edge_length, iterations, max_faces,
+                           max_peak_faces, p);
+    p.finish();
+  });
+  return py::make_tuple(out.V, out.F, out.origin_face);
+}
+
+py::dict remesh_size(const py::array& V_in, const py::array& F_in, double target_edge_length) {
+  if (!(std::isfinite(target_edge_length) && target_edge_length > 0.0))
+    throw std::invalid_argument("the target edge length must be a positive number, got " +
+                                std::to_string(target_edge_length));
+  const TriangleArrays mesh = triangles_from(V_in, F_in);
+  IsotropicRemeshSize size;
   {
     py::gil_scoped_release release;
-    out = isotropic_remesh(mesh.V, mesh.F, target_edge_length, iterations, max_faces);
+    size = isotropic_remesh_size(mesh.V, mesh.F, target_edge_length);
   }
-  return py::make_tuple(out.V, out.F, out.origin_face);
+  py::dict d;
+  d["faces"] = size.faces;
+  d["peak_faces"] = size.peak_faces;
+  return d;
 }
 
 py::tuple read_mesh_file(const std::string& path) {
@@ -489,13 +510,15 @@ py::dict planarize(const py::array& V_in, const py::array& start, const py::arra
                    const py::array& reference_V, const py::array& reference_F,
                    double tolerance, int max_iterations, double planarity_weight,
                    double closeness_weight, double boundary_weight, double fairness_weight,
-                   double position_weight, int history, const py::object& progress,
+                   double position_weight, int history, double distance_slack,
+                   double boundary_slack, const py::object& progress,
                    double progress_interval) {
   const PolygonMesh mesh = polygon_mesh_from(V_in, start, index);
   const TriangleArrays reference_mesh = triangles_from(reference_V, reference_F);
   const PlanarizeParameters parameters{tolerance,       max_iterations,  planarity_weight,
                                        closeness_weight, boundary_weight, fairness_weight,
-                                       position_weight, history};
+                                       position_weight, history,         distance_slack,
+                                       boundary_slack};
   PythonProgress reporter(progress, "planarisation", progress_interval);
   PlanarizeResult result;
   reporter.run([&](const Progress& p) {
@@ -672,6 +695,8 @@ PYBIND11_MODULE(_sspq, m) {
       raise(mesh_io, e.what());
     } catch (const Cancelled& e) {
       raise(cancelled, e.what());
+    } catch (const ResourceLimitError& e) {
+      raise(out_of_memory, e.what());
     } catch (const std::bad_alloc&) {
       raise(out_of_memory, "the helper ran out of memory: the input is too large for the "
                            "memory available to this process");
@@ -694,11 +719,24 @@ PYBIND11_MODULE(_sspq, m) {
         "Per-face principal curvatures: (k1, k2, d1, d2, support), k1 <= k2, C dr = dn.");
   m.def("isotropic_remesh", &remesh_isotropically, py::arg("V"), py::arg("F"),
         py::arg("target_edge_length"), py::arg("iterations") = 5,
-        py::arg("max_faces") = 2000000,
-        "CGAL's isotropic remeshing to the target edge length (unit of V): (V, F, "
-        "origin_face: per new face the input face nearest its centroid). Interior "
-        "vertices on the input surface, boundary split to the target and then kept on the "
-        "input's boundary polyline. Raises InvalidMeshError for a bad mesh or parameter.");
+        py::arg("max_faces") = 2000000, py::arg("max_peak_faces") = 500000,
+        py::arg("progress") = py::none(),
+        py::arg("progress_interval") = kProgressInterval,
+        with_progress(
+            "CGAL's isotropic remeshing to the target edge length (unit of V): (V, F, "
+            "origin_face: per new face the input face nearest its centroid). Interior "
+            "vertices on the input surface, boundary split to the target and then kept on "
+            "the input's boundary polyline. Raises InvalidMeshError for a bad mesh or "
+            "parameter, ResourceLimitError when the estimated size "
+            "(isotropic_remesh_size: faces, or peak_faces against max_peak_faces) or the "
+            "mesh after an iteration exceeds max_faces faces; progress is told after each "
+            "iteration.")
+            .c_str());
+  m.def("isotropic_remesh_size", &remesh_size, py::arg("V"), py::arg("F"),
+        py::arg("target_edge_length"),
+        "The estimated size of isotropic_remesh (faces, as floats): {'faces': at the end "
+        "(area over an equilateral triangle of the target, plus the kept boundary "
+        "vertices), 'peak_faces': after the long edges are split to 4/3 of the target}.");
   m.def("read_mesh", &read_mesh_file, py::arg("path"),
         "Reads OBJ/PLY/OFF/STL: (V, F, number of polygons that were triangulated).");
   m.def("write_mesh", &write_mesh_file, py::arg("path"), py::arg("V"), py::arg("F"),
@@ -737,12 +775,13 @@ PYBIND11_MODULE(_sspq, m) {
         py::arg("reference_V"), py::arg("reference_F"), py::arg("tolerance"),
         py::arg("max_iterations"), py::arg("planarity_weight"), py::arg("closeness_weight"),
         py::arg("boundary_weight"), py::arg("fairness_weight"),
-        py::arg("position_weight"), py::arg("history"), py::arg("progress") = py::none(),
+        py::arg("position_weight"), py::arg("history"), py::arg("distance_slack") = 0.0,
+        py::arg("boundary_slack") = 0.0, py::arg("progress") = py::none(),
         py::arg("progress_interval") = kProgressInterval,
         with_progress(
             "Planarises a polygon mesh (V, face offsets, corner indices) near the triangle "
-            "surface (reference_V, reference_F): dict with V and, per iteration (0: the "
-            "input), max_deviation, mean_distance, max_distance (length unit of V) and "
+            "surface (reference_V, reference_F; closeness pulls only beyond distance_slack "
+            "from it, the boundary beyond boundary_slack): dict with V and, per iteration (0: the input), max_deviation, mean_distance, max_distance (length unit of V) and "
             "planarity_weight; stop_reason ('tolerance', 'stalled': no progress at the "
             "largest planarity weight, 'folding': the next step would have folded a face, "
             "'iteration limit'); held_boundary (n,) bool: the vertices kept on the "

@@ -7,7 +7,7 @@ import numpy as np
 import pytest
 
 import sspq_workbench as sspq
-from lifted_quad_grids import grid_triangles, lifted_quad_grid, perturb, quad_grid
+from lifted_quad_grids import folded_sliver, grid_triangles, lifted_quad_grid, perturb, quad_grid
 from sspq_workbench.fabrication.fabrication import fabricate
 from sspq_workbench.fabrication.panel_export import ASSEMBLY_NAME, export_step, step_product_names
 from sspq_workbench.fabrication.panel_geometry import (panel_cuts, panel_names, panel_outlines,
@@ -16,7 +16,8 @@ from sspq_workbench.fabrication.panel_solids import panel_solids
 from sspq_workbench.fabrication.planarize import planarize
 from sspq_workbench.freecad.panel_object import PROXY_TYPE, input_quads, output_quads
 from sspq_workbench.freecad.panels import face_colors, make_panels, make_report_spreadsheet
-from sspq_workbench.mesh.freecad_mesh import add_mesh_object
+from sspq_workbench.mesh.freecad_mesh import add_mesh_object, mesh_to_arrays
+from sspq_workbench.mesh.reference_surface import reference_surface
 
 
 @pytest.fixture(scope="module")
@@ -78,10 +79,11 @@ def test_panel_solids_lie_on_the_panel_planes(freecad, dome_case):
 @pytest.mark.parametrize("gap", [0.0, 10.0])
 def test_neighbouring_panel_solids_never_overlap(freecad, dome_case, gap):
     # OCCT's boolean common of every pair of neighbouring solids has no volume, on the
-    # dome's panels (folded 3 to 6 degrees at the joints) with 40 mm glass and on two
-    # panels folded 30 degrees.
+    # dome's panels (folded 3 to 6 degrees at the joints) with 40 mm glass, on two
+    # panels folded 30 degrees and on a sliver cut square beside its neighbour (flush at a
+    # gap: its neighbour keeps its half).
     quads, V, F = dome_case
-    for mesh in (quads, folded_pair(30.0)):
+    for mesh in (quads, folded_pair(30.0), folded_sliver(12.0)):
         planes = panel_planes(mesh)
         cuts = panel_cuts(mesh, planes, gap=gap, thickness=40.0)
         solids = panel_solids(planes, cuts)
@@ -89,10 +91,12 @@ def test_neighbouring_panel_solids_never_overlap(freecad, dome_case, gap):
             np.repeat(np.arange(mesh.face_count), mesh.corner_counts()), cuts.neighbour)
             if g >= 0}
         assert len(pairs) >= 1
+        flush = {int(name[1:]) for name in cuts.flush_panels}
         for f, g in sorted(pairs):
             assert solids[f].common(solids[g]).Volume < 1e-6, (f, g)
             if gap > 0:
-                assert solids[f].distToShape(solids[g])[0] >= gap * 0.999
+                width = gap / 2 if flush & {f, g} else gap
+                assert solids[f].distToShape(solids[g])[0] >= width * 0.999
 
 
 def folded_pair(fold_deg):
@@ -113,11 +117,14 @@ def test_panel_object_recomputes_and_survives_save(freecad, doc, dome_case, tmp_
     assert "reached the tolerance" in obj.Status
     assert obj.PanelNames == panel_names(quads.face_count)
     np.testing.assert_array_equal(input_quads(obj).V, quads.V)
-    # The default limit (span / 500 = 20 mm) splits the panels whose planar corners would
-    # end farther from the shell; raising it again brings the quads back.
-    obj.SplitDistance = 0.0
+    # A limit of 10 mm (half the default span / 500, within which these panels stay)
+    # splits the panels whose planar corners would end farther from the shell; raising it
+    # again brings the quads back.
+    obj.SplitDistance = 10.0
     doc.recompute()
-    split = planarize(quads, V, F, tolerance=0.5)
+    # The object's reference: the smooth surface of the shell as FreeCAD stores it (float32).
+    reference = reference_surface(*mesh_to_arrays(shell), float(np.median(quads.edge_lengths())))
+    split = planarize(quads, reference.V, reference.F, tolerance=0.5, split_distance=10.0)
     assert 0 < len(split.split_faces) and "split into triangles" in obj.Status
     assert len(obj.Shape.Solids) == len(obj.PanelNames) == split.mesh.face_count
     assert output_quads(obj).faces() == split.mesh.faces()

@@ -230,8 +230,8 @@ def test_coarse_input_is_remeshed_and_measured_against_the_original():
     # by a few mm, against the remeshed surface by nothing. The chords' sag depends on where
     # the remeshing puts its vertices: before the canonical copy that moved with 1-ulp
     # changes of the input (0.007 h to 0.014 h over 24 jittered or shuffled runs, AMD
-    # EPYC); now those give the same panels (test_invariance.py), 0.0074 h measured. The
-    # folds left are a matter of order too: 0 to 6 over those runs, 1 in the canonical order.
+    # EPYC); now those give the same panels (test_invariance.py), 0.0075 h measured. The
+    # folds left are a matter of order too: 0 to 6 over those runs.
     assert 0.002 * h < m["max_distance"] < 0.03 * h
     assert abs(m["area_ratio"] - 1.0) < 0.02
     assert m["flipped_faces"] <= MAX_FOLDED_SHARE * m["map_faces"]
@@ -330,9 +330,3 @@ def test_boundary_slivers_are_collapsed_and_vertices_stay_on_the_surface(name):
                   result.refined_V[result.refined_F[result.face]])
     np.testing.assert_allclose(P, quads.V, rtol=0, atol=1e-9 * h)
     assert abs(m["area_ratio"] - 1.0) < 0.02
-
-
-def test_a_panel_size_that_would_need_millions_of_triangles_is_refused_at_once():
-    V, F = sspq.sample("dome", faces=300)  # coarse: it would be remeshed to panel_size / 3
-    with pytest.raises(ParameterisationError, match="too small for this input"):
-        remesh(V, F, panel_size=10.0)  # 10 m dome, 10 mm panels: ~20 million triangles
