@@ -3,6 +3,7 @@
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
 #include <CGAL/Polygon_mesh_processing/border.h>
 #include <CGAL/Polygon_mesh_processing/remesh.h>
+#include <CGAL/Polygon_mesh_processing/repair_degeneracies.h>
 #include <CGAL/Surface_mesh.h>
 
 #include <algorithm>
@@ -130,6 +131,10 @@ IsotropicRemesh isotropic_remesh(const Vertices& V, const Faces& F, double targe
                                " faces, more than the limit of " + std::to_string(max_faces));
     progress.report(static_cast<double>(iteration + 1) / iterations);
   }
+  // Flips and projections can leave a triangle with exactly collinear corners where the
+  // surface is flat (three vertices on a straight support line of a flat strip; which
+  // triangles, depends on the order and last bits of the input): collapsed here.
+  PMP::remove_degenerate_faces(mesh);
   mesh.collect_garbage();
 
   IsotropicRemesh out;
