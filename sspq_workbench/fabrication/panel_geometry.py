@@ -52,6 +52,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..errors import InvalidMeshError
+from .planarize import check_length
 
 BOUNDARY_CUTS = ("normal", "vertical")
 DEFAULT_BOUNDARY_CUT = "normal"
@@ -356,13 +357,7 @@ def edge_lengths(points):
 
 def check_gap(gap):
     """gap as a float; ValueError unless it is a finite length >= 0 (mm)."""
-    try:
-        gap = float(gap)
-    except (TypeError, ValueError):
-        raise ValueError(f"the joint gap must be a length in mm >= 0, got {gap!r}") from None
-    if not np.isfinite(gap) or gap < 0:
-        raise ValueError(f"the joint gap must be a length in mm >= 0, got {gap!r}")
-    return gap
+    return check_length(gap, "the joint gap")
 
 
 def _meet(pa, a, pb, b):
