@@ -672,6 +672,8 @@ PYBIND11_MODULE(_sspq, m) {
   build_info["pybind11"] = std::to_string(PYBIND11_VERSION_MAJOR) + "." +
                            std::to_string(PYBIND11_VERSION_MINOR);
   m.attr("build_info") = build_info;
+  m.attr("MAX_FACTOR_ENTRIES") = kMaxFactorEntries;
+  m.attr("MAX_FACTOR_FLOPS") = kMaxFactorFlops;
 
   // Translate into the package's exception classes (one set of types for Python and C++).
   const py::module_ errors = py::module_::import("sspq_workbench.errors");
@@ -803,7 +805,9 @@ PYBIND11_MODULE(_sspq, m) {
   py::class_<SparseCholesky>(m, "SparseCholesky",
                              "CHOLMOD factorisation of a sparse symmetric positive definite "
                              "matrix, for many solves. Raises RuntimeError when the matrix "
-                             "is not positive definite, ValueError for malformed arrays.")
+                             "is not positive definite, ValueError for malformed arrays, "
+                             "ResourceLimitError when CHOLMOD predicts a factor beyond "
+                             "2.5e8 entries or 1e11 operations.")
       .def(py::init(&sparse_cholesky_of), py::arg("n"), py::arg("indptr"), py::arg("indices"),
            py::arg("data"),
            "From the CSC arrays of an n x n matrix (scipy.sparse.csc_matrix's indptr, "
@@ -813,6 +817,10 @@ PYBIND11_MODULE(_sspq, m) {
            "Factor again for new values on the same pattern (the same indptr and indices), "
            "reusing the ordering and symbolic analysis; ValueError for another pattern.")
       .def_property_readonly("size", &SparseCholesky::size)
+      .def_property_readonly("factor_entries", &SparseCholesky::factor_entries,
+                             "CHOLMOD's predicted entries of L for its ordering")
+      .def_property_readonly("factor_flops", &SparseCholesky::factor_flops,
+                             "CHOLMOD's predicted floating-point operations of a factorisation")
       .def("solve", &solve_vector_with, py::arg("b"), "x with A x = b, b of shape (n,).")
       .def("solve", &solve_with, py::arg("B"), "X with A X = B, B of shape (n, k).");
 }

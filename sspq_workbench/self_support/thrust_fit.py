@@ -43,6 +43,8 @@ import numpy as np
 import scipy.sparse as sp
 from scipy.sparse.csgraph import connected_components
 
+from ..errors import ResourceLimitError
+
 
 REGULARISATION = 1e-10        # Tikhonov shift of the unconstrained and polishing solves,
                               # relative to the mean diagonal of A^T A
@@ -134,10 +136,24 @@ class NormalMatrix:
     many orders of magnitude over a rank-deficient A^T A) is factorised again with
     `shift` added to the diagonal, SHIFT_GROWTH times more at each of at most
     SHIFT_RETRIES retries: a regularised Newton step, which the interior-point method
-    tolerates."""
+    tolerates.
+    Bounded work: the bars of one row of A (one free vertex's force component) are a dense
+    block of A^T A, so its factor has at least d (d + 1) / 2 entries and takes at least
+    d^3 / 6 operations for the largest such d; beyond the helper's limits
+    (MAX_FACTOR_ENTRIES, MAX_FACTOR_FLOPS, which CHOLMOD's own prediction is checked
+    against too) ResourceLimitError, before A^T A is formed (a fan of 10,000 triangles round
+    one vertex: 5e7 entries of A^T A, 3.7 GB and 17 s to form it)."""
 
     def __init__(self, A, shift):
+        from .._native import helper
+
         k = A.shape[1]
+        d = float(np.diff(A.tocsr().indptr).max(initial=0))
+        if d * (d + 1) / 2 > helper.MAX_FACTOR_ENTRIES or d ** 3 / 6 > helper.MAX_FACTOR_FLOPS:
+            raise ResourceLimitError(
+                f"the self-support check cannot factor its system: {d:.0f} bars meet at one "
+                f"vertex, so the factorisation would take at least {d ** 3 / 6:.3g} operations "
+                f"(limit {helper.MAX_FACTOR_FLOPS:.3g}); coarsen the mesh around that vertex")
         lower = sp.tril((A.T @ A).tocsc(), format="csc")
         columns = np.repeat(np.arange(k), np.diff(lower.indptr))
         missing = np.setdiff1d(np.arange(k), columns[lower.indices == columns])

@@ -314,10 +314,8 @@ def api_cases():
                               heavy=function in HEAVY_FUNCTIONS))
     for function in ("curvature", "conjugate_field", "check_self_supporting", "remesh"):
         for shape in SHAPES:
-            # The fan is heavy for every function: minutes, not seconds (docs/robustness.md).
             cases.append(Case(f"{function}: {shape}", f"shape/{function}", f"api:{function}",
-                              args={"shape": shape},
-                              heavy=function in HEAVY_FUNCTIONS or shape.startswith("fan")))
+                              args={"shape": shape}, heavy=function in HEAVY_FUNCTIONS))
     cli = [("cli:convert", "--split-distance 1e-9"), ("cli:convert", "--tolerance 1e-300"),
            ("cli:convert", "--panel-size nan"), ("cli:convert", "--panel-size 1e300"),
            ("cli:check", "--supports-file huge"), ("cli:check", "--supports-file empty"),

@@ -470,3 +470,45 @@ def test_show_plate_reading_draws_the_diagonals(doc):
     # The four struts from the centre (z = 0) down to the corners (z = -500) are drawn.
     assert (-500, 0) in drawn
     assert sum(len(o.Shape.Edges) for o in shown.edge_objects) == int((result.force_density > 0).sum())
+
+
+def test_a_fan_of_ten_thousand_bars_at_one_vertex_is_refused_before_the_factorisation():
+    """Every spoke of the fan meets at the apex, the one free vertex: a dense 10,000-bar
+    block of the normal matrix, at least 10^12 / 6 operations to factor (it took 366 s and
+    3.7 GB before it was refused)."""
+    from sspq_workbench._native import helper
+    from sspq_workbench.errors import ResourceLimitError
+
+    n = 10000
+    t = np.linspace(0.0, 2 * np.pi, n, endpoint=False)
+    V = np.vstack([[0.0, 0.0, 1000.0], np.c_[1e4 * np.cos(t), 1e4 * np.sin(t), np.zeros(n)]])
+    F = np.c_[np.zeros(n, dtype=int), 1 + np.arange(n), 1 + (np.arange(n) + 1) % n]
+    with pytest.raises(ResourceLimitError, match="10000 bars meet at one vertex"):
+        check_self_supporting(V, F)
+    # a fan of 100 is well within the limits and stands on its rim
+    assert 100 ** 3 / 6 < helper.MAX_FACTOR_FLOPS
+    m = 100
+    t = np.linspace(0.0, 2 * np.pi, m, endpoint=False)
+    V = np.vstack([[0.0, 0.0, 1000.0], np.c_[1e4 * np.cos(t), 1e4 * np.sin(t), np.zeros(m)]])
+    F = np.c_[np.zeros(m, dtype=int), 1 + np.arange(m), 1 + (np.arange(m) + 1) % m]
+    assert check_self_supporting(V, F).self_supporting
+
+
+def test_the_helpers_cholesky_refuses_a_factor_beyond_its_limits_before_factoring():
+    """A sparse matrix (10 random entries per column of 20,000) whose factor is nearly
+    dense: CHOLMOD predicts about 1e8 entries and 8e11 operations; refused by the symbolic
+    analysis alone. The same pattern on a path (tridiagonal) factors."""
+    import scipy.sparse as sp
+    from sspq_workbench._native import helper
+    from sspq_workbench.errors import ResourceLimitError
+
+    n = 20000
+    rng = np.random.default_rng(7)
+    R = sp.random(n, n, density=10 / n, random_state=rng, format="csc")
+    A = (R + R.T + sp.identity(n) * 100.0).tocsc()
+    with pytest.raises(ResourceLimitError, match="would have .* entries and take"):
+        helper.SparseCholesky(n, A.indptr, A.indices, A.data)
+    T = sp.diags([-np.ones(n - 1), 4 * np.ones(n), -np.ones(n - 1)], [-1, 0, 1], format="csc")
+    factor = helper.SparseCholesky(n, T.indptr, T.indices, T.data)
+    assert factor.factor_entries < 3 * n and factor.factor_flops < 100 * n
+    np.testing.assert_allclose(T @ factor.solve(np.ones(n)), np.ones(n), atol=1e-12)

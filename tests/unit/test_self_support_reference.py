@@ -111,7 +111,9 @@ class CountingCholesky:
 
 
 def test_one_symbolic_analysis_per_fit(monkeypatch):
-    monkeypatch.setattr(native, "helper", types.SimpleNamespace(SparseCholesky=CountingCholesky))
+    monkeypatch.setattr(native, "helper", types.SimpleNamespace(
+        SparseCholesky=CountingCholesky, MAX_FACTOR_ENTRIES=native.helper.MAX_FACTOR_ENTRIES,
+        MAX_FACTOR_FLOPS=native.helper.MAX_FACTOR_FLOPS))
     CountingCholesky.analyses = CountingCholesky.refactors = 0
     result = check_like_reference(reference("dome_bounded"))
     # The fit: one analysis, then a refactorisation per Newton step and polish round;

@@ -1,6 +1,9 @@
 #include "sparse_cholesky.h"
 
+#include "mesh_error.h"
+
 #include <algorithm>
+#include <cstdio>
 #include <cmath>
 #include <string>
 
@@ -25,6 +28,16 @@ SparseCholesky::SparseCholesky(int n, const int* col_start, const int* row, cons
   const Eigen::SparseMatrix<double> A = lower_triangle(value);
   solver_->cholmod().print = 0;  // failures are reported by exception, not on stderr
   solver_->analyzePattern(A);
+  factor_entries_ = solver_->cholmod().lnz;
+  factor_flops_ = solver_->cholmod().fl;
+  if (factor_entries_ > kMaxFactorEntries || factor_flops_ > kMaxFactorFlops) {
+    char message[256];
+    std::snprintf(message, sizeof message,
+                  "sparse Cholesky: the factor of this %d x %d system would have %.3g entries "
+                  "and take %.3g operations (limits %.3g and %.3g)",
+                  n, n, factor_entries_, factor_flops_, kMaxFactorEntries, kMaxFactorFlops);
+    throw ResourceLimitError(message);
+  }
   factorize(A);
 }
 
