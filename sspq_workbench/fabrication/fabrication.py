@@ -50,6 +50,7 @@ from .planarize import (DEFAULT_MAX_ITERATIONS, DEFAULT_TOLERANCE, PlanarizeWeig
 from ..mesh.polygon_mesh import PolygonMesh, write_polygon_mesh
 from ..mesh.reference_surface import ReferenceSurface, reference_surface
 from ..progress import as_progress
+from ..self_support.check import check_positive
 
 MM_PER_UNIT = {"mm": 1.0, "m": 1000.0}
 # The quads must lie on the reference: a vertex farther than this share of the reference's
@@ -112,6 +113,7 @@ def fabricate(quads, reference_V, reference_F, out_dir=None, thickness=DEFAULT_T
     thickness = check_thickness(thickness)
     gap = check_gap(gap)
     tolerance = check_positive_length(tolerance, "tolerance")
+    check_positive(density=density)
     *sheet_size, sheet_margin, kerf = check_sheet_options(sheet_size, sheet_margin, kerf)
     scale = MM_PER_UNIT[units]
     reference_V, reference_F = as_triangle_mesh(reference_V, reference_F)

@@ -47,6 +47,7 @@ import scipy.sparse as sp
 import scipy.sparse.linalg as spla
 
 from .mesh_arrays import as_triangle_mesh
+from .polygon_mesh import check_coordinate_range
 
 SURFACES = ("smooth", "facets")
 COARSE_EDGE_RATIO = 1.5     # an input whose mean edge exceeds panel_size / this is coarse
@@ -84,6 +85,7 @@ def reference_surface(V, F, panel_size, surface="smooth", max_faces=MAX_FACES):
     if surface not in SURFACES:
         raise ValueError(f"surface must be one of {', '.join(SURFACES)}, got {surface!r}")
     V, F = as_triangle_mesh(V, F)
+    check_coordinate_range(V)
     from .._native import helper
     helper.validate_mesh(V, F)
     if surface == "facets":

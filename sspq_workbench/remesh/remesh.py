@@ -45,7 +45,7 @@ Measures: gamma (paper Eq. 9, over the quads, dimensionless), gamma_interior (th
 the interior quads, those with no corner on the boundary: the grid's own cells, as in the
 paper; a quad with a corner on the boundary is a cell trimmed by it, and along a straight
 support, which is an asymptotic line of the shell, such a panel is twisted whatever the
-field; NaN without an interior quad), interior_quads, phi (Eq. 8, radians, over interior valence-4 vertices), quads, other_faces, valence histogram, max_distance and
+field; NaN without an interior quad), interior_quads, phi (Eq. 8, radians, over interior valence-4 vertices; NaN without one), quads, other_faces, valence histogram, max_distance and
 mean_distance of the vertices to the reference surface, max_facet_distance and
 mean_facet_distance to the input's facets (model units), per-panel planarity
 deviation (largest vertex distance to the best-fit plane, model units) and its ratio to the

@@ -182,9 +182,9 @@ def check_self_supporting(V, faces, supports="boundary", thickness=None, density
     start = time.perf_counter()
     V, corners, starts = as_polygon_mesh(V, faces)
     density, thickness = _self_weight_parameters(material, density, thickness, length_unit)
-    _check_positive(tolerance=tolerance)
+    check_positive(tolerance=tolerance)
     if max_force_density is not None:
-        _check_positive(max_force_density=max_force_density)
+        check_positive(max_force_density=max_force_density)
 
     edges, member_face, member_edge, is_diagonal = network_members(corners, starts,
                                                                    panel_diagonals)
@@ -311,11 +311,11 @@ def _self_weight_parameters(material, density, thickness, length_unit):
     preset = MATERIALS[material]
     density = preset.density if density is None else density
     thickness = preset.thickness_m / METRES_PER_UNIT[length_unit] if thickness is None else thickness
-    _check_positive(density=density, thickness=thickness)
+    check_positive(density=density, thickness=thickness)
     return float(density), float(thickness)
 
 
-def _check_positive(**values):
+def check_positive(**values):
     """ValueError naming the first value that is not a finite positive number."""
     for name, value in values.items():
         if isinstance(value, bool) or not isinstance(value, (int, float, np.number)) \

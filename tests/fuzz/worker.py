@@ -30,6 +30,7 @@ import cases as corpus  # noqa: E402
 MAY_BE_NAN = {"height_correction", "face_differential_stress", "sigma_D", "theta",
               "deviation_before_mm",
               "gamma_interior",   # remesh measures: NaN without an interior quad
+              "phi",              # and without a regular (valence-4) interior vertex
               # infinite when given so: split_distance=inf means "never split"
               "split_distance", "split_distance_mm"}
 

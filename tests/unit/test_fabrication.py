@@ -911,3 +911,17 @@ def test_units_in_metres_give_the_same_panels_in_mm():
 def test_missing_freecad_module_is_a_clear_error():
     with pytest.raises(FreeCADMissingError, match="FreeCAD is needed"):
         freecad_modules("NoSuchFreeCADModule")
+
+
+@pytest.mark.parametrize("density", [np.nan, np.inf, -np.inf, 0.0, -2500.0, "glass", True])
+def test_a_density_that_is_not_a_positive_number_is_refused(density):
+    """The glass mass is area x thickness x density: NaN or infinity would reach report.json."""
+    quads, V, F = small_case()
+    with pytest.raises(ValueError, match="density must be a positive number"):
+        fabricate(quads, V, F, density=density, step=False)
+
+
+def test_a_reference_beyond_the_coordinate_range_is_an_invalid_mesh_not_an_overflow():
+    quads, V, F = small_case()
+    with pytest.raises(InvalidMeshError, match="has a coordinate beyond"):
+        fabricate(quads, V * 1e300 / np.abs(V).max(), F, step=False)
