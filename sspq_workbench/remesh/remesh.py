@@ -186,13 +186,30 @@ def _reference_to_user(reference, frame, V, F):
                             np.sort(frame.vertex_order[reference.corners]), reference.surface)
 
 
-def _user_ids(message, frame):
-    """A helper's message about the canonical copy `frame`, naming the input's faces and
-    vertices instead of the copy's."""
-    message = re.sub(r"\bface (\d+)", lambda m: f"face {frame.face_order[int(m[1])]}", message)
+def _user_ids(message, frame, origin=None):
+    """A message about the canonical copy `frame`, naming the input's faces and vertices
+    instead of the copy's. With origin (per face of a map mesh made from the copy, the copy's
+    face it lies on), the message is about the map mesh: a face becomes the input face it
+    lies on, and a vertex, which is not one of the input's, is not numbered."""
+    def face(m):
+        f = int(m[1]) if origin is None else int(origin[int(m[1])])
+        return f"face {frame.face_order[f]}" + ("" if origin is None else " of the input")
+
+    message = re.sub(r"\bface (\d+)", face, message)
+    if origin is not None:
+        return re.sub(r"\bvert(?:ex|ices) [\d, ]*\d", "a vertex of the refined surface", message)
     vertex = lambda m: str(frame.vertex_order[int(m[0])])  # noqa: E731
     return re.sub(r"\bvert(?:ex|ices) [\d, ]*\d",
                   lambda m: re.sub(r"\d+", vertex, m[0]), message)
+
+
+def _naming_user_faces(frame, origin, stage):
+    """stage() (a stage run on the map mesh), its InvalidMeshError or ParameterisationError
+    naming the input's faces (_user_ids)."""
+    try:
+        return stage()
+    except (InvalidMeshError, ParameterisationError) as exc:
+        raise type(exc)(_user_ids(str(exc), frame, origin)) from None
 
 
 def _extract(V, F, across, cut, grid, panel_size):
@@ -362,8 +379,8 @@ def remesh(V, F=None, panel_size=None, field="conjugate", eps=DEFAULT_EPS,
         progress.stage("field")
         t = time.perf_counter()
         if directions is None:
-            fld = conjugate_field(V1, F1, eps=eps, mode=field, alignment=alignment,
-                                  progress=progress)
+            fld = _naming_user_faces(frame, origin, lambda: conjugate_field(
+                V1, F1, eps=eps, mode=field, alignment=alignment, progress=progress))
             u, v, matching = fld.u, fld.v, fld.matching.astype(np.int64)
             singularities = fld.singularity_count
         else:
@@ -394,9 +411,9 @@ def remesh(V, F=None, panel_size=None, field="conjugate", eps=DEFAULT_EPS,
         for weight in weights:
             progress.stage("parameterisation")
             t = time.perf_counter()
-            grid = integer_grid_map(V1, F1, u, v, cut, h,
-                                    acceptable_flips=int(MAX_FOLDED_SHARE * len(F1)),
-                                    direction_weight=weight, progress=progress)
+            grid = _naming_user_faces(frame, origin, lambda: integer_grid_map(
+                V1, F1, u, v, cut, h, acceptable_flips=int(MAX_FOLDED_SHARE * len(F1)),
+                direction_weight=weight, progress=progress))
             timings["parameterisation"] += time.perf_counter() - t
             progress.stage("extraction")
             t = time.perf_counter()

@@ -2,6 +2,7 @@
 last bits of its coordinates (issues 13 item 4 and 14 item 7): the remesher runs on a
 canonical copy of the input (sspq_workbench.mesh.canonical_frame)."""
 
+import importlib
 import math
 
 import numpy as np
@@ -118,3 +119,31 @@ def test_a_detail_below_the_copys_resolution_is_refused_naming_the_users_face():
     named = rf"finer than 2\^-30 .* face {len(F) - 1} \(vertices {n}, {n + 1}, {n + 2}\)"
     with pytest.raises(sspq.InvalidMeshError, match=named):
         remesh(V, F, panel_size=500.0)
+
+
+@pytest.mark.parametrize("surface, panel_size", [("facets", 1500.0), ("smooth", 300.0)])
+def test_an_error_of_the_map_names_the_input_face_it_lies_on(monkeypatch, surface, panel_size):
+    """The map runs on the canonical copy (surface="facets") or on its refined surface: an
+    error naming a face of that mesh names the input's face it lies on instead."""
+    from sspq_workbench.errors import ParameterisationError
+    from sspq_workbench.mesh.reference_surface import parent_faces
+    remesh_module = importlib.import_module("sspq_workbench.remesh.remesh")
+
+    V, F = sspq.sample("dome", faces=500)
+    V, F = reordered(V, F, np.random.default_rng(5))
+    named = {}
+
+    def failing_map(V1, F1, *args, **kwargs):
+        f = len(F1) - 1
+        levels = round(math.log(len(F1) / len(F), 4))
+        copy_face = f if levels == 0 else parent_faces(len(F), levels, len(F1))[f]
+        named["face"], named["levels"] = int(canonical_frame(V, F).face_order[copy_face]), levels
+        raise ParameterisationError(f"the field is degenerate at face {f}: u and v are parallel")
+
+    monkeypatch.setattr(remesh_module, "integer_grid_map", failing_map)
+    with pytest.raises(ParameterisationError) as error:
+        remesh(V, F, panel_size=panel_size, surface=surface)
+    assert (named["levels"] > 0) == (surface == "smooth")
+    suffix = "" if surface == "facets" else " of the input"
+    assert str(error.value) == (f"the field is degenerate at face {named['face']}{suffix}: "
+                                "u and v are parallel")
