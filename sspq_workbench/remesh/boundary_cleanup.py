@@ -59,6 +59,7 @@ the panels with short edges that are left.
 """
 
 import math
+import warnings
 from dataclasses import dataclass
 
 import numpy as np
@@ -89,6 +90,17 @@ class SliverCleanup:
     removed_faces: int          # panels that the collapses reduced to nothing
     slivers_left: int           # boundary panels still narrower than the threshold
     short_edges_left: int       # panels with an edge (a boundary end) still below min_edge
+
+
+def _is_manifold(mesh):
+    """Whether every vertex of the PolygonMesh has one fan of faces and no edge is in more
+    than two faces (the helper's vertex rings refuse anything else)."""
+    from .._native import helper
+    try:
+        helper.polygon_vertex_rings(mesh.V, mesh.start, mesh.index)
+    except InvalidMeshError:
+        return False
+    return True
 
 
 def panel_width(P):
@@ -418,6 +430,13 @@ def remove_boundary_slivers(mesh, panel_size, face=None, barycentric=None,
     new_index[kept_vertices] = np.arange(len(kept_vertices))
     cleaned = PolygonMesh.from_faces(mesh.V[kept_vertices],
                                      [new_index[loop].tolist() for loop in kept_faces])
+    if not _is_manifold(cleaned):
+        # Each collapse's local checks keep the mesh a manifold; should they miss a case, the
+        # panels are returned as they came (fabrication cuts a sliver flush or square).
+        warnings.warn("the boundary cleanup would have made the panel mesh non-manifold: "
+                      "the panels are kept as the extraction made them", stacklevel=2)
+        work, kept_vertices = _Mesh(mesh, COLLINEAR_RATIO * panel_size), np.arange(len(mesh.V))
+        cleaned, collapsed, dissolved = mesh, 0, 0
     left = sum(work.is_sliver(f, min_width) for f in range(len(work.faces)))
     short_left = len(work.short_edges(min_edge))
     return SliverCleanup(

@@ -1,5 +1,7 @@
 """Removing boundary slivers from an extracted panel mesh (sspq_workbench.remesh.boundary_cleanup)."""
 
+import importlib
+
 import numpy as np
 import pytest
 
@@ -169,3 +171,28 @@ def test_the_square_vault_at_20000_faces_keeps_no_sub_millimetre_boundary_edge()
                    for f in quads.faces() for a, b in zip(f, f[1:] + f[:1])
                    if on_boundary[a] or on_boundary[b])
     assert shortest >= MIN_EDGE_RATIO * h
+
+
+def test_a_cleanup_that_would_leave_a_non_manifold_mesh_returns_the_panels_as_they_came(
+        monkeypatch):
+    """The output is checked before it is returned: with the last step made to break the
+    mesh (a face copied onto its neighbour's corners: an edge in three faces), the cleanup
+    warns and hands back the input panels, with their slivers counted."""
+    cleanup = importlib.import_module("sspq_workbench.remesh.boundary_cleanup")
+
+    def breaking(work):
+        live = [f for f, loop in enumerate(work.faces) if loop is not None]
+        work.faces[live[1]] = list(work.faces[live[0]])
+        return 0
+
+    monkeypatch.setattr(cleanup._Mesh, "dissolve_two_edge_vertices", breaking)
+    mesh, _ = clipped_grid(offset=0.05)
+    face = np.arange(len(mesh.V))
+    with pytest.warns(UserWarning, match="would have made the panel mesh non-manifold"):
+        result = remove_boundary_slivers(mesh, 1.0, face, np.tile([1.0, 0, 0], (len(mesh.V), 1)))
+    assert result.mesh is mesh
+    assert (result.collapsed_vertices, result.dissolved_vertices, result.removed_faces) == (0, 0, 0)
+    assert np.array_equal(result.kept_vertices, np.arange(len(mesh.V)))
+    assert np.array_equal(result.face, face)
+    assert result.slivers_left == 2 * 11 - 1   # the 0.05 row and column, corner once
+    check_valid(result.mesh)
