@@ -21,6 +21,7 @@ import os
 import time
 from dataclasses import dataclass
 
+from .errors import ResourceLimitError
 from .fabrication.cut_sheets import (DEFAULT_KERF, DEFAULT_MARGIN, DEFAULT_SHEET,
                                       check_sheet_options)
 from .fabrication.fabrication import MM_PER_UNIT, fabricate
@@ -28,7 +29,6 @@ from .fabrication.freecad_import import freecad_modules
 from .fabrication.output_folder import staged_output
 from .fabrication.panel_report import GLASS_DENSITY, write_report_json
 from .fabrication.panel_solids import DEFAULT_GAP, DEFAULT_THICKNESS
-from .errors import ResourceLimitError
 from .fabrication.planarize import DEFAULT_TOLERANCE
 from .mesh.mesh_arrays import as_triangle_mesh
 from .mesh.polygon_mesh import PolygonMesh

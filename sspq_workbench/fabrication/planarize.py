@@ -305,23 +305,19 @@ def _less_flat(before, after, held, tolerance):
     return {int(f): "boundary" if held_corner[f] else "closeness" for f in worse}
 
 
-def check_length(value, name):
-    """value as a float, or ValueError unless it is a finite number >= 0."""
+def check_length(value, name, zero_allowed=True):
+    """value as a float, or ValueError unless it is a finite number >= 0 (> 0 unless
+    zero_allowed)."""
+    bound = ">= 0" if zero_allowed else "> 0"
     try:
         value = float(value)
     except (TypeError, ValueError):
-        raise ValueError(f"{name} must be a length in mm >= 0, got {value!r}") from None
-    if not np.isfinite(value) or value < 0:
-        raise ValueError(f"{name} must be a length in mm >= 0, got {value!r}")
+        raise ValueError(f"{name} must be a length in mm {bound}, got {value!r}") from None
+    if not np.isfinite(value) or value < 0 or (value == 0 and not zero_allowed):
+        raise ValueError(f"{name} must be a length in mm {bound}, got {value!r}")
     return value
 
 
 def check_positive_length(value, name):
     """value as a float, or ValueError unless it is a finite number > 0."""
-    try:
-        value = float(value)
-    except (TypeError, ValueError):
-        raise ValueError(f"{name} must be a length in mm > 0, got {value!r}") from None
-    if not np.isfinite(value) or value <= 0:
-        raise ValueError(f"{name} must be a length in mm > 0, got {value!r}")
-    return value
+    return check_length(value, name, zero_allowed=False)

@@ -195,12 +195,13 @@ def _user_ids(message, frame, origin=None):
         f = int(m[1]) if origin is None else int(origin[int(m[1])])
         return f"face {frame.face_order[f]}" + ("" if origin is None else " of the input")
 
+    def vertices(m):
+        if origin is not None:
+            return "a vertex of the refined surface"
+        return re.sub(r"\d+", lambda n: str(frame.vertex_order[int(n[0])]), m[0])
+
     message = re.sub(r"\bface (\d+)", face, message)
-    if origin is not None:
-        return re.sub(r"\bvert(?:ex|ices) [\d, ]*\d", "a vertex of the refined surface", message)
-    vertex = lambda m: str(frame.vertex_order[int(m[0])])  # noqa: E731
-    return re.sub(r"\bvert(?:ex|ices) [\d, ]*\d",
-                  lambda m: re.sub(r"\d+", vertex, m[0]), message)
+    return re.sub(r"\bvert(?:ex|ices) [\d, ]*\d", vertices, message)
 
 
 def _naming_user_faces(frame, origin, stage):
