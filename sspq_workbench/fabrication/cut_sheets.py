@@ -41,6 +41,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from .panel_geometry import polygon_area
+from .panel_pairs import pair_panels
 
 DEFAULT_SHEET = (6000.0, 3210.0)  # mm: a "jumbo" float-glass sheet (EN 572-2 stock size)
 DEFAULT_MARGIN = 20.0             # mm: trim along the sheet's edges
@@ -125,30 +126,41 @@ def layout_cut_sheets(outlines, names, sheet_size=DEFAULT_SHEET, margin=DEFAULT_
     `oversize`, never an error. Raises ValueError for a bad sheet size, margin or kerf."""
     width, height, margin, kerf = check_sheet_options(sheet_size, margin, kerf)
     usable = np.array([width - 2 * margin, height - 2 * margin])
+    outlines = [np.asarray(o, dtype=np.float64) for o in outlines]
     turns, boxes, fits = panel_orientations(outlines, usable)
-    sheet = np.full(len(outlines), -1, dtype=int)
-    corner = np.zeros((len(outlines), 2))
-    quarter = np.zeros(len(outlines), dtype=bool)
+    # each panel's place in its item (a pair, or itself alone): corner c -> R(angle) c + shift
+    angle, shift = turns.copy(), np.zeros((len(outlines), 2))
+    for f, outline in enumerate(outlines):
+        shift[f] = -_rotate(outline, turns[f]).min(axis=0)
     placed = np.flatnonzero(fits)
-    if placed.size:
-        sheet[placed], corner[placed], quarter[placed] = maxrects_pack(
-            boxes[placed] + kerf, usable + kerf)
-    corner += margin
+    pairs, pair_turns, pair_shifts, pair_boxes = pair_panels(
+        [outlines[f] for f in placed], boxes[placed], kerf, usable)
+    pairs = placed[pairs]
+    angle[pairs], shift[pairs] = pair_turns, pair_shifts
+    alone = np.setdiff1d(placed, pairs.ravel())
+    members = [[f] for f in alone] + pairs.tolist()
+    item_boxes = np.concatenate([boxes[alone], pair_boxes])
+    sheet = np.full(len(outlines), -1, dtype=int)
+    if members:
+        item_sheet, item_corner, quarter = maxrects_pack(item_boxes + kerf, usable + kerf)
+        for m, (s, corner, turned) in enumerate(zip(item_sheet, item_corner, quarter)):
+            for f in members[m]:
+                sheet[f] = s
+                if turned:  # a quarter turn in the item's box: (x, y) -> (h - y, x)
+                    angle[f] += np.pi / 2
+                    shift[f] = _rotate(shift[f], np.pi / 2) + (item_boxes[m, 1], 0.0)
+                shift[f] += corner + margin
     x = 0.0  # oversize panels in one row, below the sheets
     for f in np.flatnonzero(~fits):
-        corner[f] = (x, 0.0)
+        shift[f] += (x, 0.0)
         x += boxes[f, 0] + SHEET_SPACING
-    laid, rotation = [], []
-    for f, outline in enumerate(outlines):
-        angle = turns[f] + (np.pi / 2 if quarter[f] else 0.0)
-        turned = _rotate(np.asarray(outline, dtype=np.float64), angle)
-        laid.append(turned - turned.min(axis=0) + corner[f])
-        rotation.append(np.degrees(angle) % 360.0)
+    laid = [_rotate(o, angle[f]) + shift[f] for f, o in enumerate(outlines)]
+    rotation = np.degrees(angle) % 360.0
     labels = label_points(laid)
     heights = np.array([min(MAX_TEXT_HEIGHT, 0.12 * np.ptp(o, axis=0).min()) for o in laid])
     areas = np.array([polygon_area(o) for o in laid])
     return CutSheetLayout((width, height), margin, kerf, list(names), sheet, laid,
-                          np.array(rotation), labels, heights, areas)
+                          rotation, labels, heights, areas)
 
 
 def panel_orientations(outlines, usable):

@@ -555,21 +555,48 @@ def test_cut_sheet_outlines_have_the_panels_edge_lengths(dome_result):
 
 
 def assert_nested(layout, outlines):
-    """Every placed outline is its panel's turned and moved (same edge lengths and area),
-    inside the sheet's margins, and the panels' bounding boxes on a sheet are a kerf apart."""
+    """Every panel is placed once, as its outline turned and moved (same edge lengths and
+    area), inside the sheet's margins, and any two outlines on a sheet are at least a kerf
+    apart (as polygons: no edges crossing, neither inside the other)."""
     width, height = layout.sheet_size
     lo_ok, hi_ok = layout.margin - 1e-6, np.array([width, height]) - layout.margin + 1e-6
+    assert len(layout.outlines) == len(outlines) == len(layout.sheet)
     for f, placed in enumerate(layout.outlines):
         np.testing.assert_allclose(edge_lengths(placed), edge_lengths(outlines[f]), rtol=1e-9)
         assert polygon_area(placed) == pytest.approx(polygon_area(outlines[f]), rel=1e-9)
         if layout.sheet[f] >= 0:
             assert (placed.min(axis=0) >= lo_ok).all() and (placed.max(axis=0) <= hi_ok).all()
     for s in range(layout.sheet_count):
-        boxes = [(o.min(axis=0), o.max(axis=0)) for o, k in zip(layout.outlines, layout.sheet)
-                 if k == s]
-        for i, (lo, hi) in enumerate(boxes):
-            for lo2, hi2 in boxes[i + 1:]:
-                assert (hi + layout.kerf <= lo2 + 1e-6).any() or (hi2 + layout.kerf <= lo + 1e-6).any()
+        on = [o for o, k in zip(layout.outlines, layout.sheet) if k == s]
+        for i, P in enumerate(on):
+            for Q in on[i + 1:]:
+                apart = (P.max(axis=0) + layout.kerf < Q.min(axis=0)) | \
+                        (Q.max(axis=0) + layout.kerf < P.min(axis=0))
+                if not apart.any():
+                    assert polygon_gap(P, Q) >= layout.kerf - 1e-6
+
+
+def polygon_gap(P, Q):
+    """Distance between two closed polygons (k, 2) that neither cross nor contain one
+    another; 0 if they do."""
+    def side(a, b, c):
+        return (b[..., 0] - a[..., 0]) * (c[..., 1] - a[..., 1]) - \
+               (b[..., 1] - a[..., 1]) * (c[..., 0] - a[..., 0])
+
+    p0, p1 = P[:, None], np.roll(P, -1, axis=0)[:, None]
+    q0, q1 = Q[None], np.roll(Q, -1, axis=0)[None]
+    # edges that cross properly; where they only touch, a corner is on the other's edge
+    crossing = (side(p0, p1, q0) * side(p0, p1, q1) < 0) & (side(q0, q1, p0) * side(q0, q1, p1) < 0)
+    if crossing.any() or inside(P[0], Q) or inside(Q[0], P):
+        return 0.0
+
+    def point_to_edges(points, A):
+        a, b = A[None], np.roll(A, -1, axis=0)[None]
+        e, d = b - a, points[:, None] - a
+        t = np.clip((d * e).sum(axis=2) / (e * e).sum(axis=2), 0, 1)
+        return np.linalg.norm(d - t[..., None] * e, axis=2).min()
+
+    return min(point_to_edges(P, Q), point_to_edges(Q, P))
 
 
 def rectangle(w, h, turn_deg=0.0):

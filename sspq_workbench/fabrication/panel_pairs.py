@@ -1,0 +1,172 @@
+"""Pairs of glass panels that share one rectangle on a cut sheet: two triangles or
+trapezoids, one turned half a turn against the other and laid along it, waste far less than
+their two bounding rectangles (two equal right triangles make one rectangle). Numpy and
+scipy only; no FreeCAD.
+
+    pairs, turns, shifts, boxes = pair_panels(outlines, single_boxes, kerf, usable)
+
+Which panels: those whose glass fills less than PAIR_FILL of their smallest bounding
+rectangle (single_boxes, from cut_sheets.panel_orientations). Each is tried against its
+PAIR_NEIGHBOURS nearest such panels in bounding-rectangle size. How: panel B is turned so
+that an edge of its convex hull runs against an edge of A's hull, the other way round, B on
+the far side of that edge's line, one kerf beyond it (so the two are a kerf apart: each lies
+on its own side of the line), the edges' starts, ends or midpoints level; of A's and B's
+PAIR_EDGES longest hull edges each, every such placement is tried, and of each the smallest
+bounding rectangle whose side runs along an edge of either hull (a rectangle that holds
+both, if not always the smallest one). The pairs are then taken greedily, the largest
+saving first, where the saving is the area the two rectangles, each grown by the kerf,
+lose against the pair's rectangle grown by the kerf (what the packer places), and the pair
+fits the usable sheet.
+"""
+
+import numpy as np
+from scipy.spatial import ConvexHull, cKDTree
+
+from .panel_geometry import polygon_area
+
+PAIR_FILL = 0.8          # panels filling less of their bounding rectangle are paired
+PAIR_NEIGHBOURS = 12     # partners tried per panel, nearest in bounding-rectangle size
+PAIR_EDGES = 3           # the longest hull edges of each panel along which they are joined
+CHUNK = 4096             # placements evaluated at once (memory)
+
+
+def pair_panels(outlines, single_boxes, kerf, usable):
+    """Pairs of the (k, 2) outlines (mm) that nest as one rectangle (module docstring).
+    single_boxes (n, 2): each outline's smallest bounding rectangle (w, h); usable (w, h):
+    the sheet inside its margins. Returns (pairs (p, 2) int: panel ids, the first one A;
+    turns (p, 2) rad and shifts (p, 2, 2) mm: panel pairs[q, m]'s corner c goes to
+    R(turns[q, m]) c + shifts[q, m] (R counter-clockwise) in the pair's frame, in which the
+    pair lies inside [0, W] x [0, H]; boxes (p, 2): (W, H), W >= H)."""
+    n = len(outlines)
+    empty = (np.zeros((0, 2), dtype=int), np.zeros((0, 2)), np.zeros((0, 2, 2)),
+             np.zeros((0, 2)))
+    if n < 2:
+        return empty
+    area = np.array([polygon_area(np.asarray(o, dtype=np.float64)) for o in outlines])
+    box_area = single_boxes[:, 0] * single_boxes[:, 1]
+    candidates = np.flatnonzero(area < PAIR_FILL * box_area)
+    if len(candidates) < 2:
+        return empty
+    hulls = [_hull(np.asarray(outlines[f], dtype=np.float64)) for f in candidates]
+    edges = np.array([_longest_edges(h) for h in hulls])          # (c, PAIR_EDGES)
+    size = np.log(single_boxes[candidates])
+    k = min(PAIR_NEIGHBOURS + 1, len(candidates))
+    _, near = cKDTree(size).query(size, k=k)
+    i = np.repeat(np.arange(len(candidates)), k - 1)
+    j = near[:, 1:].ravel()
+    keep = i < j
+    i, j = i[keep], j[keep]
+    K = max(len(h) for h in hulls)
+    H = np.array([np.vstack([h, np.repeat(h[-1:], K - len(h), axis=0)]) for h in hulls])
+    corners = np.array([len(h) for h in hulls])
+    grown = (single_boxes[candidates] + kerf).prod(axis=1)
+    combos = np.array(np.meshgrid(np.arange(PAIR_EDGES), np.arange(PAIR_EDGES), np.arange(3),
+                                  indexing="ij")).reshape(3, -1).T   # (27, 3): edges, alignment
+    pi = np.repeat(np.arange(len(i)), len(combos))
+    ci = np.tile(np.arange(len(combos)), len(i))
+    pair_area = np.empty(len(pi))
+    for start in range(0, len(pi), CHUNK):
+        p, c = pi[start:start + CHUNK], ci[start:start + CHUNK]
+        a, b = i[p], j[p]
+        B, _, _ = _joined(H[a], H[b], corners[a], corners[b], edges[a, combos[c, 0]],
+                          edges[b, combos[c, 1]], combos[c, 2], kerf)
+        _, w, h = _smallest_box(np.concatenate([H[a], B], axis=1), K)
+        ok = (np.maximum(w, h) <= max(usable)) & (np.minimum(w, h) <= min(usable))
+        pair_area[start:start + CHUNK] = np.where(ok, (w + kerf) * (h + kerf), np.inf)
+    pair_area = pair_area.reshape(len(i), len(combos))
+    pose = np.argmin(pair_area, axis=1)
+    best = pair_area[np.arange(len(i)), pose]
+    saving = grown[i] + grown[j] - best
+    order = np.argsort(-saving, kind="stable")
+    order = order[saving[order] > 0]
+    used = np.zeros(len(candidates), dtype=bool)
+    chosen = []
+    for p in order:
+        if not (used[i[p]] or used[j[p]]):
+            used[i[p]] = used[j[p]] = True
+            chosen.append(p)
+    if not chosen:
+        return empty
+    chosen = np.array(chosen)
+    pairs = np.c_[candidates[i[chosen]], candidates[j[chosen]]]
+    turns, shifts, boxes = np.zeros((len(pairs), 2)), np.zeros((len(pairs), 2, 2)), []
+    for q, (p, (fa, fb)) in enumerate(zip(chosen, pairs)):
+        a, b, (ea, eb, align) = i[p:p + 1], j[p:p + 1], combos[pose[p]]
+        B, turn, shift = _joined(H[a], H[b], corners[a], corners[b], edges[a, ea],
+                                 edges[b, eb], np.array([align]), kerf)
+        theta = _smallest_box(np.concatenate([H[a], B], axis=1), K)[0][0]
+        turns[q] = theta, theta + turn[0]
+        shifts[q, 1] = _turn(shift, theta)[0]
+        corners_ab = [_turn(np.asarray(outlines[f], dtype=np.float64), t) + s
+                      for f, t, s in zip((fa, fb), turns[q], shifts[q])]
+        lo = np.minimum(*(c.min(axis=0) for c in corners_ab))
+        W, Hh = np.maximum(*(c.max(axis=0) for c in corners_ab)) - lo
+        shifts[q] -= lo
+        if W < Hh:  # long side along x: a quarter turn, (x, y) -> (Hh - y, x)
+            turns[q] += np.pi / 2
+            shifts[q] = _turn(shifts[q], np.pi / 2) + (Hh, 0.0)
+            W, Hh = Hh, W
+        boxes.append((W, Hh))
+    return pairs, turns, shifts, np.array(boxes)
+
+
+def _hull(points):
+    """Corners of the convex hull of (k, 2) points, counter-clockwise."""
+    return points[ConvexHull(points).vertices]
+
+
+def _longest_edges(hull):
+    """Indices of the PAIR_EDGES longest edges (corner e to e + 1) of the hull, longest
+    first; a hull with fewer edges repeats its longest."""
+    lengths = np.linalg.norm(np.roll(hull, -1, axis=0) - hull, axis=1)
+    order = np.argsort(-lengths, kind="stable")
+    return np.resize(order, PAIR_EDGES) if len(order) < PAIR_EDGES else order[:PAIR_EDGES]
+
+
+def _joined(HA, HB, na, nb, ea, eb, align, kerf):
+    """Hull B (m, K, 2) turned and moved against edge ea of hull A (module docstring):
+    (moved corners (m, K, 2), turn (m,) rad, shift (m, 2)); B's corner q goes to
+    R(turn) q + shift. na, nb (m,): the hulls' corner counts (padded with copies of the
+    last corner); edge e runs from corner e to the next."""
+    m = len(HA)
+    rows = np.arange(m)
+    a0, a1 = HA[rows, ea], HA[rows, (ea + 1) % na]
+    b0, b1 = HB[rows, eb], HB[rows, (eb + 1) % nb]
+    da, db = a1 - a0, b1 - b0
+    la, lb = np.linalg.norm(da, axis=1), np.linalg.norm(db, axis=1)
+    d = da / la[:, None]
+    outward = np.c_[d[:, 1], -d[:, 0]]
+    turn = np.arctan2(-da[:, 1], -da[:, 0]) - np.arctan2(db[:, 1], db[:, 0])
+    slide = np.choose(align, [np.zeros(m), la - lb, (la - lb) / 2])
+    target = a1 + kerf * outward - slide[:, None] * d
+    shift = target - _turn_many(b0[:, None], turn)[:, 0]
+    return _turn_many(HB, turn) + shift[:, None], turn, shift
+
+
+def _smallest_box(points, K):
+    """(angle (m,), w (m,), h (m,)): of the directions of the edges of the two padded hulls
+    (corners 0..K-1 and K..2K-1 of points (m, 2K, 2)), the one whose turn to the x-axis
+    gives the smallest bounding box of the points, and that box."""
+    nxt = np.r_[np.arange(1, K), 0, np.arange(K + 1, 2 * K), K]
+    e = points[:, nxt] - points                                     # (m, 2K, 2)
+    angle = -np.arctan2(e[..., 1], e[..., 0])                       # (m, 2K)
+    c, s = np.cos(angle)[..., None], np.sin(angle)[..., None]
+    x = c * points[:, None, :, 0] - s * points[:, None, :, 1]        # (m, 2K, 2K)
+    y = s * points[:, None, :, 0] + c * points[:, None, :, 1]
+    w, h = np.ptp(x, axis=2), np.ptp(y, axis=2)
+    area = w * h
+    rows = np.arange(len(points))
+    k = np.argmin(area, axis=1)
+    return angle[rows, k], w[rows, k], h[rows, k]
+
+
+def _turn(points, angle):
+    c, s = np.cos(angle), np.sin(angle)
+    return points @ np.array([[c, s], [-s, c]])
+
+
+def _turn_many(points, angle):
+    """points (m, k, 2) each turned by its angle (m,) counter-clockwise."""
+    c, s = np.cos(angle)[:, None], np.sin(angle)[:, None]
+    return np.stack([c * points[..., 0] - s * points[..., 1],
+                     s * points[..., 0] + c * points[..., 1]], axis=-1)
