@@ -127,6 +127,7 @@ def layout_cut_sheets(outlines, names, sheet_size=DEFAULT_SHEET, margin=DEFAULT_
     width, height, margin, kerf = check_sheet_options(sheet_size, margin, kerf)
     usable = np.array([width - 2 * margin, height - 2 * margin])
     outlines = [np.asarray(o, dtype=np.float64) for o in outlines]
+    areas = np.array([polygon_area(o) for o in outlines])
     turns, boxes, fits = panel_orientations(outlines, usable)
     # each panel's place in its item (a pair, or itself alone): corner c -> R(angle) c + shift
     angle, shift = turns.copy(), np.zeros((len(outlines), 2))
@@ -134,7 +135,7 @@ def layout_cut_sheets(outlines, names, sheet_size=DEFAULT_SHEET, margin=DEFAULT_
         shift[f] = -_rotate(outline, turns[f]).min(axis=0)
     placed = np.flatnonzero(fits)
     pairs, pair_turns, pair_shifts, pair_boxes = pair_panels(
-        [outlines[f] for f in placed], boxes[placed], kerf, usable)
+        [outlines[f] for f in placed], areas[placed], boxes[placed], kerf, usable)
     pairs = placed[pairs]
     angle[pairs], shift[pairs] = pair_turns, pair_shifts
     alone = np.setdiff1d(placed, pairs.ravel())
@@ -158,7 +159,6 @@ def layout_cut_sheets(outlines, names, sheet_size=DEFAULT_SHEET, margin=DEFAULT_
     rotation = np.degrees(angle) % 360.0
     labels = label_points(laid)
     heights = np.array([min(MAX_TEXT_HEIGHT, 0.12 * np.ptp(o, axis=0).min()) for o in laid])
-    areas = np.array([polygon_area(o) for o in laid])
     return CutSheetLayout((width, height), margin, kerf, list(names), sheet, laid,
                           rotation, labels, heights, areas)
 

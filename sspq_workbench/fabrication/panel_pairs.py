@@ -3,7 +3,7 @@ trapezoids, one turned half a turn against the other and laid along it, waste fa
 their two bounding rectangles (two equal right triangles make one rectangle). Numpy and
 scipy only; no FreeCAD.
 
-    pairs, turns, shifts, boxes = pair_panels(outlines, single_boxes, kerf, usable)
+    pairs, turns, shifts, boxes = pair_panels(outlines, areas, single_boxes, kerf, usable)
 
 Which panels: those whose glass fills less than PAIR_FILL of their smallest bounding
 rectangle (single_boxes, from cut_sheets.panel_orientations). Each is tried against its
@@ -20,19 +20,19 @@ fits the usable sheet.
 """
 
 import numpy as np
-from scipy.spatial import ConvexHull, cKDTree
+from scipy.spatial import cKDTree
 
-from .panel_geometry import polygon_area
 
-PAIR_FILL = 0.8          # panels filling less of their bounding rectangle are paired
-PAIR_NEIGHBOURS = 12     # partners tried per panel, nearest in bounding-rectangle size
+PAIR_NEIGHBOURS = 4      # partners tried per panel, nearest in bounding-rectangle size,
+PAIR_NEIGHBOURS_POOR = 24  # and per panel that fills less than PAIR_FILL of its rectangle
+PAIR_FILL = 0.8
 PAIR_EDGES = 3           # the longest hull edges of each panel along which they are joined
 CHUNK = 4096             # placements evaluated at once (memory)
 
 
-def pair_panels(outlines, single_boxes, kerf, usable):
+def pair_panels(outlines, areas, single_boxes, kerf, usable):
     """Pairs of the (k, 2) outlines (mm) that nest as one rectangle (module docstring).
-    single_boxes (n, 2): each outline's smallest bounding rectangle (w, h); usable (w, h):
+    areas (n,): the outlines' areas; single_boxes (n, 2): each outline's smallest bounding rectangle (w, h); usable (w, h):
     the sheet inside its margins. Returns (pairs (p, 2) int: panel ids, the first one A;
     turns (p, 2) rad and shifts (p, 2, 2) mm: panel pairs[q, m]'s corner c goes to
     R(turns[q, m]) c + shifts[q, m] (R counter-clockwise) in the pair's frame, in which the
@@ -42,44 +42,41 @@ def pair_panels(outlines, single_boxes, kerf, usable):
              np.zeros((0, 2)))
     if n < 2:
         return empty
-    area = np.array([polygon_area(np.asarray(o, dtype=np.float64)) for o in outlines])
-    box_area = single_boxes[:, 0] * single_boxes[:, 1]
-    candidates = np.flatnonzero(area < PAIR_FILL * box_area)
-    if len(candidates) < 2:
-        return empty
-    hulls = [_hull(np.asarray(outlines[f], dtype=np.float64)) for f in candidates]
-    edges = np.array([_longest_edges(h) for h in hulls])          # (c, PAIR_EDGES)
-    size = np.log(single_boxes[candidates])
-    k = min(PAIR_NEIGHBOURS + 1, len(candidates))
+    poor = areas < PAIR_FILL * single_boxes[:, 0] * single_boxes[:, 1]
+    size = np.log(single_boxes)
+    k = min(max(PAIR_NEIGHBOURS, PAIR_NEIGHBOURS_POOR) + 1, n)
     _, near = cKDTree(size).query(size, k=k)
-    i = np.repeat(np.arange(len(candidates)), k - 1)
-    j = near[:, 1:].ravel()
-    keep = i < j
-    i, j = i[keep], j[keep]
-    K = max(len(h) for h in hulls)
-    H = np.array([np.vstack([h, np.repeat(h[-1:], K - len(h), axis=0)]) for h in hulls])
+    tried = np.arange(k)[None] <= np.where(poor, PAIR_NEIGHBOURS_POOR, PAIR_NEIGHBOURS)[:, None]
+    i = np.repeat(np.arange(n), k)[tried.ravel()]
+    j = near.ravel()[tried.ravel()]
+    i, j = np.unique(np.sort(np.c_[i, j][i != j], axis=1), axis=0).T
+    hulls = [_hull(np.asarray(o, dtype=np.float64)) for o in outlines]
     corners = np.array([len(h) for h in hulls])
-    grown = (single_boxes[candidates] + kerf).prod(axis=1)
+    K = corners.max()
+    H = np.array([np.vstack([h, np.repeat(h[-1:], K - len(h), axis=0)]) for h in hulls])
+    edges = _longest_edges(H, corners)                                       # (c, PAIR_EDGES)
+    grown = (single_boxes + kerf).prod(axis=1)
     combos = np.array(np.meshgrid(np.arange(PAIR_EDGES), np.arange(PAIR_EDGES), np.arange(3),
                                   indexing="ij")).reshape(3, -1).T   # (27, 3): edges, alignment
-    pi = np.repeat(np.arange(len(i)), len(combos))
+    by_size = np.argsort(np.maximum(corners[i], corners[j]), kind="stable")
+    pi = np.repeat(by_size, len(combos))   # chunks of pairs with as few corners as can be
     ci = np.tile(np.arange(len(combos)), len(i))
-    pair_area = np.empty(len(pi))
+    pair_area = np.empty((len(i), len(combos)))
     for start in range(0, len(pi), CHUNK):
         p, c = pi[start:start + CHUNK], ci[start:start + CHUNK]
         a, b = i[p], j[p]
-        B, _, _ = _joined(H[a], H[b], corners[a], corners[b], edges[a, combos[c, 0]],
+        k = max(corners[a].max(), corners[b].max())  # the hulls padded to k corners
+        B, _, _ = _joined(H[a, :k], H[b, :k], corners[a], corners[b], edges[a, combos[c, 0]],
                           edges[b, combos[c, 1]], combos[c, 2], kerf)
-        _, w, h = _smallest_box(np.concatenate([H[a], B], axis=1), K)
+        _, w, h = _smallest_box(np.concatenate([H[a, :k], B], axis=1), k)
         ok = (np.maximum(w, h) <= max(usable)) & (np.minimum(w, h) <= min(usable))
-        pair_area[start:start + CHUNK] = np.where(ok, (w + kerf) * (h + kerf), np.inf)
-    pair_area = pair_area.reshape(len(i), len(combos))
+        pair_area[p, c] = np.where(ok, (w + kerf) * (h + kerf), np.inf)
     pose = np.argmin(pair_area, axis=1)
     best = pair_area[np.arange(len(i)), pose]
     saving = grown[i] + grown[j] - best
     order = np.argsort(-saving, kind="stable")
     order = order[saving[order] > 0]
-    used = np.zeros(len(candidates), dtype=bool)
+    used = np.zeros(n, dtype=bool)
     chosen = []
     for p in order:
         if not (used[i[p]] or used[j[p]]):
@@ -88,39 +85,55 @@ def pair_panels(outlines, single_boxes, kerf, usable):
     if not chosen:
         return empty
     chosen = np.array(chosen)
-    pairs = np.c_[candidates[i[chosen]], candidates[j[chosen]]]
-    turns, shifts, boxes = np.zeros((len(pairs), 2)), np.zeros((len(pairs), 2, 2)), []
-    for q, (p, (fa, fb)) in enumerate(zip(chosen, pairs)):
-        a, b, (ea, eb, align) = i[p:p + 1], j[p:p + 1], combos[pose[p]]
-        B, turn, shift = _joined(H[a], H[b], corners[a], corners[b], edges[a, ea],
-                                 edges[b, eb], np.array([align]), kerf)
-        theta = _smallest_box(np.concatenate([H[a], B], axis=1), K)[0][0]
-        turns[q] = theta, theta + turn[0]
-        shifts[q, 1] = _turn(shift, theta)[0]
-        corners_ab = [_turn(np.asarray(outlines[f], dtype=np.float64), t) + s
-                      for f, t, s in zip((fa, fb), turns[q], shifts[q])]
-        lo = np.minimum(*(c.min(axis=0) for c in corners_ab))
-        W, Hh = np.maximum(*(c.max(axis=0) for c in corners_ab)) - lo
+    pairs = np.c_[i[chosen], j[chosen]]
+    a, b, (ea, eb, align) = i[chosen], j[chosen], combos[pose[chosen]].T
+    B, turn, shift = _joined(H[a], H[b], corners[a], corners[b], edges[a, ea], edges[b, eb],
+                             align, kerf)
+    theta = _smallest_box(np.concatenate([H[a], B], axis=1), K)[0]
+    turns = np.c_[theta, theta + turn]
+    shifts = np.stack([np.zeros_like(shift), _turn_many(shift[:, None], theta)[:, 0]], axis=1)
+    boxes = np.zeros((len(pairs), 2))
+    for q, members in enumerate(pairs):
+        placed = [_turn(np.asarray(outlines[f], dtype=np.float64), t) + s
+                  for f, t, s in zip(members, turns[q], shifts[q])]
+        lo = np.minimum(*(c.min(axis=0) for c in placed))
+        W, Hh = np.maximum(*(c.max(axis=0) for c in placed)) - lo
         shifts[q] -= lo
         if W < Hh:  # long side along x: a quarter turn, (x, y) -> (Hh - y, x)
             turns[q] += np.pi / 2
             shifts[q] = _turn(shifts[q], np.pi / 2) + (Hh, 0.0)
             W, Hh = Hh, W
-        boxes.append((W, Hh))
-    return pairs, turns, shifts, np.array(boxes)
+        boxes[q] = W, Hh
+    return pairs, turns, shifts, boxes
 
 
 def _hull(points):
-    """Corners of the convex hull of (k, 2) points, counter-clockwise."""
-    return points[ConvexHull(points).vertices]
+    """Corners of the convex hull of (k, 2) points, counter-clockwise, none on a straight
+    line between its neighbours (Andrew's monotone chain; an outline has a few corners)."""
+    P = sorted(map(tuple, points))
+
+    def chain(points):
+        out = []
+        for q in points:
+            while len(out) >= 2 and ((out[-1][0] - out[-2][0]) * (q[1] - out[-2][1]) -
+                                     (out[-1][1] - out[-2][1]) * (q[0] - out[-2][0])) <= 0:
+                out.pop()
+            out.append(q)
+        return out[:-1]
+
+    return np.array(chain(P) + chain(P[::-1]))
 
 
-def _longest_edges(hull):
-    """Indices of the PAIR_EDGES longest edges (corner e to e + 1) of the hull, longest
+def _longest_edges(H, corners):
+    """(c, PAIR_EDGES): the indices of the PAIR_EDGES longest edges (corner e to e + 1) of
+    each hull (c, K, 2) of corners (c,) corners, padded with copies of its last one; longest
     first; a hull with fewer edges repeats its longest."""
-    lengths = np.linalg.norm(np.roll(hull, -1, axis=0) - hull, axis=1)
-    order = np.argsort(-lengths, kind="stable")
-    return np.resize(order, PAIR_EDGES) if len(order) < PAIR_EDGES else order[:PAIR_EDGES]
+    e = np.arange(H.shape[1])[None]
+    nxt = np.where(e + 1 < corners[:, None], e + 1, 0)
+    lengths = np.linalg.norm(np.take_along_axis(H, nxt[..., None], axis=1) - H, axis=2)
+    lengths[e >= corners[:, None]] = -1.0                          # padding
+    order = np.argsort(-lengths, axis=1, kind="stable")[:, :PAIR_EDGES]
+    return np.where(np.take_along_axis(lengths, order, axis=1) >= 0, order, order[:, :1])
 
 
 def _joined(HA, HB, na, nb, ea, eb, align, kerf):
@@ -149,15 +162,26 @@ def _smallest_box(points, K):
     gives the smallest bounding box of the points, and that box."""
     nxt = np.r_[np.arange(1, K), 0, np.arange(K + 1, 2 * K), K]
     e = points[:, nxt] - points                                     # (m, 2K, 2)
-    angle = -np.arctan2(e[..., 1], e[..., 0])                       # (m, 2K)
-    c, s = np.cos(angle)[..., None], np.sin(angle)[..., None]
-    x = c * points[:, None, :, 0] - s * points[:, None, :, 1]        # (m, 2K, 2K)
-    y = s * points[:, None, :, 0] + c * points[:, None, :, 1]
-    w, h = np.ptp(x, axis=2), np.ptp(y, axis=2)
-    area = w * h
+    length = np.hypot(e[..., 0], e[..., 1])
+    padding = length == 0                      # its direction: the x-axis, as good as any
+    length[padding] = 1.0
+    c = np.where(padding, 1.0, e[..., 0] / length)   # the turn of e onto the x-axis
+    s = np.where(padding, 0.0, -e[..., 1] / length)
+    lo_x = hi_x = lo_y = hi_y = None
+    for q in range(points.shape[1]):  # corners one by one: (m, 2K) arrays, not (m, 2K, 2K)
+        px, py = points[:, q, 0:1], points[:, q, 1:2]
+        x, y = c * px - s * py, s * px + c * py
+        if lo_x is None:
+            lo_x, hi_x, lo_y, hi_y = x, x.copy(), y, y.copy()
+        else:
+            np.minimum(lo_x, x, out=lo_x)
+            np.maximum(hi_x, x, out=hi_x)
+            np.minimum(lo_y, y, out=lo_y)
+            np.maximum(hi_y, y, out=hi_y)
+    w, h = hi_x - lo_x, hi_y - lo_y
     rows = np.arange(len(points))
-    k = np.argmin(area, axis=1)
-    return angle[rows, k], w[rows, k], h[rows, k]
+    k = np.argmin(w * h, axis=1)
+    return np.arctan2(s[rows, k], c[rows, k]), w[rows, k], h[rows, k]
 
 
 def _turn(points, angle):
