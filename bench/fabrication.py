@@ -36,9 +36,11 @@ distance from the least-squares plane, over the quads). Raw results: out/bench/f
 Nesting: the glass outlines (10 mm joint gap, 10 mm glass, joints cut on the bisecting
 planes) of the bundled dome at convert's default panel size (what `make demo` makes) and of
 the six remesh inputs above (about 2000 panels each), nested on 6000 x 3210 mm sheets with
-20 mm margins and 10 mm kerf by: SSPQ's cut_sheets (minimal-area orientation, MaxRects;
-time = orientations + packing, median of 3, and the whole layout with the label points);
-the row packer it replaced (bench/nesting_peers.py: id order, never turned, 20 mm between
+20 mm margins and 10 mm kerf by: SSPQ's cut_sheets (minimal-area orientation, pairs,
+MaxRects; time = cut_sheets.nest_panels with the panel areas, median of 3, and the whole
+layout with the label points); the same without pairs (every panel's own rectangle packed
+by cut_sheets.maxrects_pack: what SSPQ did before panel_pairs); the row packer of issue 5
+(bench/nesting_peers.py: id order, never turned, 20 mm between
 panels); libnest2d (python3-pynest2d, NFP placer, 4 turns) on the dome only (on 200 random
 quads it took 30 s). Utilisation: glass area / area of the sheets used.
 """
@@ -339,8 +341,8 @@ def measure_nesting(outlines, with_pynest2d):
     times = []
     for _ in range(3):
         t0 = time.perf_counter()
-        _, boxes, fits = cut_sheets.panel_orientations(outlines, usable)
-        cut_sheets.maxrects_pack(boxes[fits] + NESTING_KERF, usable + NESTING_KERF)
+        areas = np.array([polygon_area(o) for o in outlines])
+        cut_sheets.nest_panels(outlines, areas, usable, NESTING_KERF)
         times.append(time.perf_counter() - t0)
     t0 = time.perf_counter()
     layout = cut_sheets.layout_cut_sheets(outlines, [str(i) for i in range(len(outlines))],
@@ -349,6 +351,9 @@ def measure_nesting(outlines, with_pynest2d):
            "sspq": {"sheets": layout.sheet_count, "utilisation": layout.utilisation,
                     "oversize": len(layout.oversize), "nesting_s": float(np.median(times)),
                     "layout_s": time.perf_counter() - t0}}
+    _, boxes, fits = cut_sheets.panel_orientations(outlines, usable)  # no pairs
+    alone = int(cut_sheets.maxrects_pack(boxes[fits] + NESTING_KERF, usable + NESTING_KERF)[0].max()) + 1
+    row["alone"] = {"sheets": alone, "utilisation": glass / (alone * sheet_area)}
     rows = row_pack_sheet_count(outlines, NESTING_SHEET, NESTING_MARGIN)
     row["rows"] = {"sheets": rows, "utilisation": glass / (rows * sheet_area) if rows else None}
     if with_pynest2d:
@@ -372,15 +377,17 @@ def write_nesting(path, results, info):
              f"least {100 * NESTING_TARGET['utilisation']:.0f}% glass use on the bundled dome; "
              f"nesting 2000 panels in under {NESTING_TARGET['seconds_2000']:g} s.", "",
              "| input | panels | glass (m^2) | SSPQ sheets | SSPQ use | SSPQ nesting (s) | "
-             "SSPQ layout with labels (s) | row packer sheets | row packer use | libnest2d sheets "
-             "| libnest2d use | libnest2d (s) |", "|---|---|---|---|---|---|---|---|---|---|---|---|"]
+             "SSPQ layout with labels (s) | no pairs: sheets | no pairs: use | row packer sheets "
+             "| row packer use | libnest2d sheets | libnest2d use | libnest2d (s) |",
+             "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
     for label, r in results.items():
         n = r.get("pynest2d")
         n_time = f"{n['seconds']:.1f}" if n else ""
         lines.append(
             f"| {label} | {r['panels']} | {r['glass_m2']:.1f} | {r['sspq']['sheets']} | "
             f"{pct(r['sspq']['utilisation'])} | {r['sspq']['nesting_s']:.2f} | "
-            f"{r['sspq']['layout_s']:.2f} | {r['rows']['sheets'] or 'aborts'} | "
+            f"{r['sspq']['layout_s']:.2f} | {r['alone']['sheets']} | "
+            f"{pct(r['alone']['utilisation'])} | {r['rows']['sheets'] or 'aborts'} | "
             f"{pct(r['rows']['utilisation'])} | {n['sheets'] if n else 'not run'} | "
             f"{pct(n['utilisation']) if n else ''} | {n_time} |")
     section = "\n".join(lines) + "\n\n"

@@ -1,6 +1,6 @@
 """Cut sheets of the glass panels: each panel laid flat (its outline as from
 panel_geometry.panel_outlines), turned to its smallest bounding rectangle, nested on stock
-glass sheets with rotation, and written as DXF and SVG. Numpy only; no FreeCAD.
+glass sheets with rotation, and written as DXF and SVG. Numpy and scipy; no FreeCAD.
 
     layout = layout_cut_sheets(outlines, names)        # on 6000 x 3210 mm sheets
     layout.utilisation, layout.sheet_utilisation, layout.oversize
@@ -15,13 +15,19 @@ off the sheets and listed (`oversize`), the rest is laid out. The outline is onl
 and translated (never mirrored: coated glass has a coated side), so the edge lengths are
 those of the panel.
 
-Nesting: the rectangles, each grown by the kerf, are packed sheet by sheet with MaxRects
-(Jylanki, "A thousand ways to pack the bin", 2010): a sheet keeps the list of its maximal
-free rectangles, and the panel placed next is, of the PACK_WINDOW largest panels left that
-fit and both of their 90-degree turns, the one whose short-side leftover in some free
-rectangle is the smallest (best short side fit; the larger panel on ties). A new sheet
-starts when no panel left fits. docs/benchmarks/fabrication.md compares it with
-libnest2d (python3-pynest2d) and the row packer it replaced.
+Pairs: two panels that waste less together than apart, triangles and trapezoids above all,
+are joined into one item: one turned so that an edge of it runs along an edge of the other
+the other way round (half a turn, for two equal panels), a kerf apart, in the smallest
+rectangle that holds both (panel_pairs.pair_panels: two equal right triangles make one
+rectangle).
+
+Nesting: the items' rectangles (pairs and the panels left alone), each grown by the kerf,
+are packed sheet by sheet with MaxRects (Jylanki, "A thousand ways to pack the bin", 2010):
+a sheet keeps the list of its maximal free rectangles, and the item placed next is, of the
+PACK_WINDOW largest items left that fit and both of their 90-degree turns, the one whose
+short-side leftover in some free rectangle is the smallest (best short side fit; the larger
+one on ties). A new sheet starts when nothing left fits. docs/benchmarks/fabrication.md
+compares it with libnest2d (python3-pynest2d) and the row packer it replaced.
 
 `margin`: the trim along the sheet's edges; `kerf`: the spacing between neighbouring
 panels (cut and break-out). Utilisation: glass area (outlines) / area of the sheets used.
@@ -125,14 +131,35 @@ def layout_cut_sheets(outlines, names, sheet_size=DEFAULT_SHEET, margin=DEFAULT_
     docstring); returns a CutSheetLayout. Panels that fit no sheet are listed in its
     `oversize`, never an error. Raises ValueError for a bad sheet size, margin or kerf."""
     width, height, margin, kerf = check_sheet_options(sheet_size, margin, kerf)
-    usable = np.array([width - 2 * margin, height - 2 * margin])
     outlines = [np.asarray(o, dtype=np.float64) for o in outlines]
     areas = np.array([polygon_area(o) for o in outlines])
+    sheet, angle, shift, boxes = nest_panels(outlines, areas, (width - 2 * margin,
+                                                               height - 2 * margin), kerf)
+    shift[sheet >= 0] += margin
+    x = 0.0  # oversize panels in one row, below the sheets
+    for f in np.flatnonzero(sheet < 0):
+        shift[f] += (x, 0.0)
+        x += boxes[f, 0] + SHEET_SPACING
+    laid = [_rotate(o, angle[f]) + shift[f] for f, o in enumerate(outlines)]
+    rotation = np.degrees(angle) % 360.0
+    labels = label_points(laid)
+    heights = np.array([min(MAX_TEXT_HEIGHT, 0.12 * np.ptp(o, axis=0).min()) for o in laid])
+    return CutSheetLayout((width, height), margin, kerf, list(names), sheet, laid,
+                          rotation, labels, heights, areas)
+
+
+def nest_panels(outlines, areas, usable, kerf):
+    """Where the (k, 2) outlines (mm, areas (n,)) go on sheets whose area inside the margins
+    is usable (w, h), a kerf apart (module docstring): (sheet (n,) int, -1 for a panel that
+    fits no sheet; angle (n,) rad and shift (n, 2) mm: corner c of outline f goes to
+    R(angle[f]) c + shift[f], R counter-clockwise, in its sheet's usable area (origin at its
+    lower-left corner; an oversize panel's box at the origin); boxes (n, 2): each panel's
+    smallest bounding rectangle (panel_orientations))."""
+    usable = np.asarray(usable, dtype=np.float64)
     turns, boxes, fits = panel_orientations(outlines, usable)
     # each panel's place in its item (a pair, or itself alone): corner c -> R(angle) c + shift
-    angle, shift = turns.copy(), np.zeros((len(outlines), 2))
-    for f, outline in enumerate(outlines):
-        shift[f] = -_rotate(outline, turns[f]).min(axis=0)
+    angle = turns.copy()
+    shift = np.array([-_rotate(o, t).min(axis=0) for o, t in zip(outlines, turns)]).reshape(-1, 2)
     placed = np.flatnonzero(fits)
     pairs, pair_turns, pair_shifts, pair_boxes = pair_panels(
         [outlines[f] for f in placed], areas[placed], boxes[placed], kerf, usable)
@@ -150,17 +177,8 @@ def layout_cut_sheets(outlines, names, sheet_size=DEFAULT_SHEET, margin=DEFAULT_
                 if turned:  # a quarter turn in the item's box: (x, y) -> (h - y, x)
                     angle[f] += np.pi / 2
                     shift[f] = _rotate(shift[f], np.pi / 2) + (item_boxes[m, 1], 0.0)
-                shift[f] += corner + margin
-    x = 0.0  # oversize panels in one row, below the sheets
-    for f in np.flatnonzero(~fits):
-        shift[f] += (x, 0.0)
-        x += boxes[f, 0] + SHEET_SPACING
-    laid = [_rotate(o, angle[f]) + shift[f] for f, o in enumerate(outlines)]
-    rotation = np.degrees(angle) % 360.0
-    labels = label_points(laid)
-    heights = np.array([min(MAX_TEXT_HEIGHT, 0.12 * np.ptp(o, axis=0).min()) for o in laid])
-    return CutSheetLayout((width, height), margin, kerf, list(names), sheet, laid,
-                          rotation, labels, heights, areas)
+                shift[f] += corner
+    return sheet, angle, shift, boxes
 
 
 def panel_orientations(outlines, usable):

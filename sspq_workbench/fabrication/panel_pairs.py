@@ -1,22 +1,23 @@
 """Pairs of glass panels that share one rectangle on a cut sheet: two triangles or
-trapezoids, one turned half a turn against the other and laid along it, waste far less than
-their two bounding rectangles (two equal right triangles make one rectangle). Numpy and
-scipy only; no FreeCAD.
+trapezoids, one turned against the other and laid along it, waste far less than their two
+bounding rectangles (two equal right triangles, the second turned half a turn, make one
+rectangle). Numpy and scipy; no FreeCAD.
 
     pairs, turns, shifts, boxes = pair_panels(outlines, areas, single_boxes, kerf, usable)
 
-Which panels: those whose glass fills less than PAIR_FILL of their smallest bounding
-rectangle (single_boxes, from cut_sheets.panel_orientations). Each is tried against its
-PAIR_NEIGHBOURS nearest such panels in bounding-rectangle size. How: panel B is turned so
-that an edge of its convex hull runs against an edge of A's hull, the other way round, B on
-the far side of that edge's line, one kerf beyond it (so the two are a kerf apart: each lies
-on its own side of the line), the edges' starts, ends or midpoints level; of A's and B's
-PAIR_EDGES longest hull edges each, every such placement is tried, and of each the smallest
-bounding rectangle whose side runs along an edge of either hull (a rectangle that holds
-both, if not always the smallest one). The pairs are then taken greedily, the largest
-saving first, where the saving is the area the two rectangles, each grown by the kerf,
-lose against the pair's rectangle grown by the kerf (what the packer places), and the pair
-fits the usable sheet.
+Which pairs are tried: each panel with its PAIR_NEIGHBOURS nearest panels in the size of
+their smallest bounding rectangles (single_boxes, from cut_sheets.panel_orientations; log
+width and height), PAIR_NEIGHBOURS_POOR for a panel whose glass fills less than PAIR_FILL
+of that rectangle (triangles, trapezoids: most of the waste). How: panel B is turned so
+that an edge of its convex hull runs along an edge of A's hull the other way round, B on
+the far side of that edge's line, one kerf beyond it (so the two are a kerf apart: each
+lies on its own side of the line), the edges' starts, ends or midpoints level; of A's and
+B's PAIR_EDGES longest hull edges, every such placement is tried, and of each the smallest
+bounding rectangle with a side along an edge of either hull (it holds both; the smallest
+of all may have its side along an edge of the pair's common hull instead). Pairs are then
+taken greedily, the largest saving first: the area the two rectangles, each grown by the
+kerf, lose against the pair's rectangle grown by the kerf (what the packer places); the
+pair must fit the usable sheet. docs/benchmarks/fabrication.md has the figures.
 """
 
 import numpy as np
@@ -32,11 +33,11 @@ CHUNK = 4096             # placements evaluated at once (memory)
 
 def pair_panels(outlines, areas, single_boxes, kerf, usable):
     """Pairs of the (k, 2) outlines (mm) that nest as one rectangle (module docstring).
-    areas (n,): the outlines' areas; single_boxes (n, 2): each outline's smallest bounding rectangle (w, h); usable (w, h):
-    the sheet inside its margins. Returns (pairs (p, 2) int: panel ids, the first one A;
-    turns (p, 2) rad and shifts (p, 2, 2) mm: panel pairs[q, m]'s corner c goes to
-    R(turns[q, m]) c + shifts[q, m] (R counter-clockwise) in the pair's frame, in which the
-    pair lies inside [0, W] x [0, H]; boxes (p, 2): (W, H), W >= H)."""
+    areas (n,): the outlines' areas; single_boxes (n, 2): each outline's smallest bounding
+    rectangle (w, h); usable (w, h): the sheet inside its margins. Returns (pairs (p, 2)
+    int: panel ids; turns (p, 2) rad and shifts (p, 2, 2) mm: panel pairs[q, m]'s corner c
+    goes to R(turns[q, m]) c + shifts[q, m] (R counter-clockwise) in the pair's frame, in
+    which the pair lies inside [0, W] x [0, H]; boxes (p, 2): (W, H), W >= H)."""
     n = len(outlines)
     empty = (np.zeros((0, 2), dtype=int), np.zeros((0, 2)), np.zeros((0, 2, 2)),
              np.zeros((0, 2)))
@@ -54,7 +55,7 @@ def pair_panels(outlines, areas, single_boxes, kerf, usable):
     corners = np.array([len(h) for h in hulls])
     K = corners.max()
     H = np.array([np.vstack([h, np.repeat(h[-1:], K - len(h), axis=0)]) for h in hulls])
-    edges = _longest_edges(H, corners)                                       # (c, PAIR_EDGES)
+    edges = _longest_edges(H, corners)                             # (n, PAIR_EDGES)
     grown = (single_boxes + kerf).prod(axis=1)
     combos = np.array(np.meshgrid(np.arange(PAIR_EDGES), np.arange(PAIR_EDGES), np.arange(3),
                                   indexing="ij")).reshape(3, -1).T   # (27, 3): edges, alignment
@@ -68,14 +69,14 @@ def pair_panels(outlines, areas, single_boxes, kerf, usable):
         k = max(corners[a].max(), corners[b].max())  # the hulls padded to k corners
         B, _, _ = _joined(H[a, :k], H[b, :k], corners[a], corners[b], edges[a, combos[c, 0]],
                           edges[b, combos[c, 1]], combos[c, 2], kerf)
-        _, w, h = _smallest_box(np.concatenate([H[a, :k], B], axis=1), k)
+        _, w, h = _smallest_box(np.concatenate([H[a, :k], B], axis=1), k, usable)
         ok = (np.maximum(w, h) <= max(usable)) & (np.minimum(w, h) <= min(usable))
         pair_area[p, c] = np.where(ok, (w + kerf) * (h + kerf), np.inf)
     pose = np.argmin(pair_area, axis=1)
     best = pair_area[np.arange(len(i)), pose]
     saving = grown[i] + grown[j] - best
     order = np.argsort(-saving, kind="stable")
-    order = order[saving[order] > 0]
+    order = order[saving[order] > 1e-6 * (grown[i] + grown[j])[order]]  # not two rectangles
     used = np.zeros(n, dtype=bool)
     chosen = []
     for p in order:
@@ -89,7 +90,7 @@ def pair_panels(outlines, areas, single_boxes, kerf, usable):
     a, b, (ea, eb, align) = i[chosen], j[chosen], combos[pose[chosen]].T
     B, turn, shift = _joined(H[a], H[b], corners[a], corners[b], edges[a, ea], edges[b, eb],
                              align, kerf)
-    theta = _smallest_box(np.concatenate([H[a], B], axis=1), K)[0]
+    theta = _smallest_box(np.concatenate([H[a], B], axis=1), K, usable)[0]
     turns = np.c_[theta, theta + turn]
     shifts = np.stack([np.zeros_like(shift), _turn_many(shift[:, None], theta)[:, 0]], axis=1)
     boxes = np.zeros((len(pairs), 2))
@@ -156,14 +157,15 @@ def _joined(HA, HB, na, nb, ea, eb, align, kerf):
     return _turn_many(HB, turn) + shift[:, None], turn, shift
 
 
-def _smallest_box(points, K):
+def _smallest_box(points, K, usable):
     """(angle (m,), w (m,), h (m,)): of the directions of the edges of the two padded hulls
     (corners 0..K-1 and K..2K-1 of points (m, 2K, 2)), the one whose turn to the x-axis
-    gives the smallest bounding box of the points, and that box."""
+    gives the smallest bounding box of the points that fits the usable sheet (w, h) in one
+    of its two directions, and that box (if none fits, one that does not)."""
     nxt = np.r_[np.arange(1, K), 0, np.arange(K + 1, 2 * K), K]
     e = points[:, nxt] - points                                     # (m, 2K, 2)
     length = np.hypot(e[..., 0], e[..., 1])
-    padding = length == 0                      # its direction: the x-axis, as good as any
+    padding = length == 0                      # not a direction
     length[padding] = 1.0
     c = np.where(padding, 1.0, e[..., 0] / length)   # the turn of e onto the x-axis
     s = np.where(padding, 0.0, -e[..., 1] / length)
@@ -179,8 +181,9 @@ def _smallest_box(points, K):
             np.minimum(lo_y, y, out=lo_y)
             np.maximum(hi_y, y, out=hi_y)
     w, h = hi_x - lo_x, hi_y - lo_y
+    fits = (np.maximum(w, h) <= max(usable)) & (np.minimum(w, h) <= min(usable)) & ~padding
     rows = np.arange(len(points))
-    k = np.argmin(w * h, axis=1)
+    k = np.argmin(np.where(fits, w * h, np.inf), axis=1)
     return np.arctan2(s[rows, k], c[rows, k]), w[rows, k], h[rows, k]
 
 

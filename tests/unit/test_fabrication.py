@@ -17,6 +17,7 @@ import sspq_workbench as sspq
 from lifted_quad_grids import folded_sliver, grid_triangles, lifted_quad_grid, perturb, quad_grid
 from sspq_workbench._native import helper
 from sspq_workbench.fabrication.cut_sheets import layout_cut_sheets, write_cut_sheets_dxf, write_cut_sheets_svg
+from sspq_workbench.fabrication.panel_pairs import pair_panels
 from sspq_workbench.errors import FreeCADMissingError, InvalidMeshError
 from sspq_workbench.fabrication.fabrication import fabricate
 from sspq_workbench.fabrication.freecad_import import freecad_modules
@@ -621,6 +622,63 @@ def test_nesting_packs_squares_without_overlap(tmp_path):
     polylines, texts = dxf_entities(tmp_path / "s.dxf")
     assert len(polylines) == 10 and {t for _, t in texts} >= set(names)
     assert any(t.startswith("sheet 1 of 4: ") and t.endswith("% glass") for _, t in texts)
+
+
+def test_the_dome_panels_are_nested_a_kerf_apart(dome_result):
+    result, _ = dome_result
+    assert_nested(result.layout, result.outlines)
+    assert sorted(result.layout.names) == sorted(result.panels.names)
+
+
+def right_triangle(a, b, turn_deg=0.0, at=(0.0, 0.0)):
+    c, s = np.cos(np.radians(turn_deg)), np.sin(np.radians(turn_deg))
+    return np.array([[0, 0], [a, 0], [0, b]], float) @ np.array([[c, s], [-s, c]]) + at
+
+
+@pytest.mark.parametrize("count", [30, 25])
+def test_right_triangles_are_nested_in_pairs(count):
+    # Two 1000 x 600 mm right triangles, one turned half a turn against the other along
+    # their hypotenuses a kerf k apart, fill a box of (1000 + k 600 / d) x (600 + k 1000 / d),
+    # d the hypotenuse. The sheet holds 3 x 2 of those boxes (a kerf apart, 5 mm to spare):
+    # ceil(count / 2 / 6) sheets; alone, the triangles' own boxes, 6 to a sheet, need
+    # ceil(count / 6). Given in random turns and places.
+    kerf, margin, d = 10.0, 20.0, math.hypot(1000, 600)
+    box = np.array([1000 + kerf * 600 / d, 600 + kerf * 1000 / d])
+    sheet = (3 * (box[0] + kerf) - kerf + 2 * margin + 5, 2 * (box[1] + kerf) - kerf + 2 * margin + 5)
+    rng = np.random.default_rng(3)
+    panels = [right_triangle(1000, 600, rng.uniform(0, 360), rng.uniform(-5e3, 5e3, 2))
+              for _ in range(count)]
+    layout = layout_cut_sheets(panels, [f"T{i}" for i in range(count)], sheet, margin, kerf)
+    assert_nested(layout, panels)
+    assert layout.sheet_count == math.ceil(math.ceil(count / 2) / 6) == 3
+    assert layout.utilisation == pytest.approx(count * 3e5 / (3 * sheet[0] * sheet[1]))
+
+
+def test_two_right_trapezoids_share_one_rectangle():
+    # (0, 0), (1000, 0), (600, 500), (0, 500) and itself turned half a turn: 1600 x 500 mm
+    # without a kerf, their two boxes 2 x 1000 x 500.
+    trapezoid = np.array([[0, 0], [1000, 0], [600, 500], [0, 500]], float)
+    outlines = [trapezoid, trapezoid + 300.0]
+    areas = np.array([polygon_area(o) for o in outlines])
+    pairs, turns, shifts, boxes = pair_panels(outlines, areas, np.array([[1000.0, 500.0]] * 2),
+                                              0.0, np.array([5960.0, 3170.0]))
+    assert pairs.tolist() in ([[0, 1]], [[1, 0]])
+    np.testing.assert_allclose(boxes, [[1600, 500]], atol=1e-9)
+    placed = [outlines[f] @ np.array([[np.cos(t), np.sin(t)], [-np.sin(t), np.cos(t)]]) + s
+              for f, t, s in zip(pairs[0], turns[0], shifts[0])]
+    both = np.vstack(placed)
+    np.testing.assert_allclose([both.min(axis=0), both.max(axis=0)], [[0, 0], [1600, 500]],
+                               atol=1e-9)
+    assert polygon_gap(*placed) == pytest.approx(0.0, abs=1e-9)
+    assert abs(np.degrees(turns[0, 1] - turns[0, 0]) % 360 - 180) < 1e-9
+
+
+def test_rectangles_are_not_paired():
+    outlines = [rectangle(800, 600, 10.0 * k) for k in range(6)]
+    areas = np.array([polygon_area(o) for o in outlines])
+    pairs, _, _, _ = pair_panels(outlines, areas, np.array([[800.0, 600.0]] * 6), 10.0,
+                                 np.array([5960.0, 3170.0]))
+    assert pairs.shape == (0, 2)
 
 
 def test_a_panel_that_fits_only_rotated_is_placed():
