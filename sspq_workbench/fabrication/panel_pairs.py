@@ -38,11 +38,13 @@ def pair_panels(outlines, areas, single_boxes, kerf, usable):
     int: panel ids; turns (p, 2) rad and shifts (p, 2, 2) mm: panel pairs[q, m]'s corner c
     goes to R(turns[q, m]) c + shifts[q, m] (R counter-clockwise) in the pair's frame, in
     which the pair lies inside [0, W] x [0, H]; boxes (p, 2): (W, H), W >= H)."""
-    n = len(outlines)
     empty = (np.zeros((0, 2), dtype=int), np.zeros((0, 2)), np.zeros((0, 2, 2)),
              np.zeros((0, 2)))
-    if n < 2:
+    ids = np.flatnonzero((np.asarray(areas) > 0) & (np.min(single_boxes, axis=1) > 0))
+    if len(ids) < 2:  # outlines without area are no glass to pair
         return empty
+    outlines = [outlines[f] for f in ids]
+    areas, single_boxes, n = np.asarray(areas)[ids], np.asarray(single_boxes)[ids], len(ids)
     poor = areas < PAIR_FILL * single_boxes[:, 0] * single_boxes[:, 1]
     size = np.log(single_boxes)
     k = min(max(PAIR_NEIGHBOURS, PAIR_NEIGHBOURS_POOR) + 1, n)
@@ -105,7 +107,7 @@ def pair_panels(outlines, areas, single_boxes, kerf, usable):
             shifts[q] = _turn(shifts[q], np.pi / 2) + (Hh, 0.0)
             W, Hh = Hh, W
         boxes[q] = W, Hh
-    return pairs, turns, shifts, boxes
+    return ids[pairs], turns, shifts, boxes
 
 
 def _hull(points):

@@ -673,6 +673,18 @@ def test_two_right_trapezoids_share_one_rectangle():
     assert abs(np.degrees(turns[0, 1] - turns[0, 0]) % 360 - 180) < 1e-9
 
 
+def test_outlines_without_area_are_not_paired():
+    # a straight line and a corner repeated: nothing to pair, all still laid out
+    outlines = [np.array([[0, 0], [100, 0], [200, 0]], float), right_triangle(300, 200),
+                np.array([[0, 0], [300, 0], [300, 0], [0, 200]], float), right_triangle(300, 200)]
+    areas = np.array([polygon_area(o) for o in outlines])
+    boxes = np.array([[200.0, 0.0], [300.0, 200.0], [300.0, 200.0], [300.0, 200.0]])
+    pairs, _, _, _ = pair_panels(outlines, areas, boxes, 10.0, np.array([5960.0, 3170.0]))
+    assert 0 not in pairs and len(pairs) == 1
+    layout = layout_cut_sheets(outlines, ["L", "T1", "T2", "T3"])
+    assert layout.sheet.tolist() == [0, 0, 0, 0]
+
+
 def test_rectangles_are_not_paired():
     outlines = [rectangle(800, 600, 10.0 * k) for k in range(6)]
     areas = np.array([polygon_area(o) for o in outlines])
