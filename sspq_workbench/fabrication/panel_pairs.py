@@ -8,7 +8,8 @@ rectangle). Numpy and scipy; no FreeCAD.
 Which pairs are tried: each panel with its PAIR_NEIGHBOURS nearest panels in the size of
 their smallest bounding rectangles (single_boxes, from cut_sheets.panel_orientations; log
 width and height), PAIR_NEIGHBOURS_POOR for a panel whose glass fills less than PAIR_FILL
-of that rectangle (triangles, trapezoids: most of the waste). How: panel B is turned so
+of that rectangle (triangles, trapezoids: most of the waste), fewer if that makes more
+than MAX_PARTNERS in all (thousands of triangles). How: panel B is turned so
 that an edge of its convex hull runs along an edge of A's hull the other way round, B on
 the far side of that edge's line, one kerf beyond it (so the two are a kerf apart: each
 lies on its own side of the line), the edges' starts, ends or midpoints level; of A's and
@@ -27,6 +28,7 @@ from scipy.spatial import cKDTree
 PAIR_NEIGHBOURS = 4      # partners tried per panel, nearest in bounding-rectangle size,
 PAIR_NEIGHBOURS_POOR = 24  # and per panel that fills less than PAIR_FILL of its rectangle
 PAIR_FILL = 0.8
+MAX_PARTNERS = 16000     # partners tried in all, at most (unless 4 each is more)
 PAIR_EDGES = 3           # the longest hull edges of each panel along which they are joined
 CHUNK = 4096             # placements evaluated at once (memory)
 
@@ -46,10 +48,14 @@ def pair_panels(outlines, areas, single_boxes, kerf, usable):
     outlines = [outlines[f] for f in ids]
     areas, single_boxes, n = np.asarray(areas)[ids], np.asarray(single_boxes)[ids], len(ids)
     poor = areas < PAIR_FILL * single_boxes[:, 0] * single_boxes[:, 1]
+    partners = np.where(poor, PAIR_NEIGHBOURS_POOR, PAIR_NEIGHBOURS)
+    if partners.sum() > MAX_PARTNERS and poor.any():  # bounded work: fewer for the poor
+        spare = MAX_PARTNERS - PAIR_NEIGHBOURS * (n - poor.sum())
+        partners[poor] = max(PAIR_NEIGHBOURS, spare // poor.sum())
     size = np.log(single_boxes)
-    k = min(max(PAIR_NEIGHBOURS, PAIR_NEIGHBOURS_POOR) + 1, n)
+    k = min(partners.max() + 1, n)
     _, near = cKDTree(size).query(size, k=k)
-    tried = np.arange(k)[None] <= np.where(poor, PAIR_NEIGHBOURS_POOR, PAIR_NEIGHBOURS)[:, None]
+    tried = np.arange(k)[None] <= partners[:, None]
     i = np.repeat(np.arange(n), k)[tried.ravel()]
     j = near.ravel()[tried.ravel()]
     i, j = np.unique(np.sort(np.c_[i, j][i != j], axis=1), axis=0).T
