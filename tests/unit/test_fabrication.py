@@ -17,6 +17,7 @@ import sspq_workbench as sspq
 from lifted_quad_grids import folded_sliver, grid_triangles, lifted_quad_grid, perturb, quad_grid
 from sspq_workbench._native import helper
 from sspq_workbench.fabrication.cut_sheets import layout_cut_sheets, write_cut_sheets_dxf, write_cut_sheets_svg
+from sspq_workbench.fabrication.panel_pairs import pair_panels
 from sspq_workbench.errors import FreeCADMissingError, InvalidMeshError
 from sspq_workbench.fabrication.fabrication import fabricate
 from sspq_workbench.fabrication.freecad_import import freecad_modules
@@ -555,21 +556,48 @@ def test_cut_sheet_outlines_have_the_panels_edge_lengths(dome_result):
 
 
 def assert_nested(layout, outlines):
-    """Every placed outline is its panel's turned and moved (same edge lengths and area),
-    inside the sheet's margins, and the panels' bounding boxes on a sheet are a kerf apart."""
+    """Every panel is placed once, as its outline turned and moved (same edge lengths and
+    area), inside the sheet's margins, and any two outlines on a sheet are at least a kerf
+    apart (as polygons: no edges crossing, neither inside the other)."""
     width, height = layout.sheet_size
     lo_ok, hi_ok = layout.margin - 1e-6, np.array([width, height]) - layout.margin + 1e-6
+    assert len(layout.outlines) == len(outlines) == len(layout.sheet)
     for f, placed in enumerate(layout.outlines):
         np.testing.assert_allclose(edge_lengths(placed), edge_lengths(outlines[f]), rtol=1e-9)
         assert polygon_area(placed) == pytest.approx(polygon_area(outlines[f]), rel=1e-9)
         if layout.sheet[f] >= 0:
             assert (placed.min(axis=0) >= lo_ok).all() and (placed.max(axis=0) <= hi_ok).all()
     for s in range(layout.sheet_count):
-        boxes = [(o.min(axis=0), o.max(axis=0)) for o, k in zip(layout.outlines, layout.sheet)
-                 if k == s]
-        for i, (lo, hi) in enumerate(boxes):
-            for lo2, hi2 in boxes[i + 1:]:
-                assert (hi + layout.kerf <= lo2 + 1e-6).any() or (hi2 + layout.kerf <= lo + 1e-6).any()
+        on = [o for o, k in zip(layout.outlines, layout.sheet) if k == s]
+        for i, P in enumerate(on):
+            for Q in on[i + 1:]:
+                apart = (P.max(axis=0) + layout.kerf < Q.min(axis=0)) | \
+                        (Q.max(axis=0) + layout.kerf < P.min(axis=0))
+                if not apart.any():
+                    assert polygon_gap(P, Q) >= layout.kerf - 1e-6
+
+
+def polygon_gap(P, Q):
+    """Distance between two closed polygons (k, 2) that neither cross nor contain one
+    another; 0 if they do."""
+    def side(a, b, c):
+        return (b[..., 0] - a[..., 0]) * (c[..., 1] - a[..., 1]) - \
+               (b[..., 1] - a[..., 1]) * (c[..., 0] - a[..., 0])
+
+    p0, p1 = P[:, None], np.roll(P, -1, axis=0)[:, None]
+    q0, q1 = Q[None], np.roll(Q, -1, axis=0)[None]
+    # edges that cross properly; where they only touch, a corner is on the other's edge
+    crossing = (side(p0, p1, q0) * side(p0, p1, q1) < 0) & (side(q0, q1, p0) * side(q0, q1, p1) < 0)
+    if crossing.any() or inside(P[0], Q) or inside(Q[0], P):
+        return 0.0
+
+    def point_to_edges(points, A):
+        a, b = A[None], np.roll(A, -1, axis=0)[None]
+        e, d = b - a, points[:, None] - a
+        t = np.clip((d * e).sum(axis=2) / (e * e).sum(axis=2), 0, 1)
+        return np.linalg.norm(d - t[..., None] * e, axis=2).min()
+
+    return min(point_to_edges(P, Q), point_to_edges(Q, P))
 
 
 def rectangle(w, h, turn_deg=0.0):
@@ -594,6 +622,75 @@ def test_nesting_packs_squares_without_overlap(tmp_path):
     polylines, texts = dxf_entities(tmp_path / "s.dxf")
     assert len(polylines) == 10 and {t for _, t in texts} >= set(names)
     assert any(t.startswith("sheet 1 of 4: ") and t.endswith("% glass") for _, t in texts)
+
+
+def test_the_dome_panels_are_nested_a_kerf_apart(dome_result):
+    result, _ = dome_result
+    assert_nested(result.layout, result.outlines)
+    assert sorted(result.layout.names) == sorted(result.panels.names)
+
+
+def right_triangle(a, b, turn_deg=0.0, at=(0.0, 0.0)):
+    c, s = np.cos(np.radians(turn_deg)), np.sin(np.radians(turn_deg))
+    return np.array([[0, 0], [a, 0], [0, b]], float) @ np.array([[c, s], [-s, c]]) + at
+
+
+@pytest.mark.parametrize("count", [30, 25])
+def test_right_triangles_are_nested_in_pairs(count):
+    # Two 1000 x 600 mm right triangles, one turned half a turn against the other along
+    # their hypotenuses a kerf k apart, fill a box of (1000 + k 600 / d) x (600 + k 1000 / d),
+    # d the hypotenuse. The sheet holds 3 x 2 of those boxes (a kerf apart, 5 mm to spare):
+    # ceil(count / 2 / 6) sheets; alone, the triangles' own boxes, 6 to a sheet, need
+    # ceil(count / 6). Given in random turns and places.
+    kerf, margin, d = 10.0, 20.0, math.hypot(1000, 600)
+    box = np.array([1000 + kerf * 600 / d, 600 + kerf * 1000 / d])
+    sheet = (3 * (box[0] + kerf) - kerf + 2 * margin + 5, 2 * (box[1] + kerf) - kerf + 2 * margin + 5)
+    rng = np.random.default_rng(3)
+    panels = [right_triangle(1000, 600, rng.uniform(0, 360), rng.uniform(-5e3, 5e3, 2))
+              for _ in range(count)]
+    layout = layout_cut_sheets(panels, [f"T{i}" for i in range(count)], sheet, margin, kerf)
+    assert_nested(layout, panels)
+    assert layout.sheet_count == math.ceil(math.ceil(count / 2) / 6) == 3
+    assert layout.utilisation == pytest.approx(count * 3e5 / (3 * sheet[0] * sheet[1]))
+
+
+def test_two_right_trapezoids_share_one_rectangle():
+    # (0, 0), (1000, 0), (600, 500), (0, 500) and itself turned half a turn: 1600 x 500 mm
+    # without a kerf, their two boxes 2 x 1000 x 500.
+    trapezoid = np.array([[0, 0], [1000, 0], [600, 500], [0, 500]], float)
+    outlines = [trapezoid, trapezoid + 300.0]
+    areas = np.array([polygon_area(o) for o in outlines])
+    pairs, turns, shifts, boxes = pair_panels(outlines, areas, np.array([[1000.0, 500.0]] * 2),
+                                              0.0, np.array([5960.0, 3170.0]))
+    assert pairs.tolist() in ([[0, 1]], [[1, 0]])
+    np.testing.assert_allclose(boxes, [[1600, 500]], atol=1e-9)
+    placed = [outlines[f] @ np.array([[np.cos(t), np.sin(t)], [-np.sin(t), np.cos(t)]]) + s
+              for f, t, s in zip(pairs[0], turns[0], shifts[0])]
+    both = np.vstack(placed)
+    np.testing.assert_allclose([both.min(axis=0), both.max(axis=0)], [[0, 0], [1600, 500]],
+                               atol=1e-9)
+    assert polygon_gap(*placed) == pytest.approx(0.0, abs=1e-9)
+    assert abs(np.degrees(turns[0, 1] - turns[0, 0]) % 360 - 180) < 1e-9
+
+
+def test_outlines_without_area_are_not_paired():
+    # a straight line and a corner repeated: nothing to pair, all still laid out
+    outlines = [np.array([[0, 0], [100, 0], [200, 0]], float), right_triangle(300, 200),
+                np.array([[0, 0], [300, 0], [300, 0], [0, 200]], float), right_triangle(300, 200)]
+    areas = np.array([polygon_area(o) for o in outlines])
+    boxes = np.array([[200.0, 0.0], [300.0, 200.0], [300.0, 200.0], [300.0, 200.0]])
+    pairs, _, _, _ = pair_panels(outlines, areas, boxes, 10.0, np.array([5960.0, 3170.0]))
+    assert 0 not in pairs and len(pairs) == 1
+    layout = layout_cut_sheets(outlines, ["L", "T1", "T2", "T3"])
+    assert layout.sheet.tolist() == [0, 0, 0, 0]
+
+
+def test_rectangles_are_not_paired():
+    outlines = [rectangle(800, 600, 10.0 * k) for k in range(6)]
+    areas = np.array([polygon_area(o) for o in outlines])
+    pairs, _, _, _ = pair_panels(outlines, areas, np.array([[800.0, 600.0]] * 6), 10.0,
+                                 np.array([5960.0, 3170.0]))
+    assert pairs.shape == (0, 2)
 
 
 def test_a_panel_that_fits_only_rotated_is_placed():
