@@ -11,11 +11,15 @@ fresh process: sspq_workbench.convert at the default joint gap (10 mm), then fab
 same remeshed quads and reference surface at gap 0 (what convert would do with gap=0: the
 remesh does not depend on the gap), both with the STEP file. Each STEP file is read back
 by OCCT (Part.read); every solid must be valid (Shape.isValid, OCCT's BRepCheck_Analyzer)
-and have the faces of its panel (bottom, top, one per kept edge), and every pair of
-neighbouring panels, two faces of the planarised panel mesh that share an edge or only a
-vertex, must have a boolean common (Shape.common: BRepAlgoAPI_Common) of volume below
+and have the faces of its panel (bottom, top, one per side: kept edge or corner clip), and
+every pair of neighbouring panels, two faces of the planarised panel mesh that share an
+edge or only a vertex, must have a boolean common (Shape.common: BRepAlgoAPI_Common) of volume below
 1e-6 mm^3. Glass use: report.json's cut_sheets utilisation (glass area / area of the sheets
-used) at the default sheet (6000 x 3210 mm, 20 mm margins, 10 mm kerf). Raw results:
+used) at the default sheet (6000 x 3210 mm, 20 mm margins, 10 mm kerf). Node cuts: the
+panel corners clipped so that panels across a node do not overlap (panel_geometry, node_cuts),
+the panels they are on, the deepest clip (mm, from the node along the corner's bisector),
+the corners that overlap but are not clipped (unclipped_corners), and the glass the clips
+take (the outlines' area against the same panels cut without node cuts). Raw results:
 OUTDIR/step_overlaps.json; a re-run keeps the hand-written `## Discussion` of the table.
 """
 
@@ -54,7 +58,7 @@ def check_step(path, cuts, mesh):
     clock = time.perf_counter()
     row["invalid"] = [f for f, s in enumerate(solids) if not s.isValid()]
     row["wrong_faces"] = [f for f, s in enumerate(solids)
-                          if len(s.Faces) != len(cuts.edges[f]) + 2]
+                          if len(s.Faces) != len(cuts.sides[f]) + 2]
     row["valid_s"] = time.perf_counter() - clock
     edge_pairs, vertex_pairs = neighbour_pairs(mesh.faces())
     clock = time.perf_counter()
@@ -63,6 +67,27 @@ def check_step(path, cuts, mesh):
         row[f"{key}_pairs"] = len(pairs)
     row["common_s"] = time.perf_counter() - clock
     return row
+
+
+def corner_clips(result, gap):
+    """The node cuts of a FabricationResult made at `gap`: clipped and unclipped corners, the
+    deepest clip (mm) and the glass the clips take (mm^2: the outlines' area against the
+    same panels cut without node cuts)."""
+    import numpy as np
+    from sspq_workbench.fabrication.panel_geometry import panel_cuts, polygon_area
+    from sspq_workbench.fabrication.panel_solids import DEFAULT_THICKNESS
+
+    cuts = result.cuts
+    clipped = np.isfinite(cuts.clip_depth)
+    face = np.repeat(np.arange(result.mesh.face_count), result.mesh.corner_counts())
+    plain = panel_cuts(result.mesh, result.planes, gap, DEFAULT_THICKNESS, node_cuts=False)
+    area = sum(polygon_area(o) for o in cuts.blank)
+    lost = sum(polygon_area(o) for o in plain.blank) - area
+    return {"clipped_corners": int(clipped.sum()),
+            "clipped_panels": len(np.unique(face[clipped])),
+            "largest_clip_mm": float(cuts.clip_depth[clipped].max()) if clipped.any() else 0.0,
+            "unclipped_corners": len(cuts.unclipped_corners),
+            "clip_glass_mm2": float(lost), "glass_mm2": float(area)}
 
 
 def run_shell(name):
@@ -95,8 +120,10 @@ def run_shell(name):
             row["oversize"] = len(summary["cut_sheets"]["oversize_panels"])
             row["flush_panels"] = len(result.cuts.flush_panels)
             row["square_panels"] = len(result.cuts.square_panels)
+            row.update(corner_clips(result, gap))
             row["sheet_utilisation"] = summary["cut_sheets"]["sheet_utilisation"]
             row["solids_s"] = summary["timings_s"].get("solids")
+            row["measures_s"] = summary["timings_s"]["measures"]
             out[f"gap {gap:g}"] = row
     return out
 
@@ -108,6 +135,8 @@ def missed(row):
     out = []
     if row["invalid"] or row["wrong_faces"]:
         out.append("invalid solids")
+    if row["unclipped_corners"]:
+        out.append("unclipped corners")
     out += [f"{key} pairs" for key in ("edge", "vertex") if row[f"{key}_overlaps"]]
     if row["glass_use"] < MIN_GLASS_USE:
         out.append("glass use")
@@ -127,17 +156,19 @@ def write_markdown(path, results, info):
              f"at the default gap; glass use at least {100 * MIN_GLASS_USE:.0f}%.", "",
              "| shell | panel size (mm) | gap (mm) | panels | invalid solids | edge pairs: "
              "overlapping (largest common, mm^3) | vertex pairs: overlapping (largest common, "
-             "mm^3) | flush / square panels | sheets | glass use (last sheet) | solids / read + "
+             "mm^3) | flush / square panels | corner clips: corners / panels (deepest, mm) / "
+             "unclipped | glass the clips take | sheets | glass use (last sheet) | solids / read + "
              "check (s) | targets missed |",
-             "|---|---|---|---|---|---|---|---|---|---|---|---|"]
+             "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
     for r in results:
         if "error" in r:
-            lines.append(f"| {r['shell']} | | | | | | | | | | | failed: {r['error']} |")
+            lines.append(f"| {r['shell']} | | | | | | | | | | | | | failed: {r['error']} |")
             continue
         for key in sorted(k for k in r if k.startswith("gap ")):
             g = r[key]
             if "error" in g:
-                lines.append(f"| {r['shell']} | | {key[4:]} | | | | | | | | | {g['error']} |")
+                lines.append(f"| {r['shell']} | | {key[4:]} | | | | | | | | | | | "
+                             f"{g['error']} |")
                 continue
             miss = missed(g)
             lines.append(
@@ -146,7 +177,11 @@ def write_markdown(path, results, info):
                 f"{len(g['edge_overlaps'])} ({g['edge_max_common_mm3']:.2g}) | "
                 f"{g['vertex_pairs']}: {len(g['vertex_overlaps'])} "
                 f"({g['vertex_max_common_mm3']:.2g}) | {g['flush_panels']} / "
-                f"{g['square_panels']} | {g['sheets']} | {100 * g['glass_use']:.1f}% "
+                f"{g['square_panels']} | {g['clipped_corners']} / {g['clipped_panels']} "
+                f"({g['largest_clip_mm']:.2g}) / {g['unclipped_corners']} | "
+                f"{g['clip_glass_mm2']:.3g} mm^2 "
+                f"({100 * g['clip_glass_mm2'] / g['glass_mm2']:.2g}%) | {g['sheets']} | "
+                f"{100 * g['glass_use']:.1f}% "
                 f"({100 * g['sheet_utilisation'][-1]:.0f}%) | {g['solids_s']:.1f} / "
                 f"{g['read_s'] + g['valid_s'] + g['common_s']:.0f} | "
                 f"{', '.join(miss) if miss else 'none'} |")

@@ -154,15 +154,27 @@ def _sheet_options(args):
 
 
 def _warn_special_cuts(summary):
-    """A warning line per kind of panel not cut on its joints' bisecting planes, naming the
-    first ten."""
-    for key, what in (("flush_panels", "are narrower than the joint gap and are cut without "
-                       "it on their side"),
-                      ("square_panels", "are too narrow for their bevels and are cut square, "
-                       "their neighbours taking the whole fold")):
+    """A line on the corners clipped at their nodes, and a warning line per kind of panel
+    (or corner) not cut as the joints' bisecting planes and node cuts ask, naming the first
+    ten."""
+    from .fabrication.panel_geometry import MAX_CLIP_FRACTION
+
+    clips = summary.get("corner_clips") or {}
+    if clips:
+        print(f"node cuts: {sum(c['corners'] for c in clips.values())} corners of "
+              f"{len(clips)} panels clipped so that panels across a node do not overlap, "
+              f"the deepest {max(c['largest_mm'] for c in clips.values()):.3g} mm "
+              "(report.json, corner_clips)")
+    for key, what in (("flush_panels", "panels are narrower than the joint gap and are cut "
+                       "without it on their side"),
+                      ("square_panels", "panels are too narrow for their bevels and are cut "
+                       "square, their neighbours taking the whole fold"),
+                      ("unclipped_corners", "panel corners overlap a panel across their node "
+                       "and are not clipped (a clip deep enough would take more than "
+                       f"{100 * MAX_CLIP_FRACTION:g}% of an edge)")):
         names = summary.get(key) or []
         if names:
-            print(f"warning: {len(names)} panels {what}: {', '.join(names[:10])}"
+            print(f"warning: {len(names)} {what}: {', '.join(names[:10])}"
                   f"{', ...' if len(names) > 10 else ''} (report.json, {key})")
 
 

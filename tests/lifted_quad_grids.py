@@ -15,6 +15,10 @@
 - `perturb(mesh, sigma, seed)`: adds independent N(0, sigma^2) noise to every coordinate.
 - `folded_sliver(fold_deg, width)`: an 800 x 500 panel and a sliver triangle on one edge,
   folded against it.
+- Nodes (node cuts): `twisted_node(scale)`, four planar quads round a node with torsion;
+  `triangle_fan(k)`, k triangles round a node of large torsion (like the L-shape's split
+  fan); `rotational_quads()`, a quad mesh of a surface of revolution along meridians and
+  parallels (a conical mesh: every node free of torsion).
 
 Lengths in the shells' unit (mm).
 """
@@ -57,6 +61,51 @@ def folded_sliver(fold_deg=12.0, width=0.3):
     V = np.array([[0, 0, 0], [800, 0, 0], [800, 500, 0], [0, 500, 0],
                   [800 + width * np.cos(angle), 250, width * np.sin(angle)]])
     return PolygonMesh.from_faces(V, [[0, 1, 2, 3], [1, 4, 2]])
+
+
+def twisted_node(scale=1.0):
+    """Four planar 1000 x 1000 mm (in plan) quads round node 0 at the origin: the four edge
+    ends at heights 120, -80, 60 and 150 mm, each outer corner where the plane of the node
+    and its two edge ends puts it; lengths times `scale`. The node has torsion: the cut
+    planes of its four joints do not meet in one line."""
+    ends = {(1, 0): 120.0, (0, 1): -80.0, (-1, 0): 60.0, (0, -1): 150.0}
+    points = {(0, 0): np.zeros(3)}
+    points.update({(i, j): np.array([1000.0 * i, 1000.0 * j, z]) for (i, j), z in ends.items()})
+    quadrants = ((1, 1), (-1, 1), (-1, -1), (1, -1))
+    for i, j in quadrants:
+        n = np.cross(points[(i, 0)], points[(0, j)])
+        x, y = 1000.0 * i, 1000.0 * j
+        points[(i, j)] = np.array([x, y, -(n[0] * x + n[1] * y) / n[2]])
+    keys = list(points)
+    faces = []
+    for i, j in quadrants:
+        quad = [(0, 0), (i, 0), (i, j), (0, j)]
+        faces.append([keys.index(q) for q in (quad if i * j > 0 else quad[::-1])])
+    return PolygonMesh.from_faces(np.array([points[k] for k in keys]) * scale, faces)
+
+
+def triangle_fan(k=7, radius=500.0):
+    """k triangles round node 0 at the origin, their outer corners on a circle of `radius`
+    mm at heights 150 sin(3a) + 40 cos(a) mm (a: the corner's polar angle): a node whose
+    joints' cut planes are far from meeting in one line."""
+    a = np.linspace(0.0, 2 * np.pi, k, endpoint=False)
+    V = np.r_[np.zeros((1, 3)), np.c_[radius * np.cos(a), radius * np.sin(a),
+                                      150.0 * np.sin(3 * a) + 40.0 * np.cos(a)]]
+    return PolygonMesh.from_faces(V, [[0, 1 + i, 1 + (i + 1) % k] for i in range(k)])
+
+
+def rotational_quads(rings=4, sectors=12):
+    """Quads between `rings` parallels and 12 meridians of an ellipsoid of revolution (radius
+    5000 mm, height 3500 mm), polar angles 0.25 to 1.2 rad: planar isosceles trapezoids, a
+    conical mesh."""
+    phi = np.linspace(0.25, 1.2, rings)[:, None]
+    theta = np.linspace(0.0, 2 * np.pi, sectors, endpoint=False)[None, :]
+    V = np.stack([5000.0 * np.sin(phi) * np.cos(theta), 5000.0 * np.sin(phi) * np.sin(theta),
+                  np.broadcast_to(3500.0 * np.cos(phi), (rings, sectors))], axis=-1)
+    faces = [[i * sectors + j, i * sectors + (j + 1) % sectors,
+              (i + 1) * sectors + (j + 1) % sectors, (i + 1) * sectors + j]
+             for i in range(rings - 1) for j in range(sectors)]
+    return PolygonMesh.from_faces(V.reshape(-1, 3), faces)
 
 
 def _boundary_segments(V, F):

@@ -38,8 +38,8 @@ from ..mesh.mesh_arrays import as_triangle_mesh
 from .cut_sheets import (DEFAULT_KERF, DEFAULT_MARGIN, DEFAULT_SHEET, check_sheet_options,
                          layout_cut_sheets, write_cut_sheets_dxf, write_cut_sheets_svg)
 from .freecad_import import freecad_modules
-from .joint_table import (JOINT_COLUMNS, NODE_COLUMNS, joint_summary, joint_table,
-                          write_table_csv)
+from .joint_table import (JOINT_COLUMNS, NODE_COLUMNS, corner_clip_summary, joint_summary,
+                          joint_table, write_table_csv)
 from .output_folder import staged_output
 from .panel_geometry import DEFAULT_BOUNDARY_CUT, check_gap, panel_cuts, panel_planes
 from .panel_report import (GLASS_DENSITY, fabrication_summary, panel_table, write_report_csv,
@@ -156,6 +156,8 @@ def fabricate(quads, reference_V, reference_F, out_dir=None, thickness=DEFAULT_T
         summary["joints"] = joint_summary(joints, nodes)
         summary["flush_panels"] = cuts.flush_panels
         summary["square_panels"] = cuts.square_panels
+        summary["corner_clips"] = corner_clip_summary(cuts, table.names, after)
+        summary["unclipped_corners"] = cuts.unclipped_corners
         timings["measures"] = time.perf_counter() - clock
 
         progress.stage("cut_sheets")

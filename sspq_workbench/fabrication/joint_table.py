@@ -17,7 +17,10 @@ normals of the panels that meet at the node; each joint's cut plane contains its
 the joint is free of torsion at the node when that plane contains the axis too; torsion is
 the largest angle between the axis and the cut plane of a joint at the node (0 at the nodes
 of a conical mesh, whose joints' planes meet in one line, the node axis; see Pottmann et
-al., "Geometry of multi-layer freeform structures for architecture", 2007).
+al., "Geometry of multi-layer freeform structures for architecture", 2007);
+clipped_corners: how many panel corners at the node are clipped so that panels across the
+node do not overlap (node cuts, panel_geometry) and largest_clip_mm the deepest of those
+clips (from the node along the corner's bisector; 0 where none).
 """
 
 import csv
@@ -29,7 +32,7 @@ from .panel_geometry import panel_names
 
 JOINT_COLUMNS = ("id", "panel_a", "panel_b", "vertex_a", "vertex_b", "length_mm",
                  "bevel_a_deg", "bevel_b_deg", "dihedral_deg", "gap_mm")
-NODE_COLUMNS = ("id", "panels", "boundary", "torsion_deg")
+NODE_COLUMNS = ("id", "panels", "boundary", "torsion_deg", "clipped_corners", "largest_clip_mm")
 
 
 @dataclass(frozen=True)
@@ -71,10 +74,15 @@ class NodeTable:
     panels: np.ndarray
     boundary: np.ndarray
     torsion_deg: np.ndarray
+    clipped_corners: np.ndarray
+    largest_clip_mm: np.ndarray
 
     def records(self):
-        return [{"id": int(v), "panels": int(k), "boundary": bool(b), "torsion_deg": float(t)}
-                for v, k, b, t in zip(self.ids, self.panels, self.boundary, self.torsion_deg)]
+        return [{"id": int(v), "panels": int(k), "boundary": bool(b), "torsion_deg": float(t),
+                 "clipped_corners": int(c), "largest_clip_mm": float(d)}
+                for v, k, b, t, c, d in zip(self.ids, self.panels, self.boundary,
+                                            self.torsion_deg, self.clipped_corners,
+                                            self.largest_clip_mm)]
 
 
 def _or_none(x):
@@ -114,8 +122,24 @@ def joint_table(mesh, cuts, planes, gap):
     np.maximum.at(torsion, ends[interior], angle[interior])
     boundary = np.zeros(len(mesh.V), dtype=bool)
     boundary[ends[~interior]] = True
-    nodes = NodeTable(used, panels[used], boundary[used], torsion[used])
+    clipped = np.isfinite(cuts.clip_depth)
+    clips = np.bincount(mesh.index[clipped], minlength=len(mesh.V))
+    deepest = np.zeros(len(mesh.V))
+    np.maximum.at(deepest, mesh.index[clipped], cuts.clip_depth[clipped])
+    nodes = NodeTable(used, panels[used], boundary[used], torsion[used], clips[used],
+                      deepest[used])
     return joints, nodes
+
+
+def corner_clip_summary(cuts, names, mesh):
+    """Per clipped panel (PanelCuts `cuts` of the PolygonMesh `mesh`, panel names `names`):
+    {name: {"corners": clipped corners, "largest_mm": the deepest clip}} (JSON-safe)."""
+    clipped = np.isfinite(cuts.clip_depth)
+    face = np.repeat(np.arange(mesh.face_count), mesh.corner_counts())[clipped]
+    depth = cuts.clip_depth[clipped]
+    return {names[f]: {"corners": int(np.count_nonzero(face == f)),
+                       "largest_mm": float(depth[face == f].max())}
+            for f in np.unique(face).tolist()}
 
 
 def write_table_csv(path, records, columns):
@@ -133,7 +157,8 @@ BEVEL_HISTOGRAM_BINS = 12
 
 def joint_summary(joints, nodes):
     """The joints' and nodes' figures for report.json (JSON-safe): counts, the ranges of
-    length, bevel, dihedral angle and node torsion, and a histogram of the bevels (edges in
+    length, bevel, dihedral angle and node torsion, the clipped corners (how many, the
+    deepest clip in mm), and a histogram of the bevels (edges in
     degrees, BEVEL_HISTOGRAM_BINS bins from 0 to the largest bevel)."""
     bevels = joints.bevels()
     inner = joints.panel_b >= 0
@@ -151,4 +176,6 @@ def joint_summary(joints, nodes):
             "dihedral_deg": span(joints.dihedral_deg[inner]),
             "max_node_torsion_deg": float(nodes.torsion_deg.max()) if nodes.ids.size else 0.0,
             "max_panels_at_a_node": int(nodes.panels.max()) if nodes.ids.size else 0,
+            "clipped_corners": int(nodes.clipped_corners.sum()),
+            "largest_clip_mm": float(nodes.largest_clip_mm.max()) if nodes.ids.size else 0.0,
             "bevel_histogram": {"edges_deg": edges.tolist(), "counts": counts.tolist()}}

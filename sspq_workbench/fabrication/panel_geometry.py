@@ -28,14 +28,20 @@ Both panels use the same plane, computed from the same numbers, each moved gap /
 from it to its own side, so neighbouring solids never overlap for any gap >= 0 (at gap 0
 they touch in one face). Panels that share only a node are not kept apart by these planes:
 where the node has torsion (the joints' cut planes there do not meet in one line, as on any
-PQ mesh that is not conical or circular), their corners can overlap near the node at
-small gaps (docs/benchmarks/step_overlaps.md: none at the default gap on the sample shells;
-at gap 0 up to 0.07 mm^3 on the domes, 230 mm^3 at a fan of split triangles on a vault).
+PQ mesh that is not conical or circular), their corners can reach into each other near the
+node within the glass thickness, at small gaps. Such a corner is clipped (node cuts,
+node_cuts): by a plane normal to the panel across the corner's bisector, just deep enough
+(CLIP_MARGIN beyond the deepest point of overlap) that the panel misses every panel across
+the node; only corners that overlap are clipped (none at the default gap on the sample
+shells: docs/benchmarks/step_overlaps.md). A clip whose legs along the corner's edges
+would be longer than MAX_CLIP_FRACTION of either edge, or that cannot part the panels at
+all, is not made: the corner is listed in unclipped_corners.
 A boundary edge is cut on the plane through it that contains the
 panel normal (boundary_cut "normal": a square edge) or the vertical, z (boundary_cut
 "vertical": a plumb edge, where the edge is not itself near vertical), moved gap / 2
 inwards. The joint gap is the width of the joint measured normal to the cut plane.
-Each face's corners are where its plane meets the cut planes of two consecutive edges. An
+Each face's corners are where its plane meets the cut planes of two consecutive edges (or
+an edge's and a corner clip's). An
 edge that this turns round on either face (a short edge of a trimmed polygon) is dropped
 from both, as a CAD offset does, so a panel can have fewer corners than its face. The
 panel's outline (its blank, what the cutting table cuts before the edges are ground) is
@@ -61,6 +67,14 @@ DEFAULT_BOUNDARY_CUT = "normal"
 # the plumb plane more than MAX_VERTICAL_CUT_BEVEL_DEG off the panel normal (a steep panel).
 MIN_VERTICAL_CUT_SINE = 1e-3
 MAX_VERTICAL_CUT_BEVEL_DEG = 60.0
+# Node cuts (_clip_corners, node_cuts): a corner clip's legs along the panel's two edges at
+# the node are at most this fraction of each edge, or the corner is listed as unclipped;
+# the clip goes this fraction of the glass thickness beyond the deepest point of overlap
+# (clipped panels then miss each other by a margin, not by rounding); overlaps thinner than
+# CLIP_INTERIOR times the thickness are touching, not overlapping.
+MAX_CLIP_FRACTION = 0.25
+CLIP_MARGIN = 1e-3
+CLIP_INTERIOR = 1e-8
 
 
 @dataclass(frozen=True)
@@ -110,13 +124,18 @@ class PanelCuts:
     neighbour (that face, -1 on the boundary), cut_normal (unit, outwards
     from the panel), cut_point (a point of the cut plane before the gap: the edge's
     midpoint), bevel_deg (the cut plane's angle to the panel normal), dihedral_deg (of the
-    joint; nan on the boundary), length (of the mesh edge, mm).
+    joint; nan on the boundary), length (of the mesh edge, mm), clip_depth (the depth of
+    the corner clip at the corner's node, from the node along the corner's bisector, mm;
+    nan where the corner is not clipped).
     Per face f: first_corner[f] (mesh.start[f]), edges (the edge ids c - start[f] kept),
-    bottom and top ((len(edges), 2)
-    corners of the two faces in f's frame, counter-clockwise, corner i where kept edges
-    i - 1 and i meet), blank (the outline), thickness; flush_panels: the names of the panels
-    too narrow for the joint gap, cut without it on their own side; square_panels: the names
-    of the panels too narrow for the bevels of their joints, cut square (panel_cuts)."""
+    sides ((k, 3) the unit outward normals of the panel's k side faces in order round it:
+    the kept edges' cut planes and, before an edge, the clip of the corner it starts at),
+    bottom and top ((k, 2) corners of the two faces in f's frame, counter-clockwise, corner
+    i where sides i - 1 and i meet), blank (the outline), thickness; flush_panels: the
+    names of the panels too narrow for the joint gap, cut without it on their own side;
+    square_panels: the names of the panels too narrow for the bevels of their joints, cut
+    square (panel_cuts); unclipped_corners: "P0012 at node 345" for each corner that
+    overlaps a panel across its node and cannot be clipped (module docstring)."""
 
     twin: np.ndarray
     neighbour: np.ndarray
@@ -127,12 +146,15 @@ class PanelCuts:
     length: np.ndarray
     first_corner: np.ndarray
     edges: list
+    sides: list
     bottom: list
     top: list
     blank: list
     thickness: float
+    clip_depth: np.ndarray
     flush_panels: list
     square_panels: list
+    unclipped_corners: list
 
 
 def edge_twins(mesh):
@@ -152,7 +174,8 @@ def edge_twins(mesh):
     return twin
 
 
-def panel_cuts(mesh, planes, gap=0.0, thickness=0.0, boundary_cut=DEFAULT_BOUNDARY_CUT):
+def panel_cuts(mesh, planes, gap=0.0, thickness=0.0, boundary_cut=DEFAULT_BOUNDARY_CUT,
+               node_cuts=True):
     """The PanelCuts of the PolygonMesh `mesh` with PanelPlanes `planes`, for a joint gap and
     a glass thickness in mm (module docstring). Raises InvalidMeshError for a face whose
     corners cross themselves when laid into its plane, ValueError for a negative or
@@ -165,7 +188,9 @@ def panel_cuts(mesh, planes, gap=0.0, thickness=0.0, boundary_cut=DEFAULT_BOUNDA
     width within the glass thickness (a sliver folded against its neighbour), is cut square
     instead: each of its joints on the plane through the edge that contains the sliver's own
     normal, shared with the neighbour, which takes the whole fold as its bevel (square
-    boundary edges too); it is named in square_panels."""
+    boundary edges too); it is named in square_panels. With node_cuts (and a thickness >
+    0), the corners that would reach into a panel across their node are clipped (module
+    docstring; PanelCuts.clip_depth, unclipped_corners)."""
     gap = check_gap(gap)
     thickness = float(thickness)
     if not np.isfinite(thickness) or thickness < 0:
@@ -237,6 +262,12 @@ def panel_cuts(mesh, planes, gap=0.0, thickness=0.0, boundary_cut=DEFAULT_BOUNDA
         m = _cut_normals(t, within, normal)
         for f in sorted(set(square) | set(neighbour[is_square[face] & inner].tolist())):
             panels[f] = cut(f, m)
+    sides = [m[mesh.start[f] + p[0]] for f, p in enumerate(panels)]
+    clip_depth = np.full(len(a), np.nan)
+    unclipped = []
+    if node_cuts and thickness > 0:
+        clip_depth, unclipped = _clip_corners(mesh, planes, face, m, midpoint, length, inner,
+                                              neighbour, panels, sides, gap, thickness, names)
     cos_bevel = np.abs(np.einsum("ij,ij->i", m, normal))
     bevel = np.degrees(np.arcsin(np.clip(cos_bevel, 0.0, 1.0)))
     dihedral = np.full(len(a), np.nan)
@@ -250,8 +281,97 @@ def panel_cuts(mesh, planes, gap=0.0, thickness=0.0, boundary_cut=DEFAULT_BOUNDA
     bottom, top, blank = ([p[1][i] for p in panels] for i in range(3))
     flush = [names[f] for f, p in enumerate(panels) if p[2]]
     return PanelCuts(twin, neighbour, m, midpoint, bevel, dihedral, length,
-                     mesh.start[:-1].copy(), edges, bottom, top, blank, thickness, flush,
-                     [names[f] for f in square])
+                     mesh.start[:-1].copy(), edges, sides, bottom, top, blank, thickness,
+                     clip_depth, flush, [names[f] for f in square], unclipped)
+
+
+def _clip_corners(mesh, planes, face, m, midpoint, length, inner, neighbour, panels, sides,
+                  gap, thickness, names):
+    """Clip the corners of the panels that overlap a panel across their node (node_cuts),
+    replacing their entries of `panels` and `sides`. Returns (clip_depth (corners,): the
+    depth of each corner's clip from its node along its bisector, nan where none;
+    unclipped_corners: "P0012 at node 345" for each corner that overlaps but cannot be
+    clipped)."""
+    from .node_cuts import node_pairs, overlap_depths
+
+    V = mesh.V
+    n = len(face)
+    nxt = mesh._next_corner()
+    prev = np.empty(n, dtype=nxt.dtype)
+    prev[nxt] = np.arange(n)
+    normal = planes.normal[face]
+    node = V[mesh.index]
+    # the corner's bisector: the sum of its two edges' inward normals, in the panel's plane
+    t_out = (V[mesh.index[nxt]] - node) / length[:, None]
+    t_in = (node - V[mesh.index[prev]]) / length[prev][:, None]
+    bisector = np.cross(normal, t_in) + np.cross(normal, t_out)
+    bisector -= np.einsum("ij,ij->i", bisector, normal)[:, None] * normal
+    size = np.linalg.norm(bisector, axis=1)
+    bisector /= np.where(size > 0, size, 1.0)[:, None]
+    # the clip's legs along the two edges must stay within MAX_CLIP_FRACTION of each
+    limit = MAX_CLIP_FRACTION * np.minimum(length[prev] * np.einsum("ij,ij->i", bisector, -t_in),
+                                           length * np.einsum("ij,ij->i", bisector, t_out))
+    limit[size <= 0] = -np.inf
+    halfspaces = np.empty((n, 4, 3))
+    offsets = np.empty((n, 4))
+    corner_depth = np.empty(n)       # of the panel's bottom and top corners, along bisector
+    for f, (kept, (bottom, top, _), flush) in enumerate(panels):
+        s = mesh.start[f]
+        c = np.arange(s, mesh.start[f + 1])
+        i = np.searchsorted(kept, c - s) % len(kept)   # the solid's corner at mesh corner c
+        before, after = s + kept[i - 1], s + kept[i]
+        n_f, o_f = planes.normal[f], planes.origin[f]
+        halfspaces[c, 0], offsets[c, 0] = -n_f, -n_f @ o_f
+        halfspaces[c, 1], offsets[c, 1] = n_f, n_f @ o_f + thickness
+        inset = 0.0 if flush else gap / 2
+        for column, e in ((2, before), (3, after)):
+            halfspaces[c, column] = m[e]
+            offsets[c, column] = np.einsum("ij,ij->i", m[e], midpoint[e]) - inset
+        low = planes.to_3d(f, bottom[i]) - node[c]
+        high = planes.to_3d(f, top[i]) + thickness * n_f - node[c]
+        corner_depth[c] = np.maximum(np.einsum("ij,ij->i", low, bisector[c]),
+                                     np.einsum("ij,ij->i", high, bisector[c]))
+    pairs = node_pairs(mesh.index, face, np.c_[face[inner], neighbour[inner]])
+    reach = 2.0 * (np.maximum(np.maximum(length[pairs[:, 0]], length[prev[pairs[:, 0]]]),
+                              np.maximum(length[pairs[:, 1]], length[prev[pairs[:, 1]]]))
+                   + thickness)
+    overlap = overlap_depths(halfspaces, offsets, pairs, bisector, node, reach,
+                             CLIP_INTERIOR * thickness)
+    needed = overlap > -np.inf
+    depth = np.maximum(overlap, corner_depth) + CLIP_MARGIN * thickness
+    clip = needed & (depth <= limit)
+    refused = set(np.flatnonzero(needed & ~clip).tolist())
+    for f in np.unique(face[clip]).tolist():
+        s, e = mesh.start[f], mesh.start[f + 1]
+        kept, _, flush = panels[f]
+        normals, points, insets, edge_of = [], [], [], []   # edge_of: -1 for a clip
+        for c in range(s, e):
+            if clip[c]:  # the clip plane, normal to the panel, before the corner's edge
+                normals.append(-bisector[c])
+                points.append(node[c] + depth[c] * bisector[c])
+                insets.append(0.0)
+                edge_of.append(-1)
+            if c - s in kept:
+                normals.append(m[c])
+                points.append(midpoint[c])
+                insets.append(0.0 if flush else gap / 2)
+                edge_of.append(c - s)
+        edge_of, normals = np.array(edge_of), np.array(normals)
+        try:
+            active, polygons = _panel_faces(planes, f, normals, np.array(points),
+                                            0.0 if flush else gap, thickness, names[f],
+                                            length[s:e], np.array(insets))
+        except ValueError:
+            active = np.zeros(0, dtype=int)
+        if np.count_nonzero(edge_of[active] < 0) < np.count_nonzero(edge_of < 0):
+            refused.update((np.flatnonzero(clip[s:e]) + s).tolist())  # not every clip holds
+            clip[s:e] = False
+            continue
+        panels[f] = (edge_of[active][edge_of[active] >= 0], polygons, flush)
+        sides[f] = normals[active]
+    clip_depth = np.where(clip, depth, np.nan)
+    unclipped = [f"{names[face[c]]} at node {mesh.index[c]}" for c in sorted(refused)]
+    return clip_depth, unclipped
 
 
 def panel_outlines(mesh, planes, gap=0.0, thickness=0.0, boundary_cut=DEFAULT_BOUNDARY_CUT):
@@ -286,16 +406,17 @@ def _check_simple(mesh, planes, names):
             "fold narrow panels")
 
 
-def _panel_faces(planes, f, m, point, gap, thickness, name, lengths):
-    """(kept edge ids, (bottom, top, blank)) of face f: its cut planes (unit outward normals
+def _panel_faces(planes, f, m, point, gap, thickness, name, lengths, inset=None):
+    """(kept cut ids, (bottom, top, blank)) of face f: its cut planes (unit outward normals
     m (k, 3) through `point` (k, 3)) met with its plane at heights 0 and thickness, each
-    moved gap / 2 inwards, as lines in f's frame."""
+    moved inwards by `inset` (k,) (default gap / 2), as lines in f's frame."""
     e1, e2, n, o = planes.e1[f], planes.e2[f], planes.normal[f], planes.origin[f]
     q = np.c_[m @ e1, m @ e2]     # the lines' normals in the frame (not unit: cos of the bevel)
     size = np.linalg.norm(q, axis=1)
     q /= size[:, None]
     u = np.c_[-q[:, 1], q[:, 0]]  # counter-clockwise along the outline
-    r = (np.einsum("ij,ij->i", m, point - o) - gap / 2) / size
+    inset = np.full(len(m), gap / 2) if inset is None else inset
+    r = (np.einsum("ij,ij->i", m, point - o) - inset) / size
     lift = (m @ n) / size         # the line's outward shift per mm of height
     offsets = (r, r - thickness * lift, np.maximum(r, r - thickness * lift))
     active = list(range(len(m)))

@@ -7,10 +7,12 @@ panel_cuts). Used by fabricate (the STEP file) and by the panel document object
 A panel is the solid between its bottom face, on the panel's best-fit plane, and its top
 face, the glass thickness above it along the panel normal, bounded by the cut plane of each
 edge (joints cut on the plane that bisects the two panels, half the joint gap to each side,
-so neighbours never overlap): the glass lies on the side the normal points to
-(counter-clockwise corners: for the sample shells, above). Solid f is panel f
-(panel_geometry.panel_names); each solid's faces are its bottom, its top and its sides,
-k + 2 planar faces for k kept edges. Lengths in mm.
+so neighbours never overlap), and by the clip of each corner that would otherwise reach
+into a panel across its node (node cuts, panel_geometry): the glass lies on the side the
+normal points to (counter-clockwise corners: for the sample shells, above). Solid f is
+panel f (panel_geometry.panel_names); each solid's faces are its bottom, its top and its
+sides, k + 2 planar faces for k sides (kept edges and corner clips: PanelCuts.sides).
+Lengths in mm.
 
 How: the solids are written as one compound in OCCT's BRep text format (BRepTools'
 "CASCADE Topology V1": vertices, edges on lines, wires, faces on planes, a shell and a
@@ -46,8 +48,8 @@ def check_thickness(thickness):
 def panel_solids(planes, cuts):
     """One Part.Solid per panel from PanelPlanes `planes` and their PanelCuts `cuts` (made
     with a thickness > 0, else ValueError): the bottom and top faces and one side face per
-    kept edge, each on its own plane (the panel's, or the edge's cut plane, normal
-    outwards), bounded by line segments shared between neighbouring faces."""
+    side (kept edge or corner clip), each on its own plane (the panel's, or the side's cut
+    plane, normal outwards), bounded by line segments shared between neighbouring faces."""
     check_thickness(cuts.thickness)
     _, Part = freecad_modules("FreeCAD", "Part")
     if not cuts.bottom:
@@ -68,8 +70,7 @@ def panels_brep(planes, cuts):
     nxt[first[1:] - 1] = first[:-1]
     low = _to_3d(planes, face, np.concatenate(cuts.bottom))
     high = _to_3d(planes, face, np.concatenate(cuts.top)) + cuts.thickness * planes.normal[face]
-    side = np.concatenate([cuts.cut_normal[cuts.first_corner[f] + cuts.edges[f]]
-                           for f in range(m)])
+    side = np.concatenate(cuts.sides)
     # Curves (lines) per corner c: c low[c] -> low[nxt c], n + c the same on top,
     # 2n + c low[c] -> high[c]. Surfaces (planes): f panel f's bottom (normal -n, through
     # its first corner), m + f its top, 2m + c the side on edge c (through low[c]).

@@ -35,12 +35,12 @@ def test_step_solids_are_valid_and_neighbours_never_overlap(freecad, oculus_step
     assert 200 < len(faces) == len(solids)
     for f, solid in enumerate(solids):
         assert solid.isValid(), f
-        assert len(solid.Faces) == len(result.cuts.edges[f]) + 2, f
+        assert len(solid.Faces) == len(result.cuts.sides[f]) + 2, f
     edge_pairs, vertex_pairs = neighbour_pairs(faces)
     assert len(edge_pairs) > len(faces)
     assert common_volumes(solids, edge_pairs)[0] == []
-    # Panels that share only a node can overlap at gap 0 where the node has torsion: the
-    # bisecting cut planes of its joints do not meet in one line (docs/benchmarks/
-    # step_overlaps.md). At the default gap they are apart.
-    if gap > 0:
-        assert common_volumes(solids, vertex_pairs)[0] == []
+    # Panels that share only a node would overlap at gap 0 where the node has torsion; their
+    # corners there are clipped (node cuts). At the default gap they are apart unclipped.
+    assert common_volumes(solids, vertex_pairs)[0] == []
+    assert result.cuts.unclipped_corners == []
+    assert (result.summary["joints"]["clipped_corners"] > 0) == (gap == 0)
