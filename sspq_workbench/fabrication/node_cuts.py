@@ -37,7 +37,7 @@ MIN_DETERMINANT = 1e-12
 # A vertex is inside a half-space it misses by at most this fraction of the box (rounding of
 # the coordinates, taken about the node).
 ROUNDING = 1e-13
-PAIRS_PER_BATCH = 2048
+PAIRS_PER_BATCH = 1024
 
 
 def node_pairs(corner_vertex, corner_face, edge_neighbours):

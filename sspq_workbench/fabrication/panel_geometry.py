@@ -343,35 +343,49 @@ def _clip_corners(mesh, planes, face, m, midpoint, length, inner, neighbour, pan
     refused = set(np.flatnonzero(needed & ~clip).tolist())
     for f in np.unique(face[clip]).tolist():
         s, e = mesh.start[f], mesh.start[f + 1]
-        kept, _, flush = panels[f]
-        normals, points, insets, edge_of = [], [], [], []   # edge_of: -1 for a clip
-        for c in range(s, e):
-            if clip[c]:  # the clip plane, normal to the panel, before the corner's edge
-                normals.append(-bisector[c])
-                points.append(node[c] + depth[c] * bisector[c])
-                insets.append(0.0)
-                edge_of.append(-1)
-            if c - s in kept:
-                normals.append(m[c])
-                points.append(midpoint[c])
-                insets.append(0.0 if flush else gap / 2)
-                edge_of.append(c - s)
-        edge_of, normals = np.array(edge_of), np.array(normals)
-        try:
-            active, polygons = _panel_faces(planes, f, normals, np.array(points),
-                                            0.0 if flush else gap, thickness, names[f],
-                                            length[s:e], np.array(insets))
-        except ValueError:
-            active = np.zeros(0, dtype=int)
-        if np.count_nonzero(edge_of[active] < 0) < np.count_nonzero(edge_of < 0):
-            refused.update((np.flatnonzero(clip[s:e]) + s).tolist())  # not every clip holds
+        clipped = _cut_with_clips(planes, f, panels[f], clip[s:e], -bisector[s:e],
+                                  node[s:e] + depth[s:e, None] * bisector[s:e], m[s:e],
+                                  midpoint[s:e], gap, thickness, names[f], length[s:e])
+        if clipped is None:          # not every clip holds: the panel is left as it was
+            refused.update((np.flatnonzero(clip[s:e]) + s).tolist())
             clip[s:e] = False
-            continue
-        panels[f] = (edge_of[active][edge_of[active] >= 0], polygons, flush)
-        sides[f] = normals[active]
+        else:
+            panels[f], sides[f] = clipped
     clip_depth = np.where(clip, depth, np.nan)
     unclipped = [f"{names[face[c]]} at node {mesh.index[c]}" for c in sorted(refused)]
     return clip_depth, unclipped
+
+
+def _cut_with_clips(planes, f, panel, clip, clip_normal, clip_point, m, point, gap, thickness,
+                    name, lengths):
+    """((kept edges, faces, flush), sides) of face f (panel: its entry of panel_cuts without
+    clips) cut by its kept edges' planes (normals m, through `point`, per corner) and, before
+    the edge of each corner where `clip`, that corner's clip plane (outward normal
+    clip_normal, through clip_point, normal to the panel); None if a clip would not hold
+    (the outline would vanish, or a clip be cut away by the others)."""
+    kept, _, flush = panel
+    normals, points, insets, edge_of = [], [], [], []   # edge_of: -1 for a clip
+    for j in range(len(m)):
+        if clip[j]:
+            normals.append(clip_normal[j])
+            points.append(clip_point[j])
+            insets.append(0.0)
+            edge_of.append(-1)
+        if j in kept:
+            normals.append(m[j])
+            points.append(point[j])
+            insets.append(0.0 if flush else gap / 2)
+            edge_of.append(j)
+    edge_of, normals = np.array(edge_of), np.array(normals)
+    try:
+        active, polygons = _panel_faces(planes, f, normals, np.array(points),
+                                        0.0 if flush else gap, thickness, name, lengths,
+                                        np.array(insets))
+    except ValueError:
+        return None
+    if np.count_nonzero(edge_of[active] < 0) < np.count_nonzero(edge_of < 0):
+        return None
+    return (edge_of[active][edge_of[active] >= 0], polygons, flush), normals[active]
 
 
 def panel_outlines(mesh, planes, gap=0.0, thickness=0.0, boundary_cut=DEFAULT_BOUNDARY_CUT):

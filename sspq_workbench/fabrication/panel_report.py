@@ -351,7 +351,9 @@ def write_report_html(path, summary, table, mesh):
                                f'edges; joint gap {j["gap_mm"]:g} mm; length '
                                f'{_span(j["length_mm"], "mm")}; bevel {_span(j["bevel_deg"], "deg")}'
                                f'; dihedral angle {_span(j["dihedral_deg"], "deg")}; node torsion '
-                               f'max {j["max_node_torsion_deg"]:.3g} deg (joints.csv, nodes.csv)'))
+                               f'max {j["max_node_torsion_deg"]:.3g} deg; corners clipped at '
+                               f'their nodes {j["clipped_corners"]} (deepest '
+                               f'{j["largest_clip_mm"]:.3g} mm; joints.csv, nodes.csv)'))
     if "timings_s" in summary:
         rows.append(("time", ", ".join(f"{k} {v:.2f} s" for k, v in summary["timings_s"].items())))
     summary_html = "\n".join(f"<tr><th>{html.escape(str(k))}</th><td>{v}</td></tr>"

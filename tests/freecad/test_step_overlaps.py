@@ -43,4 +43,8 @@ def test_step_solids_are_valid_and_neighbours_never_overlap(freecad, oculus_step
     # corners there are clipped (node cuts). At the default gap they are apart unclipped.
     assert common_volumes(solids, vertex_pairs)[0] == []
     assert result.cuts.unclipped_corners == []
-    assert (result.summary["joints"]["clipped_corners"] > 0) == (gap == 0)
+    clips = result.summary["corner_clips"]
+    assert (len(clips) > 0) == (gap == 0)
+    assert sum(c["corners"] for c in clips.values()) == result.summary["joints"]["clipped_corners"]
+    assert max((c["largest_mm"] for c in clips.values()), default=0.0) == \
+        result.summary["joints"]["largest_clip_mm"]

@@ -1,6 +1,6 @@
 """Node cuts: corners of panels that meet only at a node are clipped where the node's
 torsion makes them overlap (panel_geometry.panel_cuts, node_cuts). Numpy and scipy only;
-OCCT's booleans on the same meshes are in tests/freecad/test_node_cuts.py."""
+OCCT's booleans on the same meshes are in tests/freecad/test_node_cut_solids.py."""
 
 import numpy as np
 import pytest
