@@ -170,8 +170,8 @@ def _warn_special_cuts(summary):
                       ("square_panels", "panels are too narrow for their bevels and are cut "
                        "square, their neighbours taking the whole fold"),
                       ("unclipped_corners", "panel corners overlap a panel across their node "
-                       "and are not clipped (a clip deep enough would take more than "
-                       f"{100 * MAX_CLIP_FRACTION:g}% of an edge)")):
+                       "and neither is clipped (a clip deep enough would take more than "
+                       f"{100 * MAX_CLIP_FRACTION:g}% of an edge, or the corner is reflex)")):
         names = summary.get(key) or []
         if names:
             print(f"warning: {len(names)} {what}: {', '.join(names[:10])}"

@@ -18,7 +18,8 @@
 - Nodes (node cuts): `twisted_node(scale)`, four planar quads round a node with torsion;
   `triangle_fan(k)`, k triangles round a node of large torsion (like the L-shape's split
   fan); `rotational_quads()`, a quad mesh of a surface of revolution along meridians and
-  parallels (a conical mesh: every node free of torsion).
+  parallels (a conical mesh: every node free of torsion); `dart_node()`, a dart whose
+  reflex corner is at a node of torsion, three triangles filling the rest round it.
 
 Lengths in the shells' unit (mm).
 """
@@ -106,6 +107,19 @@ def rotational_quads(rings=4, sectors=12):
               (i + 1) * sectors + (j + 1) % sectors, (i + 1) * sectors + j]
              for i in range(rings - 1) for j in range(sectors)]
     return PolygonMesh.from_faces(V.reshape(-1, 3), faces)
+
+
+def dart_node():
+    """Node 0 at the origin, panel 0 a planar dart (arrowhead) with its reflex corner there,
+    round three quarters of the node (corners at (0, 1000), (-1000, -1000), (1000, 0) mm in
+    plan), and three triangles in the quarter left, their outer corners at heights 90, -60,
+    120 and 40 mm: panel 0 and the middle triangle meet only at the node."""
+    a, c = np.array([1000.0, 0.0, 90.0]), np.array([0.0, 1000.0, 40.0])
+    tip = np.array([-1000.0, -1000.0, -a[2] - c[2]])       # on the plane of 0, a and c
+    arc = [np.array([1000.0 * np.cos(t), 1000.0 * np.sin(t), z])
+           for t, z in ((np.pi / 6, -60.0), (np.pi / 3, 120.0))]
+    V = np.array([np.zeros(3), a, *arc, c, tip])
+    return PolygonMesh.from_faces(V, [[0, 4, 5, 1], [0, 1, 2], [0, 2, 3], [0, 3, 4]])
 
 
 def _boundary_segments(V, F):

@@ -1,8 +1,9 @@
 """Node cuts: how deep each glass panel's corner must be clipped so that panels meeting only
 at a node (no shared edge) never overlap. Numpy only; used by panel_geometry.panel_cuts.
 
-    pairs = node_pairs(corner_vertex, corner_face, edge_neighbours)
-    overlap = overlap_depths(halfspaces, offsets, pairs, bisector, node, reach, interior)
+    pairs, shares_edge = node_pairs(corner_vertex, corner_face, edge_neighbours)
+    depth, overlapping = overlap_depths(halfspaces, offsets, pairs, bisector, node, reach,
+                                        interior)
 
 Why: each joint is cut on the plane that bisects its two panels, so panels sharing an edge
 are kept apart by one plane. At a node the cut planes of its joints all pass through the
@@ -16,15 +17,17 @@ misses every panel across the node.
 Model: near a node, a panel's solid is the convex polytope of four half-spaces
 normal . x <= offset: its bottom face, its top face (the glass thickness above), and the
 cut planes of its two edges at the corner, with the joint gap (exactly the planes
-panel_solids bounds the solid by). Two panels A and C that meet at node v overlap where
-the polytopes' intersection has an interior. Every point x of it has
+panel_solids bounds the solid by; near a reflex corner the panel is the union of two such
+polytopes, each checked: panel_geometry). Two panels A and C that meet at node v overlap
+where the polytopes' intersection has an interior. Every point x of it has
 u_A . (x - v) <= r_A, with u_A A's corner bisector (unit, in A's plane, into A) and r_A
 the largest value of u_A . (x - v) over the intersection (a 3-variable linear programme,
 solved here by enumerating the vertices of the intersection: 8 half-spaces and a box,
 every triple of planes, for all pairs at once). So A clipped to u_A . (x - v) > r_A misses
-C, whatever C's own clip. The box (half-size `reach` about the node) keeps the
-programme bounded; an intersection that reaches it is not confined near the node, and its
-depth is reported as +inf (no corner clip can part the two panels there).
+C, whatever C's own clip: a pair is parted once either of its corners is clipped. The box
+(half-size `reach` about the node) keeps the programme bounded; an intersection that
+reaches it is not confined near the node, and its depth is reported as +inf (no corner
+clip can part the two panels there).
 Lengths in the mesh's unit (mm for fabricate); the result scales with it.
 """
 
@@ -41,9 +44,10 @@ PAIRS_PER_BATCH = 1024
 
 
 def node_pairs(corner_vertex, corner_face, edge_neighbours):
-    """(p, 2) int array: every pair (i, j), i < j, of corners at the same vertex whose faces
-    differ and share no edge. corner_vertex, corner_face (n,): per corner its vertex and
-    its face; edge_neighbours (e, 2): the pairs of faces that share an edge."""
+    """(pairs (p, 2) int, shares_edge (p,) bool): every pair (i, j), i < j, of corners at
+    the same vertex whose faces differ, and whether the two faces share an edge.
+    corner_vertex, corner_face (n,): per corner its vertex and its face; edge_neighbours
+    (e, 2): the pairs of faces that share an edge."""
     corner_vertex = np.asarray(corner_vertex)
     corner_face = np.asarray(corner_face)
     order = np.argsort(corner_vertex, kind="stable")
@@ -56,22 +60,22 @@ def node_pairs(corner_vertex, corner_face, edge_neighbours):
         i, j = order[:-step][same], order[step:][same]
         pairs.append(np.c_[np.minimum(i, j), np.maximum(i, j)])
     if not pairs:
-        return np.zeros((0, 2), dtype=np.int64)
+        return np.zeros((0, 2), dtype=np.int64), np.zeros(0, dtype=bool)
     pairs = np.concatenate(pairs)
     f, g = corner_face[pairs[:, 0]], corner_face[pairs[:, 1]]
     faces = max(int(corner_face.max()) + 1, 1)
     neighbours = np.asarray(edge_neighbours, dtype=np.int64).reshape(-1, 2)
     shared = np.r_[neighbours[:, 0] * faces + neighbours[:, 1],
                    neighbours[:, 1] * faces + neighbours[:, 0]]
-    keep = (f != g) & ~np.isin(f.astype(np.int64) * faces + g, shared)
-    return pairs[keep]
+    keep = f != g
+    return pairs[keep], np.isin(f[keep].astype(np.int64) * faces + g[keep], shared)
 
 
 def overlap_depths(halfspaces, offsets, pairs, bisector, node, reach, interior):
-    """(n,) per corner the largest depth u . (x - node) (u its `bisector`) of a point x
-    common to its panel's polytope and that of a panel across the node, over all its
-    `pairs`; -inf where no pair's intersection has an interior, +inf where one reaches the
-    box.
+    """(depth (n,), overlapping (p,)): per corner the largest depth u . (x - node) (u its
+    `bisector`) of a point x common to its panel's polytope and that of a panel across the
+    node, over all its `pairs` (-inf where no pair's intersection has an interior, +inf
+    where one reaches the box); per pair whether the intersection has an interior.
 
     halfspaces (n, 4, 3), offsets (n, 4): per corner the polytope {x: halfspaces . x <=
     offsets} of its panel near its node (module docstring). pairs (p, 2): corners at the
@@ -82,6 +86,7 @@ def overlap_depths(halfspaces, offsets, pairs, bisector, node, reach, interior):
     line or point do not overlap)."""
     n = len(halfspaces)
     depth = np.full(n, -np.inf)
+    overlapping = np.zeros(len(pairs), dtype=bool)
     triples = np.array(list(combinations(range(14), 3)))
     for s in range(0, len(pairs), PAIRS_PER_BATCH):
         batch = pairs[s:s + PAIRS_PER_BATCH]
@@ -99,14 +104,14 @@ def overlap_depths(halfspaces, offsets, pairs, bisector, node, reach, interior):
         feasible, on_box = _inside(planes, bound, points, tolerance)
         # the vertices with every half-space moved `interior` inwards
         inner, _ = _inside(planes, bound - interior, points - interior * shift, tolerance)
-        overlapping = inner.any(axis=1)
+        overlapping[s:s + PAIRS_PER_BATCH] = inner.any(axis=1)
         for corner in (a, c):
             value = np.einsum("ptk,pk->pt", points, bisector[corner])
             value = np.where(feasible, value, -np.inf).max(axis=1)
             value[(feasible & on_box).any(axis=1)] = np.inf
-            value[~overlapping] = -np.inf
+            value[~overlapping[s:s + PAIRS_PER_BATCH]] = -np.inf
             np.maximum.at(depth, corner, value)
-    return depth
+    return depth, overlapping
 
 
 def _vertices(planes, bound, triples):

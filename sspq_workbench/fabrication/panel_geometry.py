@@ -26,16 +26,19 @@ and the mean of the two panel normals: the plane that bisects the two panel plan
 panels whose planes meet along the edge, exactly the bisector through their intersection).
 Both panels use the same plane, computed from the same numbers, each moved gap / 2 away
 from it to its own side, so neighbouring solids never overlap for any gap >= 0 (at gap 0
-they touch in one face). Panels that share only a node are not kept apart by these planes:
-where the node has torsion (the joints' cut planes there do not meet in one line, as on any
-PQ mesh that is not conical or circular), their corners can reach into each other near the
-node within the glass thickness, at small gaps. Such a corner is clipped (node cuts,
-node_cuts): by a plane normal to the panel across the corner's bisector, just deep enough
-(CLIP_MARGIN beyond the deepest point of overlap) that the panel misses every panel across
-the node; only corners that overlap are clipped (none at the default gap on the sample
-shells: docs/benchmarks/step_overlaps.md). A clip whose legs along the corner's edges
-would be longer than MAX_CLIP_FRACTION of either edge, or that cannot part the panels at
-all, is not made: the corner is listed in unclipped_corners.
+they touch in one face; beside a reflex corner of a non-convex panel the plane parts them
+along the edge only, and the node cuts below do the rest). Panels that share only a node
+are not kept apart by these planes: where the node has torsion (the joints' cut planes
+there do not meet in one line, as on any PQ mesh that is not conical or circular), their
+corners can reach into each other near the node within the glass thickness, at small
+gaps. Such a corner is clipped (node cuts, node_cuts): by a plane normal to the panel
+across the corner's bisector, just deep enough (CLIP_MARGIN beyond the deepest point of
+overlap) that the panel misses every panel across the node; only corners that overlap are
+clipped (none at the default gap on the sample shells: docs/benchmarks/step_overlaps.md).
+A clip whose legs along the corner's edges would be longer than MAX_CLIP_FRACTION of
+either edge, or that cannot part the panels at all, is not made, nor is one at a reflex
+corner (its legs would point out of the panel); where neither corner of two overlapping
+panels is clipped, both are listed in unclipped_corners.
 A boundary edge is cut on the plane through it that contains the
 panel normal (boundary_cut "normal": a square edge) or the vertical, z (boundary_cut
 "vertical": a plumb edge, where the edge is not itself near vertical), moved gap / 2
@@ -135,7 +138,8 @@ class PanelCuts:
     names of the panels too narrow for the joint gap, cut without it on their own side;
     square_panels: the names of the panels too narrow for the bevels of their joints, cut
     square (panel_cuts); unclipped_corners: "P0012 at node 345" for each corner that
-    overlaps a panel across its node and cannot be clipped (module docstring)."""
+    overlaps a panel across its node where neither of the two is clipped (module
+    docstring)."""
 
     twin: np.ndarray
     neighbour: np.ndarray
@@ -290,8 +294,8 @@ def _clip_corners(mesh, planes, face, m, midpoint, length, inner, neighbour, pan
     """Clip the corners of the panels that overlap a panel across their node (node_cuts),
     replacing their entries of `panels` and `sides`. Returns (clip_depth (corners,): the
     depth of each corner's clip from its node along its bisector, nan where none;
-    unclipped_corners: "P0012 at node 345" for each corner that overlaps but cannot be
-    clipped)."""
+    unclipped_corners: "P0012 at node 345" for each corner that overlaps a panel across
+    its node where neither of the two is clipped)."""
     from .node_cuts import node_pairs, overlap_depths
 
     V = mesh.V
@@ -331,28 +335,49 @@ def _clip_corners(mesh, planes, face, m, midpoint, length, inner, neighbour, pan
         high = planes.to_3d(f, top[i]) + thickness * n_f - node[c]
         corner_depth[c] = np.maximum(np.einsum("ij,ij->i", low, bisector[c]),
                                      np.einsum("ij,ij->i", high, bisector[c]))
-    pairs = node_pairs(mesh.index, face, np.c_[face[inner], neighbour[inner]])
-    reach = 2.0 * (np.maximum(np.maximum(length[pairs[:, 0]], length[prev[pairs[:, 0]]]),
-                              np.maximum(length[pairs[:, 1]], length[prev[pairs[:, 1]]]))
-                   + thickness)
-    overlap = overlap_depths(halfspaces, offsets, pairs, bisector, node, reach,
-                             CLIP_INTERIOR * thickness)
+    # Near a reflex corner the panel is the union of two such polytopes, one per edge
+    # plane (each edge's plane twice): both are checked, against the panels that share an
+    # edge with it too (the joint plane keeps them apart only along the edge), and the
+    # corner's own clip, whose legs would point out of the panel, is refused.
+    reflex = np.flatnonzero(np.einsum("ij,ij->i", np.cross(t_in, t_out), normal) < 0)
+    owner = np.r_[np.arange(n), reflex]          # the corner of each polytope
+    halfspaces = np.concatenate([halfspaces, halfspaces[reflex]])
+    offsets = np.concatenate([offsets, offsets[reflex]])
+    halfspaces[reflex, 3], offsets[reflex, 3] = halfspaces[reflex, 2], offsets[reflex, 2]
+    halfspaces[n:, 2], offsets[n:, 2] = halfspaces[n:, 3], offsets[n:, 3]
+    second = np.full(n, -1)
+    second[reflex] = n + np.arange(len(reflex))
+    pairs, shares_edge = node_pairs(mesh.index, face, np.c_[face[inner], neighbour[inner]])
+    pairs = pairs[~shares_edge | (second[pairs[:, 0]] >= 0) | (second[pairs[:, 1]] >= 0)]
+    p0, p1 = pairs[:, 0], pairs[:, 1]
+    split0, split1 = second[p0] >= 0, second[p1] >= 0
+    pairs = np.concatenate([pairs, np.c_[second[p0], p1][split0],
+                            np.c_[p0, second[p1]][split1],
+                            np.c_[second[p0], second[p1]][split0 & split1]])
+    a, c = owner[pairs[:, 0]], owner[pairs[:, 1]]
+    reach = 2.0 * (np.maximum(np.maximum(length[a], length[prev[a]]),
+                              np.maximum(length[c], length[prev[c]])) + thickness)
+    depths, overlapping = overlap_depths(halfspaces, offsets, pairs, bisector[owner],
+                                         node[owner], reach, CLIP_INTERIOR * thickness)
+    overlap = np.full(n, -np.inf)
+    np.maximum.at(overlap, owner, depths)
     needed = overlap > -np.inf
     depth = np.maximum(overlap, corner_depth) + CLIP_MARGIN * thickness
     clip = needed & (depth <= limit)
-    refused = set(np.flatnonzero(needed & ~clip).tolist())
     for f in np.unique(face[clip]).tolist():
         s, e = mesh.start[f], mesh.start[f + 1]
         clipped = _cut_with_clips(planes, f, panels[f], clip[s:e], -bisector[s:e],
                                   node[s:e] + depth[s:e, None] * bisector[s:e], m[s:e],
                                   midpoint[s:e], gap, thickness, names[f], length[s:e])
         if clipped is None:          # not every clip holds: the panel is left as it was
-            refused.update((np.flatnonzero(clip[s:e]) + s).tolist())
             clip[s:e] = False
         else:
             panels[f], sides[f] = clipped
+    # a pair that overlaps stays so where neither of its corners is clipped
+    left = overlapping & ~clip[a] & ~clip[c]
     clip_depth = np.where(clip, depth, np.nan)
-    unclipped = [f"{names[face[c]]} at node {mesh.index[c]}" for c in sorted(refused)]
+    unclipped = [f"{names[face[k]]} at node {mesh.index[k]}"
+                 for k in np.unique(np.r_[a[left], c[left]]).tolist()]
     return clip_depth, unclipped
 
 

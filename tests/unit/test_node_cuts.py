@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 from scipy.optimize import linprog
 
-from lifted_quad_grids import rotational_quads, triangle_fan, twisted_node
+from lifted_quad_grids import dart_node, rotational_quads, triangle_fan, twisted_node
 from sspq_workbench.cli import _warn_special_cuts
 from sspq_workbench.fabrication import panel_geometry
 from sspq_workbench.fabrication.joint_table import corner_clip_summary, joint_table
@@ -42,8 +42,8 @@ def across_node(mesh):
     face = np.repeat(np.arange(mesh.face_count), mesh.corner_counts())
     cuts = panel_cuts(mesh, panel_planes(mesh))
     inner = cuts.neighbour >= 0
-    pairs = node_pairs(mesh.index, face, np.c_[face[inner], cuts.neighbour[inner]])
-    return sorted({tuple(sorted(p)) for p in face[pairs].tolist()})
+    pairs, shares_edge = node_pairs(mesh.index, face, np.c_[face[inner], cuts.neighbour[inner]])
+    return sorted({tuple(sorted(p)) for p in face[pairs[~shares_edge]].tolist()})
 
 
 def test_node_pairs_are_the_faces_across_a_node():
@@ -85,6 +85,24 @@ def test_a_node_with_torsion_has_the_overlapping_corners_clipped(make):
     assert not np.isfinite(panel_cuts(mesh, planes, 10.0, THICKNESS).clip_depth).any()
 
 
+def test_at_a_reflex_corner_the_other_panels_are_clipped(monkeypatch):
+    # The dart's corner at the node is reflex: a clip there would cut into the dart, so the
+    # triangles' corners are clipped where they overlap it (OCCT's common without clips:
+    # 0.95 mm^3 with P2, across the node, and 27 mm^3 with P3 beside it, for near a reflex
+    # corner a joint plane parts the panels along the edge only; P1 none).
+    mesh = dart_node()
+    planes = panel_planes(mesh)
+    cuts = panel_cuts(mesh, planes, gap=0.0, thickness=THICKNESS)
+    face = np.repeat(np.arange(mesh.face_count), mesh.corner_counts())
+    clipped = np.isfinite(cuts.clip_depth)
+    assert sorted(face[clipped].tolist()) == [2, 3] and (mesh.index[clipped] == 0).all()
+    assert cuts.unclipped_corners == []      # OCCT: tests/freecad/test_node_cut_solids.py
+    # with the triangles' clips refused too, the dart's corner is listed with theirs
+    monkeypatch.setattr(panel_geometry, "MAX_CLIP_FRACTION", 1e-4)
+    listed = panel_cuts(mesh, planes, gap=0.0, thickness=THICKNESS).unclipped_corners
+    assert listed == [f"P{f} at node 0" for f in (0, 2, 3)]
+
+
 def test_a_torsion_free_node_is_not_clipped():
     # a conical mesh: all the joints' cut planes at a node contain the node axis, so the
     # panels round it touch along that line only
@@ -117,8 +135,9 @@ def test_a_clip_too_deep_is_listed_not_made(monkeypatch, capsys):
     assert all(len(s) == len(e) for s, e in zip(cuts.sides, cuts.edges))
     _warn_special_cuts({"unclipped_corners": cuts.unclipped_corners})
     assert capsys.readouterr().out.startswith(
-        f"warning: {clipped.sum()} panel corners overlap a panel across their node and are "
-        "not clipped (a clip deep enough would take more than 0.01% of an edge): P0 at node 0")
+        f"warning: {clipped.sum()} panel corners overlap a panel across their node and "
+        "neither is clipped (a clip deep enough would take more than 0.01% of an edge, or the "
+        "corner is reflex): P0 at node 0")
 
 
 def test_clips_are_reported_per_panel_and_per_node(capsys):
