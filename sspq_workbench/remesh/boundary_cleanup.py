@@ -1,4 +1,5 @@
-"""Removing the thin trimmed panels along the boundary of an extracted panel mesh.
+"""Removing the thin trimmed panels along the boundary of an extracted panel mesh, and making
+its trimmed boundary polygons quads.
 
     from sspq_workbench.remesh.boundary_cleanup import remove_boundary_slivers
     cleaned = remove_boundary_slivers(quads, panel_size=200.0, face=face, barycentric=bary)
@@ -37,7 +38,22 @@ boundary shorter than min_edge_ratio x panel_size (a grid line that meets the bo
 fraction of a millimetre from a shell corner or from another grid line leaves such an edge on
 a panel that is not thin: the square vault at 20000 faces had one of 0.3 mm at h = 487 mm,
 which no bevelled joint can be cut along) is collapsed the same way and under the same
-conditions, however wide its panel. Then vertices the collapses left with two edges
+conditions, however wide its panel. Then the trimmed boundary polygons that are not quads
+(where the boundary cuts a grid cell's corner off: a triangle, or a pentagon where it cuts
+one corner away; 7 to 12% of the panels on the corpus shells and samples, in a sawtooth
+where the grid runs oblique to the boundary) are made quads by the same collapses, each made
+only if it lowers the number of panels that are not quads (counting a boundary vertex left
+in one panel as dissolved, below), leaves no changed panel wider than MAX_SPAN_RATIO x h
+corner to corner, nor more twisted than it was or than QUAD_TWIST_RATIO of its size (the
+planariser flattens a twisted wide panel by pulling its corners off the shell and then splits
+it): a pentagon's short boundary edge goes (it becomes a quad, its neighbour
+keeps its corner count); a triangle's boundary edge goes, either end (the triangle
+disappears into its neighbour, which takes the kept end in place of the other: a quad
+stays a quad), or its interior corner is snapped onto one of its boundary corners, at most
+max_snap_ratio x h away (the triangle disappears, the neighbour pentagon on that side loses
+that corner, the one on the other side its boundary corner left in it alone: the grid
+line is moved onto the boundary and the row of polygons becomes quads). Candidates are
+taken most quads gained first, then shortest. Vertices the collapses left with two edges
 are dropped from their faces, as the extraction does: an interior one would join two panels
 along a kinked edge and so force them into one plane (on the holes shell such vertices held
 four panels 0.55 to 0.86 mm off planar).
@@ -54,8 +70,9 @@ counter-clockwise, manifold), the target panel size h in the same unit, and opti
 (face (n,), barycentric (n, 3)) of its vertices on the input surface.
 Output: a SliverCleanup with the cleaned PolygonMesh, the kept vertices' face and
 barycentric rows (None if none were given), kept_vertices (old index of each new vertex),
-the numbers of collapsed and dissolved vertices and of removed panels, and the slivers and
-the panels with short edges that are left.
+the numbers of collapsed (and among them, collapsed to make boundary quads) and dissolved
+vertices and of removed panels, and the slivers and the panels with short edges that are
+left.
 """
 
 import math
@@ -74,8 +91,15 @@ MAX_SNAP_RATIO = 0.5          # the longest edge collapsed, x h: no vertex jumps
 COLLINEAR_RATIO = 1e-3        # a boundary vertex this close (x h) to its neighbours' chord
                               # is on a straight stretch
 MAX_TWIST_RATIO = 0.01        # no collapse leaves a panel farther than this x its size from
-                              # planar, or than twice as far as it was
+TWIST_GROWTH = 2.0            # planar, or than TWIST_GROWTH times as far as it was
+QUAD_TWIST_RATIO = 0.001      # the same for the collapses that make boundary quads, with no
+                              # growth: a triangle merged into its neighbour makes a wider
+                              # panel, which the planariser flattens by pulling corners off
+                              # the shell, then splits (docs/benchmarks/corpus.md)
 MIN_EDGE_RATIO = 0.05         # an edge with a boundary end shorter than this x h goes
+MAX_SPAN_RATIO = 2.5          # no collapse that makes a boundary polygon a quad leaves a
+                              # panel wider than this x h, corner to corner (the layout
+                              # bound of the interior quads' diagonals, issue 13 item 3)
 MAX_PASSES = 10
 
 
@@ -87,6 +111,7 @@ class SliverCleanup:
     kept_vertices: np.ndarray   # (k,) index of each kept vertex in the input mesh
     collapsed_vertices: int     # vertices removed by the collapses
     dissolved_vertices: int     # vertices left with two edges, dropped from their faces
+    quad_collapses: int         # of the collapsed vertices, those that made boundary quads
     removed_faces: int          # panels that the collapses reduced to nothing
     slivers_left: int           # boundary panels still narrower than the threshold
     short_edges_left: int       # panels with an edge (a boundary end) still below min_edge
@@ -208,9 +233,10 @@ class _Mesh:
             out.update((loop[c - 1], loop[(c + 1) % len(loop)]))
         return out
 
-    def collapse(self, gone, kept):
+    def collapse(self, gone, kept, max_twist=MAX_TWIST_RATIO, twist_growth=TWIST_GROWTH):
         """Replace vertex `gone` by its neighbour `kept` if that keeps the mesh valid (module
-        docstring); returns whether it did."""
+        docstring; no changed panel twisted by more than max_twist of its size or
+        twist_growth times its twist before); returns whether it did."""
         shared = self.vertex_faces[gone] & self.vertex_faces[kept]
         removed_third = set()
         for f in shared:
@@ -251,7 +277,7 @@ class _Mesh:
                 return False
             if not self.boundary_corners_allowed(new, loop, leaving):
                 return False
-            if _twist_ratio(P_new) > max(MAX_TWIST_RATIO, 2 * _twist_ratio(P_old)):
+            if _twist_ratio(P_new) > max(max_twist, twist_growth * _twist_ratio(P_old)):
                 return False
             new_faces[f] = new
         old_faces = {f: self.faces[f] for f in new_faces}
@@ -335,25 +361,86 @@ class _Mesh:
             dropped += 1
         return dropped
 
-    def collapse_candidates(self, loop, max_length):
-        """(length, (gone, kept)) for the edges of the face `loop` no longer than
-        max_length that may be collapsed, shortest first: an edge from an interior vertex to
-        a boundary vertex (the interior end goes), or one along the boundary (the end that
-        is not a shell corner goes)."""
+    def collapse_candidates(self, loop, max_length, max_along=None):
+        """(length, (gone, kept)) for the edges of the face `loop` that may be collapsed,
+        shortest first: an edge from an interior vertex to a boundary vertex no longer than
+        max_length (the interior end goes), or one along the boundary (the end that is not a
+        shell corner goes). Edges along the boundary are offered up to max_along with either
+        end going (each end that is not a shell corner), or, with max_along None, up to
+        max_length with only the first such end in the face's order."""
         candidates = []
         for x, y in zip(loop, loop[1:] + loop[:1]):
             length = float(np.linalg.norm(self.V[x] - self.V[y]))
-            if length > max_length:
-                continue
             bx, by = self.on_boundary[x], self.on_boundary[y]
             if bx != by:      # snap the interior end onto the boundary
-                candidates.append((length, (y, x) if bx else (x, y)))
+                if length <= max_length:
+                    candidates.append((length, (y, x) if bx else (x, y)))
             elif bx and by and self.is_boundary_edge(x, y):
-                if not self.corner[x]:
-                    candidates.append((length, (x, y)))
-                elif not self.corner[y]:
-                    candidates.append((length, (y, x)))
+                if length > (max_length if max_along is None else max_along):
+                    continue
+                ends = [(a, b) for a, b in ((x, y), (y, x)) if not self.corner[a]]
+                candidates.extend((length, e) for e in
+                                  (ends if max_along is not None else ends[:1]))
         return sorted(candidates)
+
+    def effective_corners(self, loop, faces_of):
+        """Corners of the face `loop` once the boundary vertices that are in no other face
+        (faces_of(x): the faces holding x) and not shell corners are dissolved."""
+        return len(loop) - sum(1 for x in loop if self.on_boundary[x] and not self.corner[x]
+                               and len(faces_of(x)) == 1)
+
+    def quad_gain(self, gone, kept):
+        """(change in the number of panels that are not quads, largest corner distance of the
+        changed panels before, after) should `gone` be replaced by `kept`, counting the
+        corners as they are once dissolved (effective_corners); no check made."""
+        shared = self.vertex_faces[gone] & self.vertex_faces[kept]
+        new = {}
+        for f in self.vertex_faces[gone]:
+            loop = self.faces[f]
+            loop = [x for x in loop if x != gone] if f in shared else \
+                [kept if x == gone else x for x in loop]
+            new[f] = loop if len(loop) >= 3 else None
+        removed = {f for f, loop in new.items() if loop is None}
+
+        def faces_after(x):
+            faces = self.vertex_faces[x] | (self.vertex_faces[gone] if x == kept else set())
+            return faces - removed
+
+        before = sum(self.effective_corners(self.faces[f], self.vertex_faces.__getitem__) != 4
+                     for f in new)
+        after = sum(self.effective_corners(loop, faces_after) != 4
+                    for loop in new.values() if loop is not None)
+
+        def span(loops):
+            return max((float(np.linalg.norm(self.V[loop][:, None] - self.V[loop][None],
+                                             axis=2).max()) for loop in loops if loop),
+                       default=0.0)
+        return after - before, span(self.faces[f] for f in new), span(new.values())
+
+    def make_boundary_quads(self, max_snap, max_span):
+        """One pass of collapses that turn boundary panels that are not quads into quads
+        (module docstring): per such panel, the first of its collapse candidates (interior
+        ends moved at most max_snap, edges along the boundary of any length) that lowers the
+        number of panels that are not quads, leaves no changed panel wider than max_span
+        (or than it was) and passes collapse's checks with QUAD_TWIST_RATIO and no twist
+        growth; most quads gained first, then the shortest. Returns how many collapses were
+        made."""
+        made = 0
+        for f in range(len(self.faces)):
+            loop = self.faces[f]
+            if loop is None or not self.on_boundary[loop].any() or \
+                    self.effective_corners(loop, self.vertex_faces.__getitem__) == 4:
+                continue
+            ranked = []
+            for length, (gone, kept) in self.collapse_candidates(loop, max_snap, math.inf):
+                gain, span_before, span_after = self.quad_gain(gone, kept)
+                if gain < 0 and span_after <= max(max_span, span_before):
+                    ranked.append((gain, length, gone, kept))
+            for _, _, gone, kept in sorted(ranked):
+                if self.collapse(gone, kept, QUAD_TWIST_RATIO, 1.0):
+                    made += 1
+                    break
+        return made
 
     def short_edges(self, min_edge):
         """The faces with an edge that has an end on the boundary and is shorter than
@@ -377,11 +464,13 @@ class _Mesh:
 
 def remove_boundary_slivers(mesh, panel_size, face=None, barycentric=None,
                             min_width_ratio=MIN_WIDTH_RATIO, max_snap_ratio=MAX_SNAP_RATIO,
-                            min_edge_ratio=MIN_EDGE_RATIO):
+                            min_edge_ratio=MIN_EDGE_RATIO, max_span_ratio=MAX_SPAN_RATIO):
     """The PolygonMesh `mesh` without boundary panels narrower than min_width_ratio x
-    panel_size nor edges with a boundary end shorter than min_edge_ratio x panel_size, by
-    edge collapses (module docstring). face, barycentric: the vertices'
-    points on the input surface, returned for the kept vertices. Returns a SliverCleanup.
+    panel_size nor edges with a boundary end shorter than min_edge_ratio x panel_size, and
+    with its trimmed boundary polygons made quads where a collapse can (no panel made wider
+    than max_span_ratio x panel_size), by edge collapses (module docstring). face,
+    barycentric: the vertices' points on the input surface, returned for the kept vertices.
+    Returns a SliverCleanup.
     Raises InvalidMeshError for a mesh with an edge in more than two faces, ValueError for
     a panel size that is not a positive length."""
     if not isinstance(mesh, PolygonMesh):
@@ -420,7 +509,14 @@ def remove_boundary_slivers(mesh, panel_size, face=None, barycentric=None,
                     break
         if not progress:
             break
-    dissolved = work.dissolve_two_edge_vertices()
+    quad_collapses = dissolved = 0
+    for _ in range(MAX_PASSES):   # a dissolved vertex can make the next collapse a gain
+        made = work.make_boundary_quads(max_snap, max_span_ratio * panel_size)
+        quad_collapses += made
+        dissolved += work.dissolve_two_edge_vertices()
+        if not made:
+            break
+    collapsed += quad_collapses
     kept_faces = [loop for loop in work.faces if loop is not None]
     used = np.zeros(len(mesh.V), dtype=bool)
     for loop in kept_faces:
@@ -436,7 +532,7 @@ def remove_boundary_slivers(mesh, panel_size, face=None, barycentric=None,
         warnings.warn("the boundary cleanup would have made the panel mesh non-manifold: "
                       "the panels are kept as the extraction made them", stacklevel=2)
         work, kept_vertices = _Mesh(mesh, COLLINEAR_RATIO * panel_size), np.arange(len(mesh.V))
-        cleaned, collapsed, dissolved = mesh, 0, 0
+        cleaned, collapsed, dissolved, quad_collapses = mesh, 0, 0, 0
     left = sum(work.is_sliver(f, min_width) for f in range(len(work.faces)))
     short_left = len(work.short_edges(min_edge))
     return SliverCleanup(
@@ -444,5 +540,6 @@ def remove_boundary_slivers(mesh, panel_size, face=None, barycentric=None,
         face=None if face is None else np.asarray(face)[kept_vertices],
         barycentric=None if barycentric is None else np.asarray(barycentric)[kept_vertices],
         kept_vertices=kept_vertices, collapsed_vertices=collapsed, dissolved_vertices=dissolved,
+        quad_collapses=quad_collapses,
         removed_faces=mesh.face_count - cleaned.face_count, slivers_left=int(left),
         short_edges_left=short_left)

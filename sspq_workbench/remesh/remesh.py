@@ -51,7 +51,9 @@ mean_facet_distance to the input's facets (model units), per-panel planarity
 deviation (largest vertex distance to the best-fit plane, model units) and its ratio to the
 panel's longest diagonal (max over panels), area_ratio (panel area / input area),
 flipped_faces (triangles with non-positive (s, t) area left after the repair), singularities,
-slivers_removed and slivers_left (boundary_cleanup: trimmed panels narrower than h / 3).
+slivers_removed and slivers_left (boundary_cleanup: trimmed panels narrower than h / 3),
+boundary_quad_collapses (boundary_cleanup: collapses that made trimmed boundary polygons
+quads).
 Errors: ParameterisationError for a panel size the shell cannot hold (larger than half its
 extent, so small that it would make more than MAX_PANELS panels, or no interior quad comes
 out), a degenerate field, a map whose remaining fold-overs make the panel mesh non-manifold
@@ -467,6 +469,7 @@ def remesh(V, F=None, panel_size=None, field="conjugate", eps=DEFAULT_EPS,
             "flipped_faces": int(grid.flipped.sum()),
             "dropped_faces": extracted.dropped_faces,
             "slivers_removed": cleanup.removed_faces, "slivers_left": cleanup.slivers_left,
+            "boundary_quad_collapses": cleanup.quad_collapses,
         })
         timings["measures"] = time.perf_counter() - t
         timings["total"] = time.perf_counter() - t0

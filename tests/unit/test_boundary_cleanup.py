@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 from sspq_workbench._native import helper
-from sspq_workbench.remesh.boundary_cleanup import (MIN_EDGE_RATIO, panel_width,
+from sspq_workbench.remesh.boundary_cleanup import (MAX_SPAN_RATIO, MIN_EDGE_RATIO, panel_width,
                                                    remove_boundary_slivers)
 from sspq_workbench.mesh.polygon_mesh import PolygonMesh
 
@@ -153,9 +153,11 @@ def test_an_edge_far_shorter_than_the_panel_size_goes_even_on_a_wide_panel(scale
              for f in out.faces()]
     assert min(edges) > 0.5 * scale
     assert area(out) == pytest.approx(4.0 * scale ** 2, rel=1e-12)
-    # a shorter threshold leaves it
-    kept = remove_boundary_slivers(mesh, scale, min_edge_ratio=0.005)
-    assert kept.collapsed_vertices == 0 and kept.mesh.face_count == 4
+    # a shorter threshold leaves it to the boundary quads' step, which takes it to make the
+    # pentagon a quad: the same panels
+    late = remove_boundary_slivers(mesh, scale, min_edge_ratio=0.005)
+    assert late.collapsed_vertices == late.quad_collapses == 1
+    assert late.mesh.faces() == out.faces() and np.array_equal(late.mesh.V, out.V)
 
 
 def test_the_square_vault_at_20000_faces_keeps_no_sub_millimetre_boundary_edge():
@@ -196,3 +198,149 @@ def test_a_cleanup_that_would_leave_a_non_manifold_mesh_returns_the_panels_as_th
     assert np.array_equal(result.face, face)
     assert result.slivers_left == 2 * 11 - 1   # the 0.05 row and column, corner once
     check_valid(result.mesh)
+
+
+# Trimmed boundary polygons made quads (the last step of the cleanup). The strips below lie
+# between the boundary y = 0 and the boundary y = 2 (h = 1): a row of grid nodes at y = 1,
+# the polygons trimmed by y = 0 below it.
+
+def strip_with_sawtooth(scale=1.0):
+    """A triangle (boundary edge 0.55 h, not a sliver: 0.38 h high) between two pentagons,
+    its apex a = (2, 0.38) 0.45 h from its boundary corner c1 and 0.48 h from c2: the
+    grid node a is 0.38 h from the boundary, where the grid runs oblique to it."""
+    V = scale * np.array([
+        [0, 0, 0], [1.75, 0, 0], [2.3, 0, 0], [4, 0, 0],            # 0 b0, 1 c1, 2 c2, 3 b4
+        [0, 1, 0], [1, 1, 0], [2, 0.38, 0], [3, 1, 0], [4, 1, 0],   # 4 m0, 5 m1, 6 a, 7 m3, 8 m4
+        [0, 2, 0], [1, 2, 0], [2, 2, 0], [3, 2, 0], [4, 2, 0]],     # 9..13 t0..t4
+        dtype=float)
+    faces = [[0, 1, 6, 5, 4], [1, 2, 6], [2, 3, 8, 7, 6],            # P1, T, P2
+             [4, 5, 10, 9], [5, 6, 11, 10], [6, 7, 12, 11], [7, 8, 13, 12]]
+    return PolygonMesh.from_faces(V, faces)
+
+
+@pytest.mark.parametrize("scale", [1.0, 1000.0])
+def test_a_triangle_between_two_pentagons_is_snapped_away_into_two_quads(scale):
+    mesh = strip_with_sawtooth(scale)
+    assert min(panel_width(mesh.V[f]) for f in mesh.faces()) > scale / 3   # no sliver
+    result = remove_boundary_slivers(mesh, scale, np.arange(len(mesh.V)),
+                                     np.tile([1.0, 0, 0], (len(mesh.V), 1)))
+    out = result.mesh
+    check_valid(out)
+    # a goes onto c1, its nearer boundary corner: the triangle disappears, P1 loses a, P2
+    # keeps c2 alone, which is dissolved (a straight boundary); the panels above a take c1
+    assert (result.collapsed_vertices, result.quad_collapses, result.dissolved_vertices,
+            result.removed_faces) == (1, 1, 1, 1)
+    assert np.array_equal(result.kept_vertices, [0, 1, 3, 4, 5, 7, 8, 9, 10, 11, 12, 13])
+    assert np.array_equal(result.face, result.kept_vertices)
+    old = result.kept_vertices.tolist()
+    assert [[old[x] for x in f] for f in out.faces()] == [
+        [0, 1, 5, 4], [3, 8, 7, 1], [4, 5, 10, 9], [5, 1, 11, 10], [1, 7, 12, 11],
+        [7, 8, 13, 12]]
+    assert area(out) == pytest.approx(8.0 * scale ** 2, rel=1e-12)
+
+
+def strip_with_triangle(lift=0.0):
+    """A triangle b1 b2 a (1 x 1) between two quads: no corner of it near another, so it can
+    only be merged into a neighbour. `lift`: b1 raised off the plane by that much."""
+    V = np.array([
+        [0, 0, 0], [1, 0, lift], [2, 0, 0], [3, 0, 0],     # 0 b0, 1 b1, 2 b2, 3 b3
+        [0, 1, 0], [1.5, 1, 0], [3, 1, 0],                 # 4 m0, 5 a, 6 m3
+        [0, 2, 0], [1.5, 2, 0], [3, 2, 0]], dtype=float)   # 7 t0, 8 ta, 9 t3
+    faces = [[0, 1, 5, 4], [1, 2, 5], [2, 3, 6, 5], [4, 5, 8, 7], [5, 6, 9, 8]]
+    return PolygonMesh.from_faces(V, faces)
+
+
+def test_a_triangle_between_two_quads_is_merged_into_one_unless_too_wide():
+    mesh = strip_with_triangle()
+    result = remove_boundary_slivers(mesh, 1.0)
+    out = result.mesh
+    check_valid(out)
+    # one end of its boundary edge goes: the neighbour on that side takes the other, stays a
+    # quad (2.24 h corner to corner), and the triangle is gone
+    assert result.quad_collapses == result.collapsed_vertices == 1
+    assert result.removed_faces == 1 and np.all(out.corner_counts() == 4)
+    assert set(range(10)) - set(result.kept_vertices.tolist()) in ({1}, {2})
+    assert area(out) == pytest.approx(6.0, rel=1e-12)
+    # no panel may come out wider than max_span_ratio x h: the triangle stays
+    kept = remove_boundary_slivers(mesh, 1.0, max_span_ratio=2.0)
+    assert kept.collapsed_vertices == 0 and kept.mesh.faces() == mesh.faces()
+
+
+def test_a_merge_that_would_twist_a_flat_panel_is_refused():
+    # b1 is 0.05 h off the plane: merging the triangle into the flat right quad would give it
+    # b1 (twisted by 0.56% of its size, above QUAD_TWIST_RATIO); the left quad, twisted by b1
+    # already, takes b2 instead and comes out flat
+    mesh = strip_with_triangle(lift=0.05)
+    result = remove_boundary_slivers(mesh, 1.0)
+    check_valid(result.mesh)
+    assert result.quad_collapses == 1
+    assert 1 not in result.kept_vertices and 2 in result.kept_vertices
+    left = result.mesh.faces()[0]
+    assert np.ptp(result.mesh.V[left][:, 2]) == 0.0
+
+
+def clipped_lattice(angle_deg, offset, side=10.0):
+    """The square [0, side]^2 (h = 1) cut by a unit grid turned by angle_deg about the point
+    (offset, offset): the boundary rows are cells trimmed obliquely, triangles where the
+    boundary cuts a cell's corner off and pentagons where it cuts one corner away."""
+    c, s = np.cos(np.radians(angle_deg)), np.sin(np.radians(angle_deg))
+    e1, e2 = np.array([c, s]), np.array([-s, c])
+    index, V, faces = {}, [], []
+    n = int(2 * side) + 3
+    for i in range(-n, n):
+        for j in range(-n, n):
+            o = offset + i * e1 + j * e2
+            cell = [o, o + e1, o + e1 + e2, o + e2]
+            for axis, bound, sign in ((0, 0.0, 1), (0, side, -1), (1, 0.0, 1), (1, side, -1)):
+                clipped = []     # Sutherland-Hodgman against one side of the square
+                for p, q in zip(cell, cell[1:] + cell[:1]):
+                    dp, dq = sign * (p[axis] - bound), sign * (q[axis] - bound)
+                    if dp >= 0:
+                        clipped.append(p)
+                    if (dp >= 0) != (dq >= 0):
+                        clipped.append(p + dp / (dp - dq) * (q - p))
+                cell = clipped
+            loop = []
+            for p in cell:
+                key = tuple(np.round(p, 9))
+                index.setdefault(key, len(V))
+                if index[key] == len(V):
+                    V.append([p[0], p[1], 0.0])
+                if index[key] not in loop:
+                    loop.append(index[key])
+            if len(loop) >= 3:
+                faces.append(loop)
+    return PolygonMesh.from_faces(np.array(V), faces)
+
+
+@pytest.mark.parametrize("angle", [3.0, 10.0, 20.0])
+def test_an_oblique_grid_on_a_square_plan_ends_in_quads_only(angle):
+    mesh = clipped_lattice(angle, offset=0.1)
+    corners = mesh.corner_counts()
+    assert np.count_nonzero(corners == 3) >= 2 and np.count_nonzero(corners == 5) >= 2
+    result = remove_boundary_slivers(mesh, 1.0)
+    out = result.mesh
+    check_valid(out)
+    assert np.all(out.corner_counts() == 4)
+    assert result.quad_collapses > 0 and result.slivers_left == 0
+    assert area(out) == pytest.approx(100.0, rel=1e-12)          # the square, covered
+    assert np.array_equal(out.V, mesh.V[result.kept_vertices])   # vertices only removed
+    assert max(np.linalg.norm(out.V[f][:, None] - out.V[f][None], axis=2).max()
+               for f in out.faces()) <= MAX_SPAN_RATIO
+    # the cells the boundary does not reach are the grid's own, untouched
+    inner = [f for f in mesh.faces() if np.all((mesh.V[f][:, :2] > 1.5) & (mesh.V[f][:, :2] < 8.5))]
+    old = result.kept_vertices
+    assert {tuple(f) for f in inner} <= {tuple(old[f]) for f in out.faces()}
+
+
+def test_a_grid_at_45_degrees_to_the_boundary_keeps_its_half_cells():
+    # Where the grid runs diagonally to a straight boundary the trimmed cells are half
+    # cells (triangles 1.41 h along the boundary) side by side with whole cells touching it
+    # at a corner: merging one into a neighbour makes the next half cell a triangle 2.83 h
+    # along the boundary (more than MAX_SPAN_RATIO), so they stay, and no collapse is made.
+    mesh = clipped_lattice(45.0, offset=0.1)
+    result = remove_boundary_slivers(mesh, 1.0)
+    check_valid(result.mesh)
+    assert result.quad_collapses == 0
+    assert np.count_nonzero(result.mesh.corner_counts() == 3) > 0
+    assert remove_boundary_slivers(mesh, 1.0, max_span_ratio=3.0).quad_collapses > 0
