@@ -40,7 +40,7 @@ a panel that is not thin: the square vault at 20000 faces had one of 0.3 mm at h
 which no bevelled joint can be cut along) is collapsed the same way and under the same
 conditions, however wide its panel. Then the trimmed boundary polygons that are not quads
 (where the boundary cuts a grid cell's corner off: a triangle, or a pentagon where it cuts
-one corner away; 7 to 12% of the panels on the corpus shells and samples, in a sawtooth
+one corner away; 6 to 12% of the panels on the corpus shells and samples, in a sawtooth
 where the grid runs oblique to the boundary) are made quads by the same collapses, each made
 only if it lowers the number of panels that are not quads (counting a boundary vertex left
 in one panel as dissolved, below), leaves no changed panel wider than MAX_SPAN_RATIO x h
