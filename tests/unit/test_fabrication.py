@@ -268,11 +268,11 @@ def test_panels_that_cannot_stay_on_the_surface_are_split_into_triangles():
 
 
 def test_panels_that_stall_above_the_tolerance_are_split_into_triangles():
-    # 580 mm panels on the 8000-face L-shape, its boundary held exactly: unsplit, the
-    # planariser stalls 1.1 mm from planar; split where it stalls or strays, every panel ends
-    # within the tolerance and the span / 500 of the shell (50 of 362 panels split).
+    # 600 mm panels on the 8000-face L-shape, its boundary held exactly: unsplit, the
+    # planariser stalls 0.78 mm from planar; split where it stalls or strays, every panel ends
+    # within the tolerance and the span / 500 of the shell (58 of 339 panels split).
     V, F = sspq.sample("lshape", faces=8000)
-    quads = sspq.remesh(V, F, panel_size=580.0).quads
+    quads = sspq.remesh(V, F, panel_size=600.0).quads
     unsplit = planarize(quads, V, F, tolerance=0.5, split_distance=math.inf, **EXACT_HOLD)
     assert unsplit.stop_reason == "stalled" and unsplit.max_deviation_mm[-1] > 0.5
     assert len(unsplit.split_faces) == 0
@@ -288,10 +288,10 @@ def test_panels_that_stall_above_the_tolerance_are_split_into_triangles():
 
 
 def test_with_the_distance_slack_few_panels_are_split():
-    # The same 580 mm panels with the default weights: the boundary may give way and the
-    # panels lie off the shell by up to half the split distance everywhere rather than far
+    # 580 mm panels on the L-shape with the default weights: the boundary may give way and
+    # the panels lie off the shell by up to half the split distance everywhere rather than far
     # off at a few corners. Unsplit they reach the tolerance 24 mm (more than the span / 500)
-    # off the shell; 3 panels split (against 50 held exactly) bring every corner within it.
+    # off the shell; 2 panels split (against 33 held exactly) bring every corner within it.
     V, F = sspq.sample("lshape", faces=8000)
     quads = sspq.remesh(V, F, panel_size=580.0).quads
     unsplit = planarize(quads, V, F, tolerance=0.5, split_distance=math.inf)
