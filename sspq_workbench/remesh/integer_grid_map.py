@@ -32,12 +32,14 @@ factorisation (CHOLMOD, supernodal, in the helper) and k back-substitutions for 
 variables, giving the dense k x k Schur complement; greedy rounding (closest to an integer
 first, in batches: every variable within 0.1 of an integer plus at least the best one) is
 then done on that small dense system, exactly, and one last back-substitution gives the
-continuous part. Flips: faces with non-positive (s, t) area are stiffened (weight x 10 on
-them and their edge neighbours) and the whole mixed-integer solve repeated (refactored on the
-first round's ordering and symbolic analysis), up to `flip_rounds` times; if more than
-`acceptable_flips` remain, up to `flip_rounds` more rounds in which a face that folds again
-although stiffened also gets direction weight 1 (the field turns too fast there to be
-followed). The map with the fewest flips is kept and that count reported. Deterministic.
+continuous part. The dense part's size is estimated before the Schur complement is formed
+and refused beyond MAX_SCHUR_BYTES and MAX_SCHUR_FLOPS (schur_size). Flips: faces with
+non-positive (s, t) area are stiffened (weight x 10 on them and their edge neighbours) and
+the whole mixed-integer solve repeated (refactored on the first round's ordering and
+symbolic analysis), up to `flip_rounds` times; if more than `acceptable_flips` remain, up to
+`flip_rounds` more rounds in which a face that folds again although stiffened also gets
+direction weight 1 (the field turns too fast there to be followed). The map with the fewest
+flips is kept and that count reported. Deterministic.
 Factorisation times and flip counts on the samples: docs/benchmarks/remesh.md, Discussion.
 Units: h and V in model units; (s, t) in panels (dimensionless).
 """
@@ -49,7 +51,7 @@ import scipy.linalg
 import scipy.sparse as sp
 
 from .cut_graph import CutGraph
-from ..errors import ParameterisationError
+from ..errors import ParameterisationError, ResourceLimitError
 from ..progress import as_progress
 
 ROTATIONS = [np.linalg.matrix_power(np.array([[0, 1], [-1, 0]], dtype=np.int64), p)
@@ -59,6 +61,17 @@ SNAP = 1e-6  # (s, t) closer than this to an integer are made that integer
 # panels about 3 to 5 times flatter on the samples, 1e4 lets the spacing collapse, and more
 # weight means more folds next to the cones for the repair (docs/benchmarks/remesh.md).
 DIRECTION_WEIGHT = 100.0
+# The dense part of each mixed-integer solve, for n integer variables: the Schur complement's
+# n^2 doubles, formed by n back-substitutions of the continuous part's factor (4 operations
+# per entry of the factor each), and the greedy rounding's dense solves of it: at most n
+# batches, one factorisation of the free variables' block (k^3 / 3 for k free) each, so at
+# most n^2 (n + 1)^2 / 12 operations (measured: 21 to 79 batches for 26 to 98 variables).
+# Estimated (schur_size) before it is formed and refused beyond these limits (those of the
+# helper's sparse factorisations: 2 GB, and 20 to 60 s of one core; about 1000 variables).
+# n grows with the field's cones and the shell's holes, not with the panel count; the
+# samples and the corpus have 0 to 98 (docs/robustness.md).
+MAX_SCHUR_BYTES = 2e9
+MAX_SCHUR_FLOPS = 1e11
 
 
 @dataclass(frozen=True)
@@ -254,6 +267,27 @@ def _direction_weights(V, F, cones, panel_size, direction_weight):
     return 1.0 + (weight - 1.0) * near
 
 
+def schur_size(integer_count, factor_entries):
+    """(bytes, floating-point operations) of the dense part of the mixed-integer solve for
+    `integer_count` integer variables and a factor of the continuous part with
+    `factor_entries` entries (see MAX_SCHUR_BYTES)."""
+    n = float(integer_count)
+    return 8.0 * n * n, n * n * (n + 1) ** 2 / 12 + 4.0 * n * float(factor_entries)
+
+
+def _check_schur_size(integer_count, factor_entries):
+    """ResourceLimitError when schur_size exceeds MAX_SCHUR_BYTES or MAX_SCHUR_FLOPS."""
+    size, flops = schur_size(integer_count, factor_entries)
+    if size > MAX_SCHUR_BYTES or flops > MAX_SCHUR_FLOPS:
+        raise ResourceLimitError(
+            f"the parameterisation has {integer_count} integer variables (the seams between "
+            "the direction field's cones and the shell's holes): their dense Schur "
+            f"complement would take {size / 1e9:.3g} GB and up to {flops:.3g} operations, "
+            f"more than the limits of {MAX_SCHUR_BYTES / 1e9:g} GB and {MAX_SCHUR_FLOPS:.3g}; "
+            "give a smoother mesh (fewer cones) or split the shell at some of its holes (a "
+            "larger panel size helps only on a coarse input, which is refined to it)")
+
+
 def integer_grid_map(V, F, u, v, cut: CutGraph, panel_size, flip_rounds=10,
                      acceptable_flips=0, direction_weight=DIRECTION_WEIGHT, progress=None):
     """The seamless integer-grid map (see the module docstring). Returns IntegerGridMap.
@@ -344,6 +378,7 @@ def integer_grid_map(V, F, u, v, cut: CutGraph, panel_size, flip_rounds=10,
         else:
             factor = helper.SparseCholesky(Ayy.shape[0], Ayy.indptr, Ayy.indices, Ayy.data)
             pattern = (Ayy.indptr.copy(), Ayy.indices.copy())
+            _check_schur_size(len(integer), factor.factor_entries)
         return factor
 
     def solve(weight, direction):
@@ -363,10 +398,11 @@ def integer_grid_map(V, F, u, v, cut: CutGraph, panel_size, flip_rounds=10,
             raise ParameterisationError(f"the parameterisation system is singular: {exc}") from None
         by = bvec[continuous]
         if len(integer):
-            Z = np.empty((len(continuous), len(integer)))
+            # S = Aqq - Ayq^T Ayy^-1 Ayq, 32 columns at a time (no dense block of the
+            # continuous part's size)
+            S = A[integer][:, integer].toarray()
             for c0 in range(0, len(integer), 32):
-                Z[:, c0:c0 + 32] = factor.solve(Ayq[:, c0:c0 + 32].toarray())
-            S = A[integer][:, integer].toarray() - Ayq.T @ Z
+                S[:, c0:c0 + 32] -= Ayq.T @ factor.solve(Ayq[:, c0:c0 + 32].toarray())
             r = bvec[integer] - Ayq.T @ factor.solve(by)
             try:
                 q = scipy.linalg.solve(S, r, assume_a="sym")

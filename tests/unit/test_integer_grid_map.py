@@ -1,13 +1,20 @@
 """The integer-grid map's energy: direction rows weighted apart from the spacing rows, and
-the relaxed map scaled to the panel size (integer_grid_map module docstring)."""
+the relaxed map scaled to the panel size (integer_grid_map module docstring); its dense part
+sized before it is formed (issue 14, item 4)."""
 
 import math
+import sys
 
+import numpy as np
 import pytest
+import scipy.linalg
 
 import sspq_workbench as sspq
-from sspq_workbench.remesh.integer_grid_map import DIRECTION_WEIGHT
+from sspq_workbench.errors import ResourceLimitError
+from sspq_workbench.remesh.integer_grid_map import DIRECTION_WEIGHT, schur_size
 from sspq_workbench.mesh.polygon_mesh import PolygonMesh
+
+igm = sys.modules["sspq_workbench.remesh.integer_grid_map"]
 
 
 def shell_area(V, F):
@@ -66,3 +73,41 @@ def test_the_map_reports_every_solve_and_can_be_cancelled_between_them():
 
     with pytest.raises(Cancelled, match="during parameterisation"):
         sspq.remesh(V, F, panel_size=h, progress=CallbackProgress(report=cancel_at_first_solve))
+
+
+def coarse_holes():
+    """The holes sample at 1000 faces and 1667 mm panels (about 36 of them): 26 integer
+    variables."""
+    V, F = sspq.sample("holes", faces=1000)
+    return V, F, 1667.0
+
+
+def test_the_dense_schur_complement_is_sized_before_it_is_formed(monkeypatch):
+    V, F, h = coarse_holes()
+    sizes, formed = [], []
+    check, rounding = igm._check_schur_size, igm._greedy_rounding
+    monkeypatch.setattr(igm, "_check_schur_size", lambda n, e: sizes.append((n, e)) or check(n, e))
+    monkeypatch.setattr(igm, "_greedy_rounding", lambda S, r: formed.append(S.nbytes) or
+                        rounding(S, r))
+    result = sspq.remesh(V, F, panel_size=h)
+    n, entries = sizes[0]
+    assert n == result.measures["integer_variables"] == 26
+    size, flops = schur_size(n, entries)
+    # the estimate is the matrix greedy rounding gets: 26 x 26 doubles
+    assert set(formed) == {size} == {8 * 26 * 26}
+    # measured: 11,829 factor entries, so 26^2 27^2 / 12 + 4 * 26 * 11,829 = 1.27e6
+    assert 1e5 < flops < 1e7 < igm.MAX_SCHUR_FLOPS
+    monkeypatch.setattr(igm, "_greedy_rounding", rounding)
+
+    def never(*args, **kwargs):
+        raise AssertionError("the Schur complement was formed and solved")
+
+    monkeypatch.setattr(scipy.linalg, "solve", never)
+    for limit, value in (("MAX_SCHUR_FLOPS", flops / 2), ("MAX_SCHUR_BYTES", size - 1)):
+        with monkeypatch.context() as limited:
+            limited.setattr(igm, limit, value)
+            with pytest.raises(ResourceLimitError, match="26 integer variables") as error:
+                sspq.remesh(V, F, panel_size=h)
+        assert "give a smoother mesh" in str(error.value)
+        assert f"{size / 1e9:.3g} GB and up to {flops:.3g} operations" in str(error.value)
+
