@@ -34,12 +34,12 @@ first, in batches: every variable within 0.1 of an integer plus at least the bes
 then done on that small dense system, exactly, and one last back-substitution gives the
 continuous part. The dense part's size is estimated before the Schur complement is formed
 and refused beyond MAX_SCHUR_BYTES and MAX_SCHUR_FLOPS (schur_size). Flips: faces with
-non-positive (s, t) area are stiffened (weight x 10 on them and their edge neighbours) and
-the whole mixed-integer solve repeated (refactored on the first round's ordering and
-symbolic analysis), up to `flip_rounds` times; if more than `acceptable_flips` remain, up to
-`flip_rounds` more rounds in which a face that folds again although stiffened also gets
-direction weight 1 (the field turns too fast there to be followed). The map with the fewest
-flips is kept and that count reported. Deterministic.
+non-positive (s, t) area are stiffened (weight x 10 on them and their edge neighbours, up to
+MAX_STIFFENING) and the whole mixed-integer solve repeated (refactored on the first round's
+ordering and symbolic analysis), up to `flip_rounds` times; if more than `acceptable_flips`
+remain, up to `flip_rounds` more rounds in which a face that folds again although stiffened
+also gets direction weight 1 (the field turns too fast there to be followed). The map with
+the fewest flips is kept and that count reported. Deterministic.
 Factorisation times and flip counts on the samples: docs/benchmarks/remesh.md, Discussion.
 Units: h and V in model units; (s, t) in panels (dimensionless).
 """
@@ -61,6 +61,11 @@ SNAP = 1e-6  # (s, t) closer than this to an integer are made that integer
 # panels about 3 to 5 times flatter on the samples, 1e4 lets the spacing collapse, and more
 # weight means more folds next to the cones for the repair (docs/benchmarks/remesh.md).
 DIRECTION_WEIGHT = 100.0
+# The flip repair's stiffening (x 10 per round) stops at this weight: a face 1e6 times stiffer
+# than its neighbours is rigid to the map already, and more only ruins the conditioning of the
+# solve (the Schur complement's condition grows with the largest weight: at 1e15 and up after
+# 15 to 20 rounds it was numerically singular, rcond 1e-17, and the rounds' results noise).
+MAX_STIFFENING = 1e6
 # The dense part of each mixed-integer solve, for n integer variables: the Schur complement's
 # n^2 doubles, formed by n back-substitutions of the continuous part's factor (4 operations
 # per entry of the factor each), and the greedy rounding's dense solves of it: at most n
@@ -454,7 +459,7 @@ def integer_grid_map(V, F, u, v, cut: CutGraph, panel_size, flip_rounds=10,
             # stiffened is where the field turns too fast to be followed, so there the map
             # may leave its direction (plain MIQ's weight 1).
             direction[stiff & (weight > 1.0)] = 1.0
-        weight[stiff] *= 10.0
+        weight[stiff] = np.minimum(10.0 * weight[stiff], MAX_STIFFENING)
         z, energy = solve(weight, direction)
         progress.update((done + 2.0) / (2 * flip_rounds + 1))
         uv = corner_values(z)

@@ -1,9 +1,10 @@
 """The integer-grid map's energy: direction rows weighted apart from the spacing rows, and
 the relaxed map scaled to the panel size (integer_grid_map module docstring); its dense part
-sized before it is formed (issue 14, item 4)."""
+sized before it is formed, and its flip repair well conditioned (issue 14, item 4)."""
 
 import math
 import sys
+import warnings
 
 import numpy as np
 import pytest
@@ -77,7 +78,7 @@ def test_the_map_reports_every_solve_and_can_be_cancelled_between_them():
 
 def coarse_holes():
     """The holes sample at 1000 faces and 1667 mm panels (about 36 of them): 26 integer
-    variables."""
+    variables, and folds that the repair stiffens for all its rounds."""
     V, F = sspq.sample("holes", faces=1000)
     return V, F, 1667.0
 
@@ -111,3 +112,27 @@ def test_the_dense_schur_complement_is_sized_before_it_is_formed(monkeypatch):
         assert "give a smoother mesh" in str(error.value)
         assert f"{size / 1e9:.3g} GB and up to {flops:.3g} operations" in str(error.value)
 
+
+def test_the_flip_repair_keeps_the_integer_system_well_conditioned(monkeypatch):
+    # The repair multiplied the weight of the faces that fold again by 10 in each of its 20
+    # rounds: at 1e15 and more the Schur complement was numerically singular (rcond 7e-17,
+    # computed eigenvalues down to -6e4 where it is positive definite; scipy warned) and the
+    # later rounds were noise (up to 354 folded triangles where the first round had 42).
+    V, F, h = coarse_holes()
+    conditions = []
+    rounding = igm._greedy_rounding
+
+    def measured(S, r):
+        eigenvalues = np.linalg.eigvalsh(S)
+        conditions.append(eigenvalues[-1] / eigenvalues[0])
+        return rounding(S, r)
+
+    monkeypatch.setattr(igm, "_greedy_rounding", measured)
+    with warnings.catch_warnings():
+        warnings.simplefilter("error", scipy.linalg.LinAlgWarning)
+        result = sspq.remesh(V, F, panel_size=h)
+    assert len(conditions) == 42     # both energies, 21 solves each: every round ran
+    # the largest weight is MAX_STIFFENING = 1e6: measured condition 9.5e7 at most
+    assert 0 < min(conditions) and max(conditions) < 1e9
+    m = result.measures
+    assert m["quads"] > 0 and m["flipped_faces"] < m["flipped_faces_initial"]

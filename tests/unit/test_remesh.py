@@ -140,10 +140,11 @@ def _manifold_and_trimmed(result, V, F):
     quads = result.quads
     ring_start, _, on_boundary = helper.polygon_vertex_rings(quads.V, quads.start, quads.index)
     # A trimmed panel touches the boundary; elsewhere only a triangle left folded by the map
-    # makes a panel that is not a quad (at most one each).
+    # makes a panel that is not a quad: at most the two beside the grid edge it spoils (the
+    # holes sample at 600 panels: one fold, two pentagons sharing an edge).
     interior_other = sum(len(face) != 4 and not on_boundary[face].any()
                          for face in quads.faces())
-    assert interior_other <= result.measures["flipped_faces"]
+    assert interior_other <= 2 * result.measures["flipped_faces"]
     assert len(np.unique(quads.V.round(9), axis=0)) == len(quads.V)  # no duplicate vertices
     # every interior edge is shared by two faces, every boundary edge is on the boundary
     count = {}
@@ -168,7 +169,7 @@ def test_sample_shells(name):
         # Folds left: at most the remesh's share (MAX_FOLDED_SHARE). Which of the shells keep
         # a few is a matter of the mesh's order: over 10 reorderings of the holes shell the
         # code before the canonical copy left 0 to 4 (docs/benchmarks/stability.md); the
-        # canonical order leaves 2 with the conjugate field, 0 with the principal one.
+        # canonical order leaves 1 with the conjugate field, 0 with the principal one.
         assert m["flipped_faces"] <= MAX_FOLDED_SHARE * m["map_faces"]
         assert m["max_distance"] < 1e-6 * h
         assert 400 < m["quads"] < 800
