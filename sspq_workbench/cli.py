@@ -143,6 +143,9 @@ def _add_panel_options(parser, inputs):
                         help=f"trim along the sheet's edges, mm (default: {DEFAULT_MARGIN:g})")
     parser.add_argument("--kerf", type=float, default=DEFAULT_KERF,
                         help=f"spacing between panels on a sheet, mm (default: {DEFAULT_KERF:g})")
+    parser.add_argument("--mirror", action="store_true",
+                        help="let panels be laid mirrored on the sheets, marked (M): uncoated "
+                             "glass only (default: never mirrored)")
     parser.add_argument("--strict", action="store_true",
                         help=f"exit with status {EXIT_OVERSIZE} when a panel fits no sheet "
                              "(default: a warning, status 0)")
@@ -150,7 +153,7 @@ def _add_panel_options(parser, inputs):
 
 def _sheet_options(args):
     return {"sheet_size": tuple(args.sheet), "sheet_margin": args.sheet_margin,
-            "kerf": args.kerf}
+            "kerf": args.kerf, "mirror": args.mirror}
 
 
 def _warn_special_cuts(summary):

@@ -23,7 +23,7 @@ from dataclasses import dataclass
 
 from .errors import ResourceLimitError
 from .fabrication.cut_sheets import (DEFAULT_KERF, DEFAULT_MARGIN, DEFAULT_SHEET,
-                                      check_sheet_options)
+                                      check_mirror, check_sheet_options)
 from .fabrication.fabrication import MM_PER_UNIT, fabricate
 from .fabrication.freecad_import import freecad_modules
 from .fabrication.output_folder import staged_output
@@ -117,7 +117,7 @@ def _read_shell(source):
 def convert(source, out_dir, panel_size=None, thickness=DEFAULT_THICKNESS, gap=DEFAULT_GAP,
             tolerance=DEFAULT_TOLERANCE, split_distance=None, units="mm", field="conjugate",
             surface="smooth", sheet_size=DEFAULT_SHEET, sheet_margin=DEFAULT_MARGIN,
-            kerf=DEFAULT_KERF, step=True, progress=None):
+            kerf=DEFAULT_KERF, mirror=False, step=True, progress=None):
     """Turn the shell `source` (see _read_shell) into glass panels written to `out_dir`:
     quads.obj, panels.step, report.json, report.csv, report.html, cutsheets.dxf and
     cutsheets.svg, all in mm. panel_size: target panel edge length in mm (default: about
@@ -126,7 +126,8 @@ def convert(source, out_dir, panel_size=None, thickness=DEFAULT_THICKNESS, gap=D
     triangles (None: the span / 500; see planarize); units: the input's length
     unit ("mm" or "m"); field: "conjugate" or "principal"; surface: "smooth" or "facets"
     (the reference surface, see sspq_workbench.remesh); sheet_size (w, h), sheet_margin and
-    kerf (mm): the stock glass sheets of the cut sheets (fabricate). Returns a
+    kerf (mm): the stock glass sheets of the cut sheets (fabricate); mirror: whether a
+    panel may be laid mirrored on them (uncoated glass only). Returns a
     ConvertResult. Raises InvalidMeshError, ParameterisationError, ValueError, TypeError (a
     source of another kind), FreeCADMissingError or ResourceLimitError (a shell of more than
     MAX_INPUT_FACES triangles, refused before the remesh) with a message that says what to
@@ -136,6 +137,7 @@ def convert(source, out_dir, panel_size=None, thickness=DEFAULT_THICKNESS, gap=D
     if units not in MM_PER_UNIT:
         raise ValueError(f"units must be one of {', '.join(MM_PER_UNIT)}, got {units!r}")
     check_sheet_options(sheet_size, sheet_margin, kerf)  # before the work, not after it
+    check_mirror(mirror)
     progress = as_progress(progress)
     timings = {}
     with progress.run(STAGES):
@@ -162,7 +164,7 @@ def convert(source, out_dir, panel_size=None, thickness=DEFAULT_THICKNESS, gap=D
             fabricated = fabricate(remeshed.quads, V, F, out_dir=staging, thickness=thickness,
                                    gap=gap, tolerance=tolerance, split_distance=split_distance,
                                    sheet_size=sheet_size, sheet_margin=sheet_margin, kerf=kerf,
-                                   step=step, surface=remeshed.reference)
+                                   mirror=mirror, step=step, surface=remeshed.reference)
             timings["fabricate"] = time.perf_counter() - clock
             summary = _checked_summary(V, F, fabricated, remeshed, panel_size, field,
                                        thickness, progress, timings)

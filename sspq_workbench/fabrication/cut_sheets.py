@@ -12,14 +12,17 @@ calipers over its convex hull's edges) is axis-parallel, long side along x; wher
 rectangle fits no sheet in either direction, the smallest bounding rectangle over 1-degree
 steps that does fit is taken. A panel that fits in no orientation is oversize: it is left
 off the sheets and listed (`oversize`), the rest is laid out. The outline is only turned
-and translated (never mirrored: coated glass has a coated side), so the edge lengths are
-those of the panel.
+and translated, so the edge lengths are those of the panel. It is never mirrored unless
+`mirror` is asked for (off by default: coated glass has a coated side, and a mirrored
+outline cut from it would put the coating on the wrong face); with `mirror` a panel may be
+laid mirrored in a pair (below), its label then ends in MIRRORED_MARK, and the layout
+lists it (`mirrored_panels`).
 
 Pairs: two panels that waste less together than apart, triangles and trapezoids above all,
 are joined into one item: one turned so that an edge of it runs along an edge of the other
 the other way round (half a turn, for two equal panels), a kerf apart, in the smallest
 rectangle that holds both (panel_pairs.pair_panels: two equal right triangles make one
-rectangle).
+rectangle; with `mirror`, the other may also be mirrored).
 
 Nesting: the items' rectangles (pairs and the panels left alone), each grown by the kerf,
 are packed sheet by sheet with MaxRects (Jylanki, "A thousand ways to pack the bin", 2010):
@@ -53,6 +56,7 @@ DEFAULT_SHEET = (6000.0, 3210.0)  # mm: a "jumbo" float-glass sheet (EN 572-2 st
 DEFAULT_MARGIN = 20.0             # mm: trim along the sheet's edges
 DEFAULT_KERF = 10.0               # mm: between neighbouring panels on a sheet
 SHEET_SPACING = 500.0             # mm: between sheets in the DXF and SVG drawings
+MIRRORED_MARK = " (M)"            # after the name of a panel laid mirrored
 MAX_TEXT_HEIGHT = 50.0            # mm
 ANGLE_STEP_DEG = 1.0              # orientations tried for a panel whose smallest box fits no sheet
 PACK_WINDOW = 64                  # the largest panels left among which the next one is chosen
@@ -64,7 +68,9 @@ class CutSheetLayout:
     outline (k, 2) in that sheet's coordinates (mm, origin at the sheet's lower-left corner;
     an oversize panel's relative to the lower-left corner of the oversize row), the turn
     from its frame to the sheet (degrees, counter-clockwise), the point inside it where its
-    name is written, the text height and its area (mm^2)."""
+    name is written, the text height, its area (mm^2) and whether it is laid mirrored (its
+    outline mirrored, x -> -x in its frame, before the turn); `mirror`: whether that was
+    allowed."""
 
     sheet_size: tuple
     margin: float
@@ -76,6 +82,8 @@ class CutSheetLayout:
     label_points: np.ndarray
     text_heights: np.ndarray
     areas_mm2: np.ndarray
+    mirror: bool
+    mirrored: np.ndarray
 
     @property
     def sheet_count(self):
@@ -85,6 +93,15 @@ class CutSheetLayout:
     def oversize(self):
         """Names of the panels that fit no sheet in any orientation."""
         return [self.names[f] for f in np.flatnonzero(self.sheet < 0)]
+
+    @property
+    def mirrored_panels(self):
+        """Names of the panels laid mirrored (only with `mirror`)."""
+        return [self.names[f] for f in np.flatnonzero(self.mirrored)]
+
+    def label(self, f):
+        """The text written on panel f: its name, marked if it is laid mirrored."""
+        return self.names[f] + (MIRRORED_MARK if self.mirrored[f] else "")
 
     @property
     def sheet_utilisation(self):
@@ -105,7 +122,8 @@ class CutSheetLayout:
                 "margin_mm": float(self.margin), "kerf_mm": float(self.kerf),
                 "sheets": self.sheet_count, "utilisation": self.utilisation,
                 "sheet_utilisation": self.sheet_utilisation.tolist(),
-                "oversize_panels": self.oversize}
+                "oversize_panels": self.oversize, "mirror": bool(self.mirror),
+                "mirrored_panels": self.mirrored_panels}
 
 
 def check_sheet_options(sheet_size, margin, kerf):
@@ -125,46 +143,59 @@ def check_sheet_options(sheet_size, margin, kerf):
     return width, height, margin, kerf
 
 
+def check_mirror(mirror):
+    """`mirror` as a bool; ValueError unless it is True or False."""
+    if not isinstance(mirror, (bool, np.bool_)):
+        raise ValueError(f"mirror must be True or False, got {mirror!r}")
+    return bool(mirror)
+
+
 def layout_cut_sheets(outlines, names, sheet_size=DEFAULT_SHEET, margin=DEFAULT_MARGIN,
-                      kerf=DEFAULT_KERF):
+                      kerf=DEFAULT_KERF, mirror=False):
     """Nest the panel outlines ((k, 2) arrays, mm) on sheets of `sheet_size` (see the module
-    docstring); returns a CutSheetLayout. Panels that fit no sheet are listed in its
-    `oversize`, never an error. Raises ValueError for a bad sheet size, margin or kerf."""
+    docstring); `mirror`: whether panels may be laid mirrored (uncoated glass only). Returns
+    a CutSheetLayout. Panels that fit no sheet are listed in its `oversize`, never an
+    error. Raises ValueError for a bad sheet size, margin, kerf or mirror."""
     width, height, margin, kerf = check_sheet_options(sheet_size, margin, kerf)
+    mirror = check_mirror(mirror)
     outlines = [np.asarray(o, dtype=np.float64) for o in outlines]
     areas = np.array([polygon_area(o) for o in outlines])
-    sheet, angle, shift, boxes = nest_panels(outlines, areas, (width - 2 * margin,
-                                                               height - 2 * margin), kerf)
+    sheet, angle, shift, mirrored, boxes = nest_panels(
+        outlines, areas, (width - 2 * margin, height - 2 * margin), kerf, mirror)
     shift[sheet >= 0] += margin
     x = 0.0  # oversize panels in one row, below the sheets
     for f in np.flatnonzero(sheet < 0):
         shift[f] += (x, 0.0)
         x += boxes[f, 0] + SHEET_SPACING
-    laid = [_rotate(o, angle[f]) + shift[f] for f, o in enumerate(outlines)]
+    laid = [_rotate(o * (-1.0, 1.0) if mirrored[f] else o, angle[f]) + shift[f]
+            for f, o in enumerate(outlines)]
     rotation = np.degrees(angle) % 360.0
     labels = label_points(laid)
     heights = np.array([min(MAX_TEXT_HEIGHT, 0.12 * np.ptp(o, axis=0).min()) for o in laid])
     return CutSheetLayout((width, height), margin, kerf, list(names), sheet, laid,
-                          rotation, labels, heights, areas)
+                          rotation, labels, heights, areas, mirror, mirrored)
 
 
-def nest_panels(outlines, areas, usable, kerf):
+def nest_panels(outlines, areas, usable, kerf, mirror=False):
     """Where the (k, 2) outlines (mm, areas (n,)) go on sheets whose area inside the margins
-    is usable (w, h), a kerf apart (module docstring): (sheet (n,) int, -1 for a panel that
-    fits no sheet; angle (n,) rad and shift (n, 2) mm: corner c of outline f goes to
-    R(angle[f]) c + shift[f], R counter-clockwise, in its sheet's usable area (origin at its
-    lower-left corner; an oversize panel's box at the origin); boxes (n, 2): each panel's
-    smallest bounding rectangle (panel_orientations))."""
+    is usable (w, h), a kerf apart, mirrored or not (module docstring): (sheet (n,) int, -1
+    for a panel that fits no sheet; angle (n,) rad, shift (n, 2) mm and mirrored (n,) bool:
+    corner c of outline f goes to R(angle[f]) S c + shift[f], R counter-clockwise, S =
+    diag(-1, 1) where mirrored, in its sheet's usable area (origin at its lower-left corner;
+    an oversize panel's box at the origin); boxes (n, 2): each panel's smallest bounding
+    rectangle (panel_orientations))."""
     usable = np.asarray(usable, dtype=np.float64)
     turns, boxes, fits = panel_orientations(outlines, usable)
     # each panel's place in its item (a pair, or itself alone): corner c -> R(angle) c + shift
     angle = turns.copy()
     shift = np.array([-_rotate(o, t).min(axis=0) for o, t in zip(outlines, turns)]).reshape(-1, 2)
     placed = np.flatnonzero(fits)
-    pairs, pair_turns, pair_shifts, pair_boxes = pair_panels(
-        [outlines[f] for f in placed], areas[placed], boxes[placed], kerf, usable)
+    pairs, pair_turns, pair_shifts, pair_mirrored, pair_boxes = pair_panels(
+        [outlines[f] for f in placed], areas[placed], boxes[placed], kerf, usable, mirror)
     pairs = placed[pairs]
     angle[pairs], shift[pairs] = pair_turns, pair_shifts
+    mirrored = np.zeros(len(outlines), dtype=bool)
+    mirrored[pairs] = pair_mirrored
     alone = np.setdiff1d(placed, pairs.ravel())
     members = [[f] for f in alone] + pairs.tolist()
     item_boxes = np.concatenate([boxes[alone], pair_boxes])
@@ -178,7 +209,7 @@ def nest_panels(outlines, areas, usable, kerf):
                     angle[f] += np.pi / 2
                     shift[f] = _rotate(shift[f], np.pi / 2) + (item_boxes[m, 1], 0.0)
                 shift[f] += corner
-    return sheet, angle, shift, boxes
+    return sheet, angle, shift, mirrored, boxes
 
 
 def panel_orientations(outlines, usable):
@@ -415,7 +446,7 @@ def write_cut_sheets_dxf(path, layout):
         origin = _sheet_origin(layout, layout.sheet[f])
         out += _dxf_polyline(outline + origin, "PANELS" if layout.sheet[f] >= 0 else "OVERSIZE")
         out += _dxf_text(layout.label_points[f] + origin, layout.text_heights[f],
-                         layout.names[f], "LABELS" if layout.sheet[f] >= 0 else "OVERSIZE",
+                         layout.label(f), "LABELS" if layout.sheet[f] >= 0 else "OVERSIZE",
                          centred=True)
     out += ["0", "ENDSEC", "0", "EOF"]
     with open(path, "w") as stream:
@@ -481,7 +512,7 @@ def write_cut_sheets_svg(path, layout):
         parts.append(f'<polygon class="{"panel" if s >= 0 else "oversize"}" '
                      f'id="{layout.names[f]}" points="{pts(outline, s)}"/>')
         parts.append(f'<text{over} x="{x}" y="{y}" font-size="{layout.text_heights[f]:.3f}">'
-                     f'{layout.names[f]}</text>')
+                     f'{layout.label(f)}</text>')
     parts.append("</svg>")
     with open(path, "w") as stream:
         stream.write("\n".join(parts) + "\n")

@@ -35,8 +35,9 @@ import numpy as np
 
 from ..errors import InvalidMeshError
 from ..mesh.mesh_arrays import as_triangle_mesh
-from .cut_sheets import (DEFAULT_KERF, DEFAULT_MARGIN, DEFAULT_SHEET, check_sheet_options,
-                         layout_cut_sheets, write_cut_sheets_dxf, write_cut_sheets_svg)
+from .cut_sheets import (DEFAULT_KERF, DEFAULT_MARGIN, DEFAULT_SHEET, check_mirror,
+                         check_sheet_options, layout_cut_sheets, write_cut_sheets_dxf,
+                         write_cut_sheets_svg)
 from .freecad_import import freecad_modules
 from .joint_table import (JOINT_COLUMNS, NODE_COLUMNS, corner_clip_summary, joint_summary,
                           joint_table, write_table_csv)
@@ -87,7 +88,7 @@ def fabricate(quads, reference_V, reference_F, out_dir=None, thickness=DEFAULT_T
               gap=DEFAULT_GAP, tolerance=DEFAULT_TOLERANCE, units="mm",
               density=GLASS_DENSITY, max_iterations=DEFAULT_MAX_ITERATIONS,
               weights=PlanarizeWeights(), split_distance=None, sheet_size=DEFAULT_SHEET,
-              sheet_margin=DEFAULT_MARGIN, kerf=DEFAULT_KERF,
+              sheet_margin=DEFAULT_MARGIN, kerf=DEFAULT_KERF, mirror=False,
               boundary_cut=DEFAULT_BOUNDARY_CUT, step=True, surface="smooth", progress=None):
     """Planarise the PolygonMesh `quads` near the shell (reference_V, reference_F) to
     `tolerance` (mm), make its glass panels (thickness and joint gap in mm, density in
@@ -96,7 +97,8 @@ def fabricate(quads, reference_V, reference_F, out_dir=None, thickness=DEFAULT_T
     split_distance (mm): panels that cannot be planar with their corners this close to the
     shell are split into triangles (planarize; None: the span / 500). sheet_size (w, h),
     sheet_margin (trim along the sheet's edges) and kerf (between panels), mm: the stock
-    sheets the panels are nested on (cut_sheets). boundary_cut: "normal" or "vertical",
+    sheets the panels are nested on (cut_sheets); mirror: whether a panel may be laid
+    mirrored on them (uncoated glass only; cut_sheets). boundary_cut: "normal" or "vertical",
     how the panels' boundary edges are cut (panel_geometry; joints are always cut on the
     plane that bisects the two panels).
     surface: "smooth", "facets" or a ReferenceSurface of (reference_V, reference_F) in the
@@ -115,6 +117,7 @@ def fabricate(quads, reference_V, reference_F, out_dir=None, thickness=DEFAULT_T
     tolerance = check_positive_length(tolerance, "tolerance")
     check_positive(density=density)
     *sheet_size, sheet_margin, kerf = check_sheet_options(sheet_size, sheet_margin, kerf)
+    mirror = check_mirror(mirror)
     scale = MM_PER_UNIT[units]
     reference_V, reference_F = as_triangle_mesh(reference_V, reference_F)
     before = PolygonMesh(quads.V * scale, quads.start, quads.index)
@@ -162,7 +165,8 @@ def fabricate(quads, reference_V, reference_F, out_dir=None, thickness=DEFAULT_T
 
         progress.stage("cut_sheets")
         clock = time.perf_counter()
-        layout = layout_cut_sheets(outlines, table.names, sheet_size, sheet_margin, kerf)
+        layout = layout_cut_sheets(outlines, table.names, sheet_size, sheet_margin, kerf,
+                                   mirror)
         summary["cut_sheets"] = layout.summary()
         timings["cut_sheets"] = time.perf_counter() - clock
         summary["timings_s"] = timings

@@ -3,7 +3,8 @@ trapezoids, one turned against the other and laid along it, waste far less than 
 bounding rectangles (two equal right triangles, the second turned half a turn, make one
 rectangle). Numpy and scipy; no FreeCAD.
 
-    pairs, turns, shifts, boxes = pair_panels(outlines, areas, single_boxes, kerf, usable)
+    pairs, turns, shifts, mirrored, boxes = pair_panels(outlines, areas, single_boxes, kerf,
+                                                        usable, mirror=False)
 
 Which pairs are tried: each panel with its PAIR_NEIGHBOURS nearest panels in the size of
 their smallest bounding rectangles (single_boxes, from cut_sheets.panel_orientations; log
@@ -18,7 +19,9 @@ bounding rectangle with a side along an edge of either hull (it holds both; the 
 of all may have its side along an edge of the pair's common hull instead). Pairs are then
 taken greedily, the largest saving first: the area the two rectangles, each grown by the
 kerf, lose against the pair's rectangle grown by the kerf (what the packer places); the
-pair must fit the usable sheet. docs/benchmarks/fabrication.md has the figures.
+pair must fit the usable sheet. With `mirror` (uncoated glass only: a coated pane has a
+coated side), B is also tried mirrored (x -> -x in its frame, before the turn), so that a
+panel can pair with one of the other hand. docs/benchmarks/fabrication.md has the figures.
 """
 
 import numpy as np
@@ -33,15 +36,17 @@ PAIR_EDGES = 3           # the longest hull edges of each panel along which they
 CHUNK = 4096             # placements evaluated at once (memory)
 
 
-def pair_panels(outlines, areas, single_boxes, kerf, usable):
+def pair_panels(outlines, areas, single_boxes, kerf, usable, mirror=False):
     """Pairs of the (k, 2) outlines (mm) that nest as one rectangle (module docstring).
     areas (n,): the outlines' areas; single_boxes (n, 2): each outline's smallest bounding
-    rectangle (w, h); usable (w, h): the sheet inside its margins. Returns (pairs (p, 2)
-    int: panel ids; turns (p, 2) rad and shifts (p, 2, 2) mm: panel pairs[q, m]'s corner c
-    goes to R(turns[q, m]) c + shifts[q, m] (R counter-clockwise) in the pair's frame, in
-    which the pair lies inside [0, W] x [0, H]; boxes (p, 2): (W, H), W >= H)."""
+    rectangle (w, h); usable (w, h): the sheet inside its margins; mirror: whether a panel
+    may be mirrored. Returns (pairs (p, 2) int: panel ids; turns (p, 2) rad, shifts
+    (p, 2, 2) mm and mirrored (p, 2) bool: panel pairs[q, m]'s corner c goes to
+    R(turns[q, m]) S c + shifts[q, m] (R counter-clockwise, S = diag(-1, 1) where mirrored,
+    else 1) in the pair's frame, in which the pair lies inside [0, W] x [0, H]; boxes
+    (p, 2): (W, H), W >= H)."""
     empty = (np.zeros((0, 2), dtype=int), np.zeros((0, 2)), np.zeros((0, 2, 2)),
-             np.zeros((0, 2)))
+             np.zeros((0, 2), dtype=bool), np.zeros((0, 2)))
     ids = np.flatnonzero((np.asarray(areas) > 0) & (np.min(single_boxes, axis=1) > 0))
     if len(ids) < 2:  # outlines without area are no glass to pair
         return empty
@@ -62,22 +67,27 @@ def pair_panels(outlines, areas, single_boxes, kerf, usable):
     hulls = [_hull(np.asarray(o, dtype=np.float64)) for o in outlines]
     corners = np.array([len(h) for h in hulls])
     K = corners.max()
-    H = np.array([np.vstack([h, np.repeat(h[-1:], K - len(h), axis=0)]) for h in hulls])
-    edges = _longest_edges(H, corners)                             # (n, PAIR_EDGES)
+    # hulls and their mirror images (x -> -x, corners reversed: counter-clockwise again)
+    H = np.array([[_padded(h, K), _padded(_mirrored(h)[::-1], K)] for h in hulls])
+    edges = np.stack([_longest_edges(H[:, 0], corners), _longest_edges(H[:, 1], corners)],
+                     axis=1)                                        # (n, 2, PAIR_EDGES)
     grown = (single_boxes + kerf).prod(axis=1)
     combos = np.array(np.meshgrid(np.arange(PAIR_EDGES), np.arange(PAIR_EDGES), np.arange(3),
-                                  indexing="ij")).reshape(3, -1).T   # (27, 3): edges, alignment
+                                  np.arange(2 if mirror else 1),
+                                  indexing="ij")).reshape(4, -1).T
+    # (27 or 54, 4): A's edge, B's edge, alignment, B mirrored
     by_size = np.argsort(np.maximum(corners[i], corners[j]), kind="stable")
     pi = np.repeat(by_size, len(combos))   # chunks of pairs with as few corners as can be
     ci = np.tile(np.arange(len(combos)), len(i))
     pair_area = np.empty((len(i), len(combos)))
     for start in range(0, len(pi), CHUNK):
         p, c = pi[start:start + CHUNK], ci[start:start + CHUNK]
-        a, b = i[p], j[p]
+        a, b, flip = i[p], j[p], combos[c, 3]
         k = max(corners[a].max(), corners[b].max())  # the hulls padded to k corners
-        B, _, _ = _joined(H[a, :k], H[b, :k], corners[a], corners[b], edges[a, combos[c, 0]],
-                          edges[b, combos[c, 1]], combos[c, 2], kerf)
-        _, w, h = _smallest_box(np.concatenate([H[a, :k], B], axis=1), k, usable)
+        B, _, _ = _joined(H[a, 0, :k], H[b, flip, :k], corners[a], corners[b],
+                          edges[a, 0, combos[c, 0]], edges[b, flip, combos[c, 1]],
+                          combos[c, 2], kerf)
+        _, w, h = _smallest_box(np.concatenate([H[a, 0, :k], B], axis=1), k, usable)
         ok = (np.maximum(w, h) <= max(usable)) & (np.minimum(w, h) <= min(usable))
         pair_area[p, c] = np.where(ok, (w + kerf) * (h + kerf), np.inf)
     pose = np.argmin(pair_area, axis=1)
@@ -95,16 +105,17 @@ def pair_panels(outlines, areas, single_boxes, kerf, usable):
         return empty
     chosen = np.array(chosen)
     pairs = np.c_[i[chosen], j[chosen]]
-    a, b, (ea, eb, align) = i[chosen], j[chosen], combos[pose[chosen]].T
-    B, turn, shift = _joined(H[a], H[b], corners[a], corners[b], edges[a, ea], edges[b, eb],
-                             align, kerf)
-    theta = _smallest_box(np.concatenate([H[a], B], axis=1), K, usable)[0]
+    a, b, (ea, eb, align, flip) = i[chosen], j[chosen], combos[pose[chosen]].T
+    B, turn, shift = _joined(H[a, 0], H[b, flip], corners[a], corners[b], edges[a, 0, ea],
+                             edges[b, flip, eb], align, kerf)
+    theta = _smallest_box(np.concatenate([H[a, 0], B], axis=1), K, usable)[0]
     turns = np.c_[theta, theta + turn]
     shifts = np.stack([np.zeros_like(shift), _turn_many(shift[:, None], theta)[:, 0]], axis=1)
+    mirrored = np.c_[np.zeros(len(pairs), dtype=bool), flip.astype(bool)]
     boxes = np.zeros((len(pairs), 2))
     for q, members in enumerate(pairs):
-        placed = [_turn(np.asarray(outlines[f], dtype=np.float64), t) + s
-                  for f, t, s in zip(members, turns[q], shifts[q])]
+        placed = [_turn(_mirrored(outlines[f]) if m else np.asarray(outlines[f], np.float64),
+                        t) + s for f, t, s, m in zip(members, turns[q], shifts[q], mirrored[q])]
         lo = np.minimum(*(c.min(axis=0) for c in placed))
         W, Hh = np.maximum(*(c.max(axis=0) for c in placed)) - lo
         shifts[q] -= lo
@@ -113,7 +124,18 @@ def pair_panels(outlines, areas, single_boxes, kerf, usable):
             shifts[q] = _turn(shifts[q], np.pi / 2) + (Hh, 0.0)
             W, Hh = Hh, W
         boxes[q] = W, Hh
-    return ids[pairs], turns, shifts, boxes
+    return ids[pairs], turns, shifts, mirrored, boxes
+
+
+def _mirrored(points):
+    """(k, 2) points mirrored in the y-axis: x -> -x (the order, and so the orientation of
+    a polygon, reversed)."""
+    return np.asarray(points, dtype=np.float64) * (-1.0, 1.0)
+
+
+def _padded(hull, K):
+    """The (k, 2) hull padded to K corners with copies of its last one."""
+    return np.vstack([hull, np.repeat(hull[-1:], K - len(hull), axis=0)])
 
 
 def _hull(points):

@@ -23,6 +23,8 @@ Properties (lengths in mm):
   BoundaryCut  how boundary edges are cut: "normal" (square to the panel) or "vertical".
   SheetWidth, SheetHeight, SheetMargin, Kerf  the stock glass sheets the cut sheets nest
              the panels on (cut_sheets; default 6000 x 3210 mm, 20 mm margin, 10 mm kerf).
+  MirrorPanels  whether a panel may be laid mirrored on the sheets (default False: coated
+             glass has a coated side; cut_sheets).
   InputVertices, FaceStart, FaceCorners  the input PQ mesh (PolygonMesh in CSR form).
   Outputs: Vertices, PanelStart, PanelCorners (the planarised mesh: the input's faces, some
   maybe split into triangles, see SplitDistance), Deviation (mm per panel, after
@@ -88,6 +90,9 @@ class PanelSet(RecomputedFeature):
                 ("SheetMargin", "Trim along the sheet's edges", DEFAULT_MARGIN),
                 ("Kerf", "Spacing between panels on a sheet", DEFAULT_KERF)):
             add_property(obj, "App::PropertyLength", name, "Cut sheets", doc, default=default)
+        add_property(obj, "App::PropertyBool", "MirrorPanels", "Cut sheets",
+                     "Let panels be laid mirrored on the sheets, marked (M): uncoated glass "
+                     "only", default=False)
         add_property(obj, "App::PropertyVectorList", "InputVertices", "Quads",
                      "Vertices of the input PQ mesh")
         add_property(obj, "App::PropertyIntegerList", "FaceStart", "Quads",
@@ -206,7 +211,7 @@ def make_panels(doc, remesh_obj, thickness=DEFAULT_THICKNESS, gap=DEFAULT_GAP,
                 tolerance=DEFAULT_TOLERANCE, split_distance=None,
                 boundary_cut=DEFAULT_BOUNDARY_CUT, sheet_width=DEFAULT_SHEET[0],
                 sheet_height=DEFAULT_SHEET[1], sheet_margin=DEFAULT_MARGIN, kerf=DEFAULT_KERF,
-                name="Panels"):
+                mirror=False, name="Panels"):
     """Add the glass panels of the remesh object `remesh_obj` (remesh_object.make_remesh)
     to `doc`, linked to it, and recompute them; returns the panel object. Lengths in mm;
     split_distance None or 0: the shell's span / 500 (planarize); boundary_cut and the
@@ -225,7 +230,7 @@ def make_panels(doc, remesh_obj, thickness=DEFAULT_THICKNESS, gap=DEFAULT_GAP,
             doc, remesh_quads(remesh_obj), source=remesh_obj, thickness=thickness, gap=gap,
             tolerance=tolerance, split_distance=split_distance, boundary_cut=boundary_cut,
             sheet_size=(sheet_width, sheet_height), sheet_margin=sheet_margin, kerf=kerf,
-            name=name)
+            mirror=mirror, name=name)
     except BaseException:
         for added in {o.Name for o in doc.Objects} - before:
             doc.removeObject(added)
@@ -259,7 +264,8 @@ def planarity_report(obj):
 def sheet_options(obj):
     """The panel object's stock sheet as fabricate's keyword arguments."""
     return {"sheet_size": (obj.SheetWidth.Value, obj.SheetHeight.Value),
-            "sheet_margin": obj.SheetMargin.Value, "kerf": obj.Kerf.Value}
+            "sheet_margin": obj.SheetMargin.Value, "kerf": obj.Kerf.Value,
+            "mirror": bool(obj.MirrorPanels)}
 
 
 def write_planarity_report(doc, obj, out_dir, progress=None):
@@ -321,7 +327,7 @@ def export_panels(obj, out_dir, progress=None):
                                   obj.BoundaryCut)
         options = sheet_options(obj)
         layout = layout_cut_sheets(outlines, names, options["sheet_size"],
-                                   options["sheet_margin"], options["kerf"])
+                                   options["sheet_margin"], options["kerf"], options["mirror"])
         os.makedirs(out_dir, exist_ok=True)
         paths = {name: os.path.join(out_dir, name) for name in EXPORT_FILES}
         write_cut_sheets_dxf(paths["cutsheets.dxf"], layout)

@@ -16,7 +16,7 @@ import numpy as np
 
 from ..errors import InvalidMeshError
 from ..fabrication.cut_sheets import (DEFAULT_KERF, DEFAULT_MARGIN, DEFAULT_SHEET,
-                                      check_sheet_options)
+                                      check_mirror, check_sheet_options)
 from ..fabrication.freecad_import import freecad_modules
 from ..fabrication.panel_geometry import DEFAULT_BOUNDARY_CUT, panel_cuts, panel_planes
 from ..fabrication.panel_report import deviation_colors
@@ -27,18 +27,19 @@ from ..fabrication.panel_solids import (DEFAULT_GAP, DEFAULT_THICKNESS, check_th
 def make_panels(doc, quads, source=None, thickness=DEFAULT_THICKNESS, gap=DEFAULT_GAP,
                 tolerance=None, split_distance=None, boundary_cut=DEFAULT_BOUNDARY_CUT,
                 sheet_size=DEFAULT_SHEET, sheet_margin=DEFAULT_MARGIN, kerf=DEFAULT_KERF,
-                name="Panels"):
+                mirror=False, name="Panels"):
     """Add a panel object (panel_object.PanelSet) for the PolygonMesh `quads` (mm) to the
     document `doc` and recompute it. `source`: the shell (a Mesh::Feature) the panels are
     for; with it the object planarises `quads` against the shell's mesh to its Tolerance on
     every recompute, without it the panels are made from `quads` as they are. split_distance:
     see planarize (None or 0: the shell's span / 500). boundary_cut, sheet_size,
-    sheet_margin, kerf: see panel_object's properties. Returns the object; its Shape is the
+    sheet_margin, kerf, mirror (MirrorPanels): see panel_object's properties. Returns the object; its Shape is the
     compound of the panel solids. Raises ValueError for bad sheet options."""
     from .panel_object import PanelSet, set_quads
     from ..fabrication.planarize import DEFAULT_TOLERANCE
 
     sheet = check_sheet_options(sheet_size, sheet_margin, kerf)
+    check_mirror(mirror)
     obj = doc.addObject("Part::FeaturePython", name)
     PanelSet(obj)
     set_quads(obj, quads)
@@ -49,6 +50,7 @@ def make_panels(doc, quads, source=None, thickness=DEFAULT_THICKNESS, gap=DEFAUL
     obj.SplitDistance = float(split_distance or 0.0)
     obj.BoundaryCut = boundary_cut
     obj.SheetWidth, obj.SheetHeight, obj.SheetMargin, obj.Kerf = sheet
+    obj.MirrorPanels = check_mirror(mirror)
     doc.recompute()
     if "Invalid" in obj.State or obj.Status.startswith("error:"):
         raise InvalidMeshError(f"{obj.Label}: {obj.Status}")

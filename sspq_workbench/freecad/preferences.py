@@ -19,11 +19,12 @@ LENGTHS = {"gap": ("JointGap", DEFAULT_GAP),
            "sheet_margin": ("SheetMargin", DEFAULT_MARGIN),
            "kerf": ("Kerf", DEFAULT_KERF)}
 BOUNDARY_CUT = "BoundaryCut"  # the index of the choice in BOUNDARY_CUTS
+MIRROR = "MirrorPanels"       # whether panels may be laid mirrored (default no)
 
 
 def panel_defaults():
-    """The preferred joint gap, boundary cut and stock sheet, as the task panel's
-    parameters; the built-in defaults where none is set."""
+    """The preferred joint gap, boundary cut, stock sheet and mirroring, as the task
+    panel's parameters; the built-in defaults where none is set."""
     import FreeCAD
 
     group = FreeCAD.ParamGet(PREFERENCES_PATH)
@@ -31,4 +32,5 @@ def panel_defaults():
     index = group.GetInt(BOUNDARY_CUT, BOUNDARY_CUTS.index(DEFAULT_BOUNDARY_CUT))
     values["boundary_cut"] = BOUNDARY_CUTS[index] if 0 <= index < len(BOUNDARY_CUTS) \
         else DEFAULT_BOUNDARY_CUT
+    values["mirror"] = bool(group.GetBool(MIRROR, False))
     return values

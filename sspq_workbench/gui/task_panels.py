@@ -10,7 +10,7 @@ Each panel makes a stage's parametric object from its input, or edits an existin
   surface, smooth or facets; remesh_object.make_remesh);
 - PanelsTaskPanel: the glass panels of a PQ mesh (thickness, joint gap, planarity
   tolerance, split distance (0: the span / 500), boundary cut; the stock sheet of the cut
-  sheets: width, height, margin, kerf; panel_object.make_panels). The joint gap, boundary
+  sheets: width, height, margin, kerf, mirrored panels allowed; panel_object.make_panels). The joint gap, boundary
   cut and sheet start from the preferences page (sspq_workbench.freecad.preferences).
 Lengths are shown and stored in mm, FreeCAD's internal unit.
 
@@ -143,6 +143,8 @@ class ParametricStagePanel(StagePanel):
             box = getattr(self.form, widget)
             if hasattr(box, "findText"):
                 box.setCurrentIndex(max(0, box.findText(str(values[key]))))
+            elif hasattr(box, "setChecked"):
+                box.setChecked(bool(values[key]))
             else:
                 box.setValue(float(values[key]))
         self.form.sourceLabel.setText(self.describe())
@@ -151,7 +153,12 @@ class ParametricStagePanel(StagePanel):
         values = {}
         for key, (widget, _prop) in self.properties.items():
             box = getattr(self.form, widget)
-            values[key] = box.currentText() if hasattr(box, "currentText") else box.value()
+            if hasattr(box, "currentText"):
+                values[key] = box.currentText()
+            elif hasattr(box, "isChecked"):
+                values[key] = bool(box.isChecked())
+            else:
+                values[key] = box.value()
         return values
 
     def run(self, parameters, progress):
@@ -274,7 +281,7 @@ class PanelsTaskPanel(ParametricStagePanel):
                   "sheet_width": ("sheetWidthBox", "SheetWidth"),
                   "sheet_height": ("sheetHeightBox", "SheetHeight"),
                   "sheet_margin": ("sheetMarginBox", "SheetMargin"),
-                  "kerf": ("kerfBox", "Kerf")}
+                  "kerf": ("kerfBox", "Kerf"), "mirror": ("mirrorBox", "MirrorPanels")}
     choices = {"boundaryCutBox": panel_object.BOUNDARY_CUTS}
 
     def defaults(self):

@@ -246,20 +246,24 @@ def test_preferences_give_the_task_panel_defaults(freecad):
     group = freecad.ParamGet(preferences.PREFERENCES_PATH)
     saved = {name: group.GetFloat(name, -1.0) for name, _ in preferences.LENGTHS.values()}
     saved_cut = group.GetInt(preferences.BOUNDARY_CUT, -1)
+    saved_mirror = group.GetBool(preferences.MIRROR, False)
     try:
         for name, _ in preferences.LENGTHS.values():
             group.RemFloat(name)
         group.RemInt(preferences.BOUNDARY_CUT)
+        group.RemBool(preferences.MIRROR)
         assert preferences.panel_defaults() == {
             "gap": 10.0, "boundary_cut": "normal", "sheet_width": 6000.0,
-            "sheet_height": 3210.0, "sheet_margin": 20.0, "kerf": 10.0}
+            "sheet_height": 3210.0, "sheet_margin": 20.0, "kerf": 10.0, "mirror": False}
         group.SetFloat("SheetWidth", 4500.0)
         group.SetFloat("JointGap", 12.0)
         group.SetInt(preferences.BOUNDARY_CUT, 1)
+        group.SetBool(preferences.MIRROR, True)
         values = preferences.panel_defaults()
-        assert (values["sheet_width"], values["gap"], values["boundary_cut"]) == \
-            (4500.0, 12.0, "vertical")
+        assert (values["sheet_width"], values["gap"], values["boundary_cut"],
+                values["mirror"]) == (4500.0, 12.0, "vertical", True)
     finally:  # the user's preferences as they were
+        group.SetBool(preferences.MIRROR, saved_mirror)
         for name, value in saved.items():
             if value == -1.0:
                 group.RemFloat(name)

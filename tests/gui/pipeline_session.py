@@ -236,9 +236,12 @@ def check_panels(doc, remesh_obj, work_dir):
           and panel.form.splitDistanceBox.text() == "span / 500",
           "thickness, gap, tolerance and split distance are shown in mm (by default the "
           "split distance is the span / 500)")
+    check(not panel.form.mirrorBox.isChecked(),
+          "by default the panels may not be mirrored on the cut sheets (coated glass)")
     panel.form.thicknessBox.setValue(12.0)
     panel.form.gapBox.setValue(4.0)
     panel.form.toleranceBox.setValue(0.5)
+    panel.form.mirrorBox.setChecked(True)
     click_task_button(OK)
     found = objects_of(doc, is_panels)
     check(len(found) == 1, f"OK adds one panel object ({len(found)})")
@@ -247,7 +250,8 @@ def check_panels(doc, remesh_obj, work_dir):
     panels = found[0]
     count = remesh_obj.Quads + remesh_obj.OtherFaces
     check(panels.Source == remesh_obj and follows(panels, remesh_obj)
-          and (panels.Thickness.Value, panels.JointGap.Value) == (12.0, 4.0),
+          and (panels.Thickness.Value, panels.JointGap.Value) == (12.0, 4.0)
+          and panels.MirrorPanels is True,
           f"one glass solid per panel of the PQ mesh ({len(panels.Shape.Solids)})")
     check(not remesh_obj.ViewObject.Visibility, "the PQ mesh is hidden once the panels appear")
     check(doc.UndoNames[0] == "Build panels", "Build panels is one undo step")

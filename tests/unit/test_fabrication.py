@@ -16,7 +16,8 @@ import pytest
 import sspq_workbench as sspq
 from lifted_quad_grids import folded_sliver, grid_triangles, lifted_quad_grid, perturb, quad_grid
 from sspq_workbench._native import helper
-from sspq_workbench.fabrication.cut_sheets import layout_cut_sheets, write_cut_sheets_dxf, write_cut_sheets_svg
+from sspq_workbench.fabrication.cut_sheets import (MIRRORED_MARK, layout_cut_sheets, write_cut_sheets_dxf,
+                                                 write_cut_sheets_svg)
 from sspq_workbench.fabrication.panel_pairs import pair_panels
 from sspq_workbench.errors import FreeCADMissingError, InvalidMeshError
 from sspq_workbench.fabrication.fabrication import fabricate
@@ -557,14 +558,17 @@ def test_cut_sheet_outlines_have_the_panels_edge_lengths(dome_result):
 
 def assert_nested(layout, outlines):
     """Every panel is placed once, as its outline turned and moved (same edge lengths and
-    area), inside the sheet's margins, and any two outlines on a sheet are at least a kerf
-    apart (as polygons: no edges crossing, neither inside the other)."""
+    area; mirrored only where the layout says so and mirroring was allowed), inside the
+    sheet's margins, and any two outlines on a sheet are at least a kerf apart (as polygons:
+    no edges crossing, neither inside the other)."""
     width, height = layout.sheet_size
     lo_ok, hi_ok = layout.margin - 1e-6, np.array([width, height]) - layout.margin + 1e-6
     assert len(layout.outlines) == len(outlines) == len(layout.sheet)
     for f, placed in enumerate(layout.outlines):
         np.testing.assert_allclose(edge_lengths(placed), edge_lengths(outlines[f]), rtol=1e-9)
-        assert polygon_area(placed) == pytest.approx(polygon_area(outlines[f]), rel=1e-9)
+        sign = -1.0 if layout.mirrored[f] else 1.0
+        assert polygon_area(placed) == pytest.approx(sign * polygon_area(outlines[f]), rel=1e-9)
+        assert layout.mirror or not layout.mirrored[f]
         if layout.sheet[f] >= 0:
             assert (placed.min(axis=0) >= lo_ok).all() and (placed.max(axis=0) <= hi_ok).all()
     for s in range(layout.sheet_count):
@@ -660,8 +664,9 @@ def test_two_right_trapezoids_share_one_rectangle():
     trapezoid = np.array([[0, 0], [1000, 0], [600, 500], [0, 500]], float)
     outlines = [trapezoid, trapezoid + 300.0]
     areas = np.array([polygon_area(o) for o in outlines])
-    pairs, turns, shifts, boxes = pair_panels(outlines, areas, np.array([[1000.0, 500.0]] * 2),
-                                              0.0, np.array([5960.0, 3170.0]))
+    pairs, turns, shifts, mirrored, boxes = pair_panels(
+        outlines, areas, np.array([[1000.0, 500.0]] * 2), 0.0, np.array([5960.0, 3170.0]))
+    assert not mirrored.any()
     assert pairs.tolist() in ([[0, 1]], [[1, 0]])
     np.testing.assert_allclose(boxes, [[1600, 500]], atol=1e-9)
     placed = [outlines[f] @ np.array([[np.cos(t), np.sin(t)], [-np.sin(t), np.cos(t)]]) + s
@@ -673,13 +678,45 @@ def test_two_right_trapezoids_share_one_rectangle():
     assert abs(np.degrees(turns[0, 1] - turns[0, 0]) % 360 - 180) < 1e-9
 
 
+def test_a_trapezoid_pairs_with_its_mirror_image_only_when_mirroring_is_allowed(tmp_path):
+    # The right trapezoid (0, 0), (1000, 0), (600, 500), (0, 500) and its mirror image: with
+    # mirroring, the image mirrored back is the same trapezoid, and the two share a
+    # 1600 x 500 mm rectangle (no kerf); without, no turn of the image lays its slanted edge
+    # along the other's, and the only pairs left waste more than the two 1000 x 500 boxes.
+    trapezoid = np.array([[0, 0], [1000, 0], [600, 500], [0, 500]], float)
+    image = trapezoid[::-1] * (-1.0, 1.0) + (2000.0, 700.0)  # counter-clockwise again
+    outlines = [trapezoid, image]
+    areas = np.array([polygon_area(o) for o in outlines])
+    boxes = np.array([[1000.0, 500.0]] * 2)
+    usable = np.array([5960.0, 3170.0])
+    pairs, _, _, mirrored, pair_boxes = pair_panels(outlines, areas, boxes, 0.0, usable)
+    assert len(pairs) == 0 and not mirrored.any()
+    pairs, turns, shifts, mirrored, pair_boxes = pair_panels(outlines, areas, boxes, 0.0, usable,
+                                                             mirror=True)
+    assert len(pairs) == 1
+    np.testing.assert_allclose(pair_boxes, [[1600, 500]], atol=1e-9)
+    assert mirrored.tolist() == [[False, True]]
+    # the layout: laid mirrored, listed, and marked on the cut sheet
+    sheet = (1710.0, 610.0)  # the pair's rectangle, 10 mm to spare, 50 mm margins
+    plain = layout_cut_sheets(outlines, ["A", "B"], sheet, margin=50, kerf=0)
+    assert plain.sheet_count == 2 and plain.summary()["mirrored_panels"] == []
+    layout = layout_cut_sheets(outlines, ["A", "B"], sheet, margin=50, kerf=0, mirror=True)
+    assert_nested(layout, outlines)
+    assert layout.sheet_count == 1 and layout.summary()["mirror"] is True
+    assert layout.summary()["mirrored_panels"] == [["A", "B"][pairs[0, 1]]]
+    write_cut_sheets_dxf(tmp_path / "m.dxf", layout)
+    _, texts = dxf_entities(tmp_path / "m.dxf")
+    labels = {t for _, t in texts}
+    assert {["A", "B"][pairs[0, 0]], ["A", "B"][pairs[0, 1]] + MIRRORED_MARK} <= labels
+
+
 def test_outlines_without_area_are_not_paired():
     # a straight line and a corner repeated: nothing to pair, all still laid out
     outlines = [np.array([[0, 0], [100, 0], [200, 0]], float), right_triangle(300, 200),
                 np.array([[0, 0], [300, 0], [300, 0], [0, 200]], float), right_triangle(300, 200)]
     areas = np.array([polygon_area(o) for o in outlines])
     boxes = np.array([[200.0, 0.0], [300.0, 200.0], [300.0, 200.0], [300.0, 200.0]])
-    pairs, _, _, _ = pair_panels(outlines, areas, boxes, 10.0, np.array([5960.0, 3170.0]))
+    pairs, _, _, _, _ = pair_panels(outlines, areas, boxes, 10.0, np.array([5960.0, 3170.0]))
     assert 0 not in pairs and len(pairs) == 1
     layout = layout_cut_sheets(outlines, ["L", "T1", "T2", "T3"])
     assert layout.sheet.tolist() == [0, 0, 0, 0]
@@ -688,8 +725,8 @@ def test_outlines_without_area_are_not_paired():
 def test_rectangles_are_not_paired():
     outlines = [rectangle(800, 600, 10.0 * k) for k in range(6)]
     areas = np.array([polygon_area(o) for o in outlines])
-    pairs, _, _, _ = pair_panels(outlines, areas, np.array([[800.0, 600.0]] * 6), 10.0,
-                                 np.array([5960.0, 3170.0]))
+    pairs, _, _, _, _ = pair_panels(outlines, areas, np.array([[800.0, 600.0]] * 6), 10.0,
+                                    np.array([5960.0, 3170.0]), mirror=True)
     assert pairs.shape == (0, 2)
 
 
@@ -738,6 +775,9 @@ def test_an_oversize_panel_is_listed_and_the_rest_nested(tmp_path):
     ({"sheet_size": (4000,)}, "sheet size must be two lengths > 0"),
     ({"margin": 1605}, "margin must be >= 0 mm and leave room"),
     ({"kerf": -1}, "kerf must be a length in mm >= 0"),
+    ({"mirror": "yes"}, "mirror must be True or False"),
+    ({"mirror": 1}, "mirror must be True or False"),
+    ({"mirror": None}, "mirror must be True or False"),
 ])
 def test_bad_sheet_options_raise_clear_errors(options, message):
     with pytest.raises(ValueError, match=message):
@@ -906,6 +946,9 @@ def test_sheet_options_on_the_command_line_reach_the_cut_sheets(tmp_path, capsys
     assert report["cut_sheets"]["sheet_size_mm"] == [700, 450]
     assert (report["cut_sheets"]["margin_mm"], report["cut_sheets"]["kerf_mm"]) == (15, 5)
     assert report["cut_sheets"]["oversize_panels"] == []
+    assert report["cut_sheets"]["mirror"] is False
+    assert main(args + ["--mirror", "-o", str(tmp_path / "m")]) == 0
+    assert json.loads((tmp_path / "m" / "report.json").read_text())["cut_sheets"]["mirror"] is True
     # on 150 mm sheets every panel is oversize: listed, a warning, 0 or EXIT_OVERSIZE
     small = ["--sheet", "150", "150", "--sheet-margin", "10"]
     args = args[:5] + ["--no-step"]
