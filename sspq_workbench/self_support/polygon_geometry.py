@@ -74,8 +74,11 @@ def network_members(corners, starts, panel_diagonals=False):
         pairs = np.concatenate((pairs, chords))
         face = np.concatenate((face, chord_face))
         is_side = np.concatenate((is_side, np.zeros(len(chords), dtype=bool)))
-    edges, member_edge = np.unique(pairs, axis=0, return_inverse=True)
-    member_edge = member_edge.ravel()
+    # One int64 key per pair, in the pairs' lexicographic order: np.unique on it is several
+    # times faster than np.unique(pairs, axis=0), with the same result.
+    n = int(pairs.max(initial=0)) + 1
+    keys, member_edge = np.unique(pairs[:, 0] * n + pairs[:, 1], return_inverse=True)
+    edges = np.column_stack((keys // n, keys % n))
     is_diagonal = np.ones(len(edges), dtype=bool)
     is_diagonal[member_edge[is_side]] = False
     order = np.argsort(face, kind="stable")

@@ -26,8 +26,10 @@ LL^T). Every factorisation of a fit has the same pattern, that of A^T A with its
 diagonal, so CHOLMOD's fill-reducing ordering (AMD, or METIS where that fills less) and
 symbolic analysis are computed once per fit and every later factorisation only refactors
 (NormalMatrix); the correctors reuse the factorisation. The method starts from the
-unconstrained (Tikhonov-shifted) solution clipped to positive values and takes about 6-10
-steps on an exact network and 10-20 on a shell that cannot stand. The result is then
+unconstrained (Tikhonov-shifted) solution clipped to positive values, goes 0.999 of the way
+to the boundary of the box at every step (the duality gap falls about a thousandfold per
+step near the end) and takes about 4-10 steps on an exact network and 8-16 on a shell that
+cannot stand. The result is then
 polished: on the edges that the interior point leaves inside the bounds, proximal
 (iterated Tikhonov) least-squares steps remove what the stopping tolerance left of the
 residual, dropping the edges they push out of the box (one factorisation per round, at
@@ -55,7 +57,7 @@ START_DUAL = 0.01             # starting multipliers, relative to max |A^T b|
 GAP_TOLERANCE = 1e-10         # the method stops when the duality gap is below this times
 GAP_RELATIVE = 1e-6           # 1/2 |b|^2 plus this times the objective 1/2 |A w - b|^2,
 DUAL_TOLERANCE = 1e-7         # and the dual residual below this times max |A^T b|
-STEP_TO_BOUNDARY = 0.99       # fraction of the step to the boundary of the positive orthant
+STEP_TO_BOUNDARY = 0.999      # fraction of the step to the boundary of the positive orthant
 MAX_ITERATIONS = 80
 MAX_STALLED_STEPS = 4         # steps without a better iterate after which it stops, counted
 STALL_ZONE = 1e3              # once the merit (1 at the tolerance) is below this
