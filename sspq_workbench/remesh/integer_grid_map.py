@@ -325,7 +325,13 @@ def integer_grid_map(V, F, u, v, cut: CutGraph, panel_size, flip_rounds=10,
     D_cols = np.tile(2 * cut.sector[fr, corner] + comp, 2)
     D_grad = np.concatenate([along[fr, 2 * comp, dim] * grad[fr, corner, dim],
                              along[fr, 2 * comp + 1, dim] * grad[fr, corner, dim]])
-    fr2 = np.concatenate([fr, fr])
+    # The weights scale whole rows (row 4f + i by sqrt(weight_f area_f), the direction rows
+    # also by sqrt(direction_f)), so the rounds rescale the rows of M0 = D P, formed once and
+    # split into its continuous and integer columns, instead of forming D P again.
+    M0 = (sp.csr_matrix((D_grad, (D_rows, D_cols)), shape=(4 * m, 2 * k)) @ P).tocsc()
+    M0y, M0q = M0[:, continuous].tocsr(), M0[:, integer].tocsr()
+    row_y = np.repeat(np.arange(4 * m), np.diff(M0y.indptr))
+    row_q = np.repeat(np.arange(4 * m), np.diff(M0q.indptr))
     size_rows = np.concatenate([4 * np.arange(m), 4 * np.arange(m) + 2])
     target = np.zeros((m, 4))
     target[:, 0] = np.einsum("ij,ij->i", U, a) / panel_size
@@ -348,26 +354,32 @@ def integer_grid_map(V, F, u, v, cut: CutGraph, panel_size, flip_rounds=10,
 
     def solve(weight, direction):
         sw = np.sqrt(weight * area)
-        row_weight = np.concatenate([np.ones(len(fr)), np.sqrt(direction)[fr]])
-        D = sp.csr_matrix((D_grad * row_weight * sw[fr2], (D_rows, D_cols)),
-                          shape=(4 * m, 2 * k))
-        M = (D @ P).tocsc()
         rhs = target * np.repeat(sw, 4)
-        A = (M.T @ M).tocsc()
-        bvec = M.T @ rhs
-        Ayy = A[continuous][:, continuous].tocsc()
-        Ayq = A[continuous][:, integer]
+        row_scale = np.repeat(sw, 4)
+        row_scale[1::2] *= np.repeat(np.sqrt(direction), 2)
+        My, Mq = M0y.copy(), M0q.copy()
+        My.data *= row_scale[row_y]
+        Mq.data *= row_scale[row_q]
+        Ayy = (My.T @ My).tocsc()
+        Ayy.sort_indices()
+        Ayq = (My.T @ Mq).tocsc()
         try:
             factor = factorisation(Ayy)
         except RuntimeError as exc:
             raise ParameterisationError(f"the parameterisation system is singular: {exc}") from None
-        by = bvec[continuous]
+        by = My.T @ rhs
+        # One block solve per round, Y = Ayy^-1 [by, Ayq] (32 columns at a time), serves
+        # every solve of the round: the Schur complement, its right-hand side, and the
+        # continuous part Ayy^-1 (by - Ayq q) = y0 - Z q of the map for any q and scaling.
+        columns = sp.hstack([sp.csc_matrix(by[:, None]), Ayq], format="csc")
+        Y = np.empty((len(continuous), len(integer) + 1))
+        for c0 in range(0, len(integer) + 1, 32):
+            block = columns[:, c0:c0 + 32].toarray()
+            Y[:, c0:c0 + 32] = factor.solve(block).reshape(block.shape)
+        y0, Z = Y[:, 0], Y[:, 1:]
         if len(integer):
-            Z = np.empty((len(continuous), len(integer)))
-            for c0 in range(0, len(integer), 32):
-                Z[:, c0:c0 + 32] = factor.solve(Ayq[:, c0:c0 + 32].toarray())
-            S = A[integer][:, integer].toarray() - Ayq.T @ Z
-            r = bvec[integer] - Ayq.T @ factor.solve(by)
+            S = (Mq.T @ Mq).toarray() - Ayq.T @ Z
+            r = Mq.T @ rhs - Ayq.T @ y0
             try:
                 q = scipy.linalg.solve(S, r, assume_a="sym")
             except (scipy.linalg.LinAlgError, ValueError):
@@ -377,16 +389,16 @@ def integer_grid_map(V, F, u, v, cut: CutGraph, panel_size, flip_rounds=10,
         # The relaxed map is linear in the target: scale it so that the mean spacing along
         # the field is the panel size (a strong direction weight lets the spacing drift).
         z = np.zeros(nz)
-        z[continuous], z[integer] = factor.solve(by - Ayq @ q), q
-        spacing = (M @ z)[size_rows].sum() / rhs[size_rows].sum()
+        z[continuous], z[integer] = y0 - Z @ q, q
+        spacing = (My @ z[continuous] + Mq @ q)[size_rows].sum() / rhs[size_rows].sum()
         if not (np.isfinite(spacing) and spacing > 0):
             raise ParameterisationError("the parameterisation collapses: the field has no "
                                         "consistent spacing on this mesh")
-        rhs, by = rhs / spacing, by / spacing
+        rhs = rhs / spacing
         if len(integer):
             q = _greedy_rounding(S, r / spacing)
-        z[continuous], z[integer] = factor.solve(by - Ayq @ q), q
-        energy = float(np.sum((M @ z - rhs) ** 2) / area.sum())
+        z[continuous], z[integer] = y0 / spacing - Z @ q, q
+        energy = float(np.sum((My @ z[continuous] + Mq @ q - rhs) ** 2) / area.sum())
         return z, energy
 
     def corner_values(z):
