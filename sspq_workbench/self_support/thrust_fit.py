@@ -29,13 +29,12 @@ symbolic analysis are computed once per fit and every later factorisation only r
 unconstrained (Tikhonov-shifted) solution clipped to positive values, goes 0.999 of the way
 to the boundary of the box at every step (the duality gap falls about a thousandfold per
 step near the end) and takes about 4-10 steps on an exact network and 8-16 on a shell that
-cannot stand. The result is then
-polished: on the edges that the interior point leaves inside the bounds, proximal
-(iterated Tikhonov) least-squares steps remove what the stopping tolerance left of the
-residual, dropping the edges they push out of the box (one factorisation per round, at
-most POLISH_ROUNDS; the dropped edges are decoupled from the others on the same pattern
-rather than removed from it), so that an exact thrust network comes out with a relative
-residual of about 1e-13. Everything is computed in units of the mean edge length and the
+cannot stand. The result is then polished: on the edges that the interior point leaves
+inside the bounds, proximal (iterated Tikhonov) least-squares steps remove what the
+stopping tolerance left of the residual, dropping the edges they push out of the box (one
+factorisation per round, at most POLISH_ROUNDS; the dropped edges are decoupled from the
+others on the same pattern rather than removed from it), so that an exact thrust network
+comes out with a relative residual of about 1e-13. Everything is computed in units of the mean edge length and the
 mean free load, so the result does not depend on the units of the input.
 """
 
