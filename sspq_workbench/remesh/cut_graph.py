@@ -22,8 +22,8 @@ from collections import deque
 from dataclasses import dataclass
 
 import numpy as np
-from scipy.sparse import coo_matrix
-from scipy.sparse.csgraph import connected_components
+from scipy.sparse import coo_matrix, csr_matrix
+from scipy.sparse.csgraph import breadth_first_order, connected_components
 
 from ..errors import InvalidMeshError
 
@@ -79,29 +79,26 @@ def cut_graph(V, F, across, matching, area):
                       axis=1) / weights[:, None]
     distance = np.linalg.norm(centroid - centre[component], axis=1)
     order = np.lexsort((np.arange(m), distance))
-    turns = -np.ones(m, dtype=np.int64)
+    starts = order[np.sort(np.unique(component[order], return_index=True)[1])]
+
+    # Spanning tree of the dual graph: breadth-first search (scipy's) from a virtual root
+    # joined to the start faces in that order. Within a component it visits the faces and
+    # gives each its parent exactly as a search from the component's own start would, the
+    # neighbours of a face taken in the order of across's columns.
+    has = across >= 0
+    indptr = np.concatenate([[0], np.cumsum(np.concatenate([has.sum(axis=1), [len(starts)]]))])
+    indices = np.concatenate([across[has], starts])
+    graph = csr_matrix((np.ones(len(indices)), indices, indptr), shape=(m + 1, m + 1))
+    visit, parent = breadth_first_order(graph, m, directed=True, return_predecessors=True)
+    child = visit[1:][parent[visit[1:]] != m]          # faces in visiting order, not starts
+    up = parent[child]
+    side = np.argmax(across[up] == child[:, None], axis=1)   # the first edge to the parent
     in_tree = np.zeros((m, 3), dtype=bool)
-    across_list, matching_list = across.tolist(), matching.tolist()
-    twin_list = twin.tolist()
-    turns_list = turns.tolist()
-    seen_component = set()
-    for start in order.tolist():
-        c = int(component[start])
-        if c in seen_component:
-            continue
-        seen_component.add(c)
-        turns_list[start] = 0
-        queue = deque([start])
-        while queue:
-            f = queue.popleft()
-            for i in range(3):
-                g = across_list[f][i]
-                if g < 0 or turns_list[g] >= 0:
-                    continue
-                turns_list[g] = (turns_list[f] - matching_list[f][i]) % 4
-                in_tree[f, i] = True
-                in_tree[g, twin_list[f][i]] = True
-                queue.append(g)
+    in_tree[up, side] = True
+    in_tree[child, twin[up, side]] = True
+    turns_list = [0] * m
+    for g, f, p in zip(child.tolist(), up.tolist(), matching[up, side].tolist()):
+        turns_list[g] = (turns_list[f] - p) % 4
     turns = np.asarray(turns_list, dtype=np.int64)
 
     combed = matching.astype(np.int64).copy()
