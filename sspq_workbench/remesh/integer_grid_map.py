@@ -364,7 +364,13 @@ def integer_grid_map(V, F, u, v, cut: CutGraph, panel_size, flip_rounds=10,
     D_cols = np.tile(2 * cut.sector[fr, corner] + comp, 2)
     D_grad = np.concatenate([along[fr, 2 * comp, dim] * grad[fr, corner, dim],
                              along[fr, 2 * comp + 1, dim] * grad[fr, corner, dim]])
-    fr2 = np.concatenate([fr, fr])
+    # The weights scale whole rows (row 4f + i by sqrt(weight_f area_f), the direction rows
+    # also by sqrt(direction_f)), so the rounds rescale the rows of M0 = D P, formed once and
+    # split into its continuous and integer columns, instead of forming D P again.
+    M0 = (sp.csr_matrix((D_grad, (D_rows, D_cols)), shape=(4 * m, 2 * k)) @ P).tocsc()
+    M0y, M0q = M0[:, continuous].tocsr(), M0[:, integer].tocsr()
+    row_y = np.repeat(np.arange(4 * m), np.diff(M0y.indptr))
+    row_q = np.repeat(np.arange(4 * m), np.diff(M0q.indptr))
     size_rows = np.concatenate([4 * np.arange(m), 4 * np.arange(m) + 2])
     target = np.zeros((m, 4))
     target[:, 0] = np.einsum("ij,ij->i", U, a) / panel_size
@@ -388,27 +394,31 @@ def integer_grid_map(V, F, u, v, cut: CutGraph, panel_size, flip_rounds=10,
 
     def solve(weight, direction):
         sw = np.sqrt(weight * area)
-        row_weight = np.concatenate([np.ones(len(fr)), np.sqrt(direction)[fr]])
-        D = sp.csr_matrix((D_grad * row_weight * sw[fr2], (D_rows, D_cols)),
-                          shape=(4 * m, 2 * k))
-        M = (D @ P).tocsc()
         rhs = target * np.repeat(sw, 4)
-        A = (M.T @ M).tocsc()
-        bvec = M.T @ rhs
-        Ayy = A[continuous][:, continuous].tocsc()
-        Ayq = A[continuous][:, integer]
+        row_scale = np.repeat(sw, 4)
+        row_scale[1::2] *= np.repeat(np.sqrt(direction), 2)
+        My, Mq = M0y.copy(), M0q.copy()
+        My.data *= row_scale[row_y]
+        Mq.data *= row_scale[row_q]
+        Ayy = (My.T @ My).tocsc()
+        Ayy.sort_indices()
+        Ayq = (My.T @ Mq).tocsc()
         try:
             factor = factorisation(Ayy)
         except RuntimeError as exc:
             raise ParameterisationError(f"the parameterisation system is singular: {exc}") from None
-        by = bvec[continuous]
+        by = My.T @ rhs
+        # One solve per column per round: y0 = Ayy^-1 by, and Ayy^-1 Ayq 32 columns at a
+        # time, each block used at once for the Schur complement S = Aqq - Ayq^T Ayy^-1 Ayq
+        # and not kept (no dense block of the continuous part's size); the continuous part
+        # of the map for any q and scaling is then y0 - Ayy^-1 (Ayq q), one solve.
+        y0 = factor.solve(by)
         if len(integer):
-            # S = Aqq - Ayq^T Ayy^-1 Ayq, 32 columns at a time (no dense block of the
-            # continuous part's size)
-            S = A[integer][:, integer].toarray()
+            S = (Mq.T @ Mq).toarray()
             for c0 in range(0, len(integer), 32):
-                S[:, c0:c0 + 32] -= Ayq.T @ factor.solve(Ayq[:, c0:c0 + 32].toarray())
-            r = bvec[integer] - Ayq.T @ factor.solve(by)
+                block = Ayq[:, c0:c0 + 32].toarray()
+                S[:, c0:c0 + 32] -= Ayq.T @ factor.solve(block).reshape(block.shape)
+            r = Mq.T @ rhs - Ayq.T @ y0
             try:
                 q = scipy.linalg.solve(S, r, assume_a="sym")
             except (scipy.linalg.LinAlgError, ValueError):
@@ -418,16 +428,16 @@ def integer_grid_map(V, F, u, v, cut: CutGraph, panel_size, flip_rounds=10,
         # The relaxed map is linear in the target: scale it so that the mean spacing along
         # the field is the panel size (a strong direction weight lets the spacing drift).
         z = np.zeros(nz)
-        z[continuous], z[integer] = factor.solve(by - Ayq @ q), q
-        spacing = (M @ z)[size_rows].sum() / rhs[size_rows].sum()
+        z[continuous], z[integer] = y0 - factor.solve(Ayq @ q), q
+        spacing = (My @ z[continuous] + Mq @ q)[size_rows].sum() / rhs[size_rows].sum()
         if not (np.isfinite(spacing) and spacing > 0):
             raise ParameterisationError("the parameterisation collapses: the field has no "
                                         "consistent spacing on this mesh")
-        rhs, by = rhs / spacing, by / spacing
+        rhs = rhs / spacing
         if len(integer):
             q = _greedy_rounding(S, r / spacing)
-        z[continuous], z[integer] = factor.solve(by - Ayq @ q), q
-        energy = float(np.sum((M @ z - rhs) ** 2) / area.sum())
+        z[continuous], z[integer] = y0 / spacing - factor.solve(Ayq @ q), q
+        energy = float(np.sum((My @ z[continuous] + Mq @ q - rhs) ** 2) / area.sum())
         return z, energy
 
     def corner_values(z):
