@@ -6,6 +6,7 @@ under Xvfb can hang)."""
 
 import os
 import sys
+import time
 import traceback
 
 import FreeCAD
@@ -38,15 +39,22 @@ def wait_ms(ms):
     loop.exec_()
 
 
-def answer_next_dialog(respond, attempts=100):
-    """Call respond(dialog) on the next modal dialog once it is shown; respond must close it."""
-    def poll(remaining):
+def answer_next_dialog(respond, seconds=5.0):
+    """Call respond(dialog) on the next modal dialog shown within `seconds` (wall clock);
+    respond must close it. The deadline is in time, not in polls: polls run only while
+    events are processed, so under load a count of polls could outlive its check and answer
+    a later check's dialog."""
+    deadline = time.monotonic() + seconds
+
+    def poll():
+        if time.monotonic() > deadline:
+            return
         dialog = QtGui.QApplication.activeModalWidget()
         if dialog is not None:
             respond(dialog)
-        elif remaining:
-            QtCore.QTimer.singleShot(50, lambda: poll(remaining - 1))
-    QtCore.QTimer.singleShot(0, lambda: poll(attempts))
+        else:
+            QtCore.QTimer.singleShot(50, poll)
+    QtCore.QTimer.singleShot(0, poll)
 
 
 def task_button(which):

@@ -76,7 +76,7 @@ def check_offer():
           f"declined, the Report view says the commands that need it are disabled ({lines})")
 
     seen.clear()
-    answer_next_dialog(lambda dialog: click(dialog, helper_offer.LATER_TEXT, seen), attempts=10)
+    answer_next_dialog(lambda dialog: click(dialog, helper_offer.LATER_TEXT, seen), seconds=0.7)
     FreeCADGui.activateWorkbench("StartWorkbench")
     FreeCADGui.activateWorkbench("SSPQWorkbench")
     wait_ms(700)
