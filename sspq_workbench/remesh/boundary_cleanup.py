@@ -57,6 +57,18 @@ taken most quads gained first, then shortest. Vertices the collapses left with t
 are dropped from their faces, as the extraction does: an interior one would join two panels
 along a kinked edge and so force them into one plane (on the holes shell such vertices held
 four panels 0.55 to 0.86 mm off planar).
+Last, the boundary panels that cross themselves in their own plane: the extraction joins
+the corners of a trimmed cell by straight edges, so where the boundary (an opening smaller
+than a panel, above all) runs within a few percent of h of a grid line and bulges past
+its chord, a boundary vertex lies beyond the panel's straight edge and the polygon
+crosses itself (the perforated shell at ~300 panels: 2 panels, 36 mm past an edge of
+1450 mm). No glass panel has such an outline, and splitting it into triangles inverts one.
+Such a panel loses boundary vertices by collapses along the boundary, shortest edge first,
+each under the checks above (the panel must come out simple), until it is simple; a shell
+corner goes only if nothing else does and it lies within max_snap_ratio x h of the chord
+of its boundary neighbours (the vertex beyond the edge is most often the corner of a
+polygonal opening: the panel's edge then cuts that corner, by 36 mm in the case above,
+where the job would otherwise stop). Those that stay crossed are counted (crossed_left).
 Thin boundary triangles whose short edge joins two interior vertices (the fan of the
 singular vertex at the L-shape's re-entrant corner) are left and counted: merging two
 interior vertices turns interior quads into triangles.
@@ -115,6 +127,8 @@ class SliverCleanup:
     removed_faces: int          # panels that the collapses reduced to nothing
     slivers_left: int           # boundary panels still narrower than the threshold
     short_edges_left: int       # panels with an edge (a boundary end) still below min_edge
+    crossed_fixed: int          # boundary panels that crossed themselves, made simple
+    crossed_left: int           # boundary panels that still cross themselves in their plane
 
 
 def _is_manifold(mesh):
@@ -216,11 +230,7 @@ class _Mesh:
     def on_curved_boundary(self, x):
         """Whether the boundary turns at x: farther than the collinear tolerance from the
         chord of its two boundary neighbours."""
-        a, b = self.boundary_previous[x], self.boundary_next[x]
-        axis = self.V[b] - self.V[a]
-        rel = self.V[x] - self.V[a]
-        off = rel - (rel @ axis) / (axis @ axis) * axis
-        return float(np.linalg.norm(off)) > self.collinear_tolerance
+        return self.chord_distance(x) > self.collinear_tolerance
 
     def is_boundary_edge(self, x, y):
         return self.boundary_next.get(x) == y or self.boundary_previous.get(x) == y
@@ -442,6 +452,43 @@ class _Mesh:
                     break
         return made
 
+    def is_crossed(self, f):
+        """Whether face f crosses itself seen along its own normal (vector area)."""
+        loop = self.faces[f]
+        if loop is None:
+            return False
+        normal = _vector_area(self.V[loop])
+        size = np.linalg.norm(normal)
+        return size == 0 or not _is_simple_about(self.V[loop], normal / size)
+
+    def uncross_boundary_panel(self, f, max_snap):
+        """Collapses along the boundary that make the boundary panel f simple (module
+        docstring): its boundary edges, shortest first, either end going (a shell corner
+        only if no other collapse is made and it lies within max_snap of its boundary
+        neighbours' chord), each under collapse's checks (which ask every changed panel to
+        be simple); repeated while f crosses itself and some collapse is made. Returns the
+        number of collapses made, and whether f is simple now."""
+        made = 0
+        while self.is_crossed(f):
+            loop = self.faces[f]
+            edges = sorted((float(np.linalg.norm(self.V[x] - self.V[y])), x, y)
+                           for x, y in zip(loop, loop[1:] + loop[:1])
+                           if self.boundary_next.get(x) == y)
+            moves = [(gone, kept) for _, x, y in edges for gone, kept in ((x, y), (y, x))]
+            plain = [(g, k) for g, k in moves if not self.corner[g]]
+            corners = [(g, k) for g, k in moves if self.corner[g] and
+                       self.chord_distance(g) <= max_snap]
+            if not any(self.collapse(gone, kept) for gone, kept in plain + corners):
+                return made, False
+            made += 1
+        return made, True
+
+    def chord_distance(self, x):
+        """Distance of the boundary vertex x from the chord of its boundary neighbours."""
+        a, b = self.V[self.boundary_previous[x]], self.V[self.boundary_next[x]]
+        axis, rel = b - a, self.V[x] - a
+        return float(np.linalg.norm(rel - (rel @ axis) / (axis @ axis) * axis))
+
     def short_edges(self, min_edge):
         """The faces with an edge that has an end on the boundary and is shorter than
         min_edge."""
@@ -516,6 +563,13 @@ def remove_boundary_slivers(mesh, panel_size, face=None, barycentric=None,
         dissolved += work.dissolve_two_edge_vertices()
         if not made:
             break
+    crossed = [f for f in range(len(work.faces)) if work.faces[f] is not None and
+               work.on_boundary[work.faces[f]].any() and work.is_crossed(f)]
+    uncrossed = 0
+    for f in crossed:
+        made, simple = work.uncross_boundary_panel(f, max_snap)
+        collapsed += made
+        uncrossed += simple
     collapsed += quad_collapses
     kept_faces = [loop for loop in work.faces if loop is not None]
     used = np.zeros(len(mesh.V), dtype=bool)
@@ -532,7 +586,7 @@ def remove_boundary_slivers(mesh, panel_size, face=None, barycentric=None,
         warnings.warn("the boundary cleanup would have made the panel mesh non-manifold: "
                       "the panels are kept as the extraction made them", stacklevel=2)
         work, kept_vertices = _Mesh(mesh, COLLINEAR_RATIO * panel_size), np.arange(len(mesh.V))
-        cleaned, collapsed, dissolved, quad_collapses = mesh, 0, 0, 0
+        cleaned, collapsed, dissolved, quad_collapses, uncrossed = mesh, 0, 0, 0, 0
     left = sum(work.is_sliver(f, min_width) for f in range(len(work.faces)))
     short_left = len(work.short_edges(min_edge))
     return SliverCleanup(
@@ -542,4 +596,5 @@ def remove_boundary_slivers(mesh, panel_size, face=None, barycentric=None,
         kept_vertices=kept_vertices, collapsed_vertices=collapsed, dissolved_vertices=dissolved,
         quad_collapses=quad_collapses,
         removed_faces=mesh.face_count - cleaned.face_count, slivers_left=int(left),
-        short_edges_left=short_left)
+        short_edges_left=short_left, crossed_fixed=uncrossed,
+        crossed_left=sum(work.is_crossed(f) for f in range(len(work.faces))))

@@ -53,7 +53,8 @@ panel's longest diagonal (max over panels), area_ratio (panel area / input area)
 flipped_faces (triangles with non-positive (s, t) area left after the repair), singularities,
 slivers_removed and slivers_left (boundary_cleanup: trimmed panels narrower than h / 3),
 boundary_quad_collapses (boundary_cleanup: collapses that made trimmed boundary polygons
-quads).
+quads), crossed_panels_fixed and crossed_panels_left (boundary_cleanup: boundary panels that
+crossed themselves in their plane, made simple, and those left).
 Errors: ParameterisationError for a panel size the shell cannot hold (larger than half its
 extent, so small that it would make more than MAX_PANELS panels, or no interior quad comes
 out), a degenerate field, a map whose remaining fold-overs make the panel mesh non-manifold
@@ -470,6 +471,8 @@ def remesh(V, F=None, panel_size=None, field="conjugate", eps=DEFAULT_EPS,
             "dropped_faces": extracted.dropped_faces,
             "slivers_removed": cleanup.removed_faces, "slivers_left": cleanup.slivers_left,
             "boundary_quad_collapses": cleanup.quad_collapses,
+            "crossed_panels_fixed": cleanup.crossed_fixed,
+            "crossed_panels_left": cleanup.crossed_left,
         })
         timings["measures"] = time.perf_counter() - t
         timings["total"] = time.perf_counter() - t0

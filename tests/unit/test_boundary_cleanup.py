@@ -344,3 +344,36 @@ def test_a_grid_at_45_degrees_to_the_boundary_keeps_its_half_cells():
     assert result.quad_collapses == 0
     assert np.count_nonzero(result.mesh.corner_counts() == 3) > 0
     assert remove_boundary_slivers(mesh, 1.0, max_span_ratio=3.0).quad_collapses > 0
+
+
+def crossed_boundary_panel(h=10.0):
+    """A boundary panel A whose boundary dips 0.3 below the line of its interior edge
+    (0, 0)-(10, 0): the straight edge cuts off the boundary vertex (5, -0.3), so A crosses
+    itself in its plane; B below it shares that edge. Lengths x h / 10."""
+    s = h / 10.0
+    V = s * np.array([[0, 0, 0], [10, 0, 0], [10, 4, 0], [7, 1.2, 0], [5, -0.3, 0], [3, 1.2, 0],
+                      [0, 4, 0], [0, -10, 0], [10, -10, 0]], float)
+    return PolygonMesh.from_faces(V, [[0, 1, 2, 3, 4, 5, 6], [0, 7, 8, 1]])
+
+
+@pytest.mark.parametrize("h", [10.0, 10000.0])
+def test_a_boundary_panel_that_crosses_itself_loses_the_vertex_beyond_its_edge(h):
+    from sspq_workbench.fabrication.panel_geometry import is_simple_polygon
+
+    mesh = crossed_boundary_panel(h)
+    assert not is_simple_polygon(mesh.V[mesh.faces()[0], :2])
+    cleaned = remove_boundary_slivers(mesh, h)
+    check_valid(cleaned.mesh)
+    assert (cleaned.crossed_fixed, cleaned.crossed_left) == (1, 0)
+    assert all(is_simple_polygon(cleaned.mesh.V[f, :2]) for f in cleaned.mesh.faces())
+    kept = {tuple(p) for p in cleaned.mesh.V.round(9)}
+    assert tuple((h / 10.0) * np.array([5, -0.3, 0.0]).round(9)) not in kept
+    # vertices are only removed: every kept one is an input vertex
+    assert kept <= {tuple(p) for p in mesh.V.round(9)}
+    assert cleaned.mesh.face_count == 2
+
+
+def test_a_simple_panel_is_not_counted_as_crossed():
+    mesh, _ = clipped_grid(0.5)
+    cleaned = remove_boundary_slivers(mesh, 1.0)
+    assert (cleaned.crossed_fixed, cleaned.crossed_left) == (0, 0)

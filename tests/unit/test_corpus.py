@@ -156,3 +156,21 @@ def test_polar_loop_of_a_circle():
     assert len(points) == round(6.0 * np.pi / 0.5)
     assert loop.contains(np.array([[1.0, -2.0], [3.9, -2.0], [4.1, -2.0]])).tolist() == \
         [True, True, False]
+
+
+def test_the_perforated_shell_at_about_300_panels_converts(corpus, tmp_path):
+    """At 2.1 m panels three trimmed cells around the 24 openings cross themselves in their
+    planes (a corner of an opening lies up to 36 mm beyond a panel's straight edge); before
+    boundary_cleanup made them simple, splitting one inverted a triangle and the cut sheets
+    stopped on "a joint gap of 0 mm is too large"."""
+    from sspq_workbench import convert, write_mesh
+    from sspq_workbench.convert import default_panel_size
+
+    shell = shell_of(corpus, "perforated")
+    write_mesh(str(tmp_path / "perforated.obj"), shell.V, shell.F)
+    V_mm = shell.V * 1000.0
+    result = convert(str(tmp_path / "perforated.obj"), tmp_path / "out", units="m", step=False,
+                     panel_size=default_panel_size(V_mm, shell.F, 300))
+    measures = result.remeshed.measures
+    assert measures["crossed_panels_fixed"] >= 1 and measures["crossed_panels_left"] == 0
+    assert result.summary["within_tolerance"] == result.summary["panels"]
