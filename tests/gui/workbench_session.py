@@ -47,6 +47,14 @@ def check_registration():
           f"the SSPQ toolbar holds the nine commands ({actions})")
     check(all(not a.icon().isNull() for a in toolbar.actions()) if toolbar else False,
           "every toolbar button has its icon")
+    from sspq_workbench.freecad import preferences
+    from sspq_workbench.gui import task_panels
+
+    page = FreeCADGui.PySideUic.loadUi(task_panels.ui_path(preferences.PAGE_UI))
+    boxes = {w.objectName(): w for w in page.findChildren(QtGui.QWidget)}
+    check({"JointGapBox", "BoundaryCutBox", "KerfBox", "MirrorPanelsBox"} <= set(boxes)
+          and not boxes["MirrorPanelsBox"].isChecked(),
+          "the preferences page loads, with the sheet options and mirroring off")
 
 
 def check_commands_with_defaults(doc):
