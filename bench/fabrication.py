@@ -38,7 +38,8 @@ planes) of the bundled dome at convert's default panel size (what `make demo` ma
 the six remesh inputs above (about 2000 panels each), nested on 6000 x 3210 mm sheets with
 20 mm margins and 10 mm kerf by: SSPQ's cut_sheets (minimal-area orientation, pairs,
 MaxRects; time = cut_sheets.nest_panels with the panel areas, median of 3, and the whole
-layout with the label points); the same without pairs (every panel's own rectangle packed
+layout with the label points); the same with mirroring allowed (mirror=True: a panel may
+pair with one of the other hand, uncoated glass only); the same without pairs (every panel's own rectangle packed
 by cut_sheets.maxrects_pack: what SSPQ did before panel_pairs); the row packer of issue 5
 (bench/nesting_peers.py: id order, never turned, 20 mm between
 panels); libnest2d (python3-pynest2d, NFP placer, 4 turns) on the dome only (on 200 random
@@ -351,6 +352,11 @@ def measure_nesting(outlines, with_pynest2d):
            "sspq": {"sheets": layout.sheet_count, "utilisation": layout.utilisation,
                     "oversize": len(layout.oversize), "nesting_s": float(np.median(times)),
                     "layout_s": time.perf_counter() - t0}}
+    mirrored = cut_sheets.layout_cut_sheets(outlines, [str(i) for i in range(len(outlines))],
+                                            NESTING_SHEET, NESTING_MARGIN, NESTING_KERF,
+                                            mirror=True)
+    row["mirror"] = {"sheets": mirrored.sheet_count, "utilisation": mirrored.utilisation,
+                     "mirrored": len(mirrored.mirrored_panels)}
     _, boxes, fits = cut_sheets.panel_orientations(outlines, usable)  # no pairs
     alone = int(cut_sheets.maxrects_pack(boxes[fits] + NESTING_KERF, usable + NESTING_KERF)[0].max()) + 1
     row["alone"] = {"sheets": alone, "utilisation": glass / (alone * sheet_area)}
@@ -377,16 +383,19 @@ def write_nesting(path, results, info):
              f"least {100 * NESTING_TARGET['utilisation']:.0f}% glass use on the bundled dome; "
              f"nesting 2000 panels in under {NESTING_TARGET['seconds_2000']:g} s.", "",
              "| input | panels | glass (m^2) | SSPQ sheets | SSPQ use | SSPQ nesting (s) | "
-             "SSPQ layout with labels (s) | no pairs: sheets | no pairs: use | row packer sheets "
+             "SSPQ layout with labels (s) | mirroring allowed: sheets, use (panels mirrored) | "
+             "no pairs: sheets | no pairs: use | row packer sheets "
              "| row packer use | libnest2d sheets | libnest2d use | libnest2d (s) |",
-             "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
+             "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
     for label, r in results.items():
         n = r.get("pynest2d")
         n_time = f"{n['seconds']:.1f}" if n else ""
         lines.append(
             f"| {label} | {r['panels']} | {r['glass_m2']:.1f} | {r['sspq']['sheets']} | "
             f"{pct(r['sspq']['utilisation'])} | {r['sspq']['nesting_s']:.2f} | "
-            f"{r['sspq']['layout_s']:.2f} | {r['alone']['sheets']} | "
+            f"{r['sspq']['layout_s']:.2f} | {r['mirror']['sheets']}, "
+            f"{pct(r['mirror']['utilisation'])} ({r['mirror']['mirrored']}) | "
+            f"{r['alone']['sheets']} | "
             f"{pct(r['alone']['utilisation'])} | {r['rows']['sheets'] or 'aborts'} | "
             f"{pct(r['rows']['utilisation'])} | {n['sheets'] if n else 'not run'} | "
             f"{pct(n['utilisation']) if n else ''} | {n_time} |")

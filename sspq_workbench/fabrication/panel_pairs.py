@@ -21,7 +21,9 @@ taken greedily, the largest saving first: the area the two rectangles, each grow
 kerf, lose against the pair's rectangle grown by the kerf (what the packer places); the
 pair must fit the usable sheet. With `mirror` (uncoated glass only: a coated pane has a
 coated side), B is also tried mirrored (x -> -x in its frame, before the turn), so that a
-panel can pair with one of the other hand. docs/benchmarks/fabrication.md has the figures.
+panel can pair with one of the other hand; a mirrored pose is taken only where its
+rectangle is MIRROR_GAIN smaller than the best pose without (a mirrored panel is work for
+the glazier: it is cut from the other side). docs/benchmarks/fabrication.md has the figures.
 """
 
 import numpy as np
@@ -34,6 +36,7 @@ PAIR_FILL = 0.8
 MAX_PARTNERS = 16000     # partners tried in all, at most (unless 4 each is more)
 PAIR_EDGES = 3           # the longest hull edges of each panel along which they are joined
 CHUNK = 4096             # placements evaluated at once (memory)
+MIRROR_GAIN = 0.01       # a mirrored pose must save this share of the pair's rectangle
 
 
 def pair_panels(outlines, areas, single_boxes, kerf, usable, mirror=False):
@@ -90,6 +93,12 @@ def pair_panels(outlines, areas, single_boxes, kerf, usable, mirror=False):
         _, w, h = _smallest_box(np.concatenate([H[a, 0, :k], B], axis=1), k, usable)
         ok = (np.maximum(w, h) <= max(usable)) & (np.minimum(w, h) <= min(usable))
         pair_area[p, c] = np.where(ok, (w + kerf) * (h + kerf), np.inf)
+    if mirror:  # a mirrored pose only where it is MIRROR_GAIN better than the best plain one
+        flipped = combos[:, 3] == 1
+        plain_best = pair_area[:, ~flipped].min(axis=1)
+        pair_area[:, flipped] = np.where(
+            pair_area[:, flipped] < (1.0 - MIRROR_GAIN) * plain_best[:, None],
+            pair_area[:, flipped], np.inf)
     pose = np.argmin(pair_area, axis=1)
     best = pair_area[np.arange(len(i)), pose]
     saving = grown[i] + grown[j] - best
