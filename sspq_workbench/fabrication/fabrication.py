@@ -148,7 +148,9 @@ def fabricate(quads, reference_V, reference_F, out_dir=None, thickness=DEFAULT_T
         outlines = cuts.blank
         distance, boundary_distance = helper.reference_distances(after.V, reference.V,
                                                                  reference.F)
-        facet_distance, _ = helper.reference_distances(after.V, reference_V, reference_F)
+        facet_distance = (distance if np.array_equal(reference.F, reference_F) and
+                          np.array_equal(reference.V, reference_V) else
+                          helper.reference_distances(after.V, reference_V, reference_F)[0])
         table = panel_table(before, after, planes, outlines, distance, tolerance)
         summary = fabrication_summary(table, before, after, distance, boundary_distance,
                                       facet_distance, planarization, tolerance, thickness,

@@ -56,6 +56,7 @@ all over a dome whose normals point up); the bevel of a cut face is its angle to
 normal (0: a square edge); a bisecting cut gives each side |180 - dihedral| / 2.
 """
 
+import functools
 from dataclasses import dataclass
 
 import numpy as np
@@ -488,11 +489,8 @@ def is_simple_polygon(outline):
     """True if no two non-neighbouring edges of the closed (k, 2) outline meet and it turns
     counter-clockwise."""
     a = outline
-    b = np.roll(outline, -1, axis=0)
-    k = len(a)
-    i, j = np.triu_indices(k, 2)
-    keep = (j - i) != k - 1
-    i, j = i[keep], j[keep]
+    following, i, j = _edge_pairs(len(outline))
+    b = a[following]
 
     def side(p, q, r):
         return (q[..., 0] - p[..., 0]) * (r[..., 1] - p[..., 1]) - \
@@ -503,10 +501,20 @@ def is_simple_polygon(outline):
     return not crosses.any() and polygon_area(outline) > 0
 
 
+@functools.lru_cache(maxsize=None)
+def _edge_pairs(k):
+    """(following corner per corner, i, j) of a closed outline of k corners: the pairs i < j
+    of edges (corner c to following[c]) that are not neighbours."""
+    i, j = np.triu_indices(k, 2)
+    keep = (j - i) != k - 1
+    return (np.arange(k) + 1) % k, i[keep], j[keep]
+
+
 def polygon_area(outline):
     """Area of a (k, 2) counter-clockwise outline (shoelace)."""
     x, y = outline[:, 0], outline[:, 1]
-    return 0.5 * float(np.dot(x, np.roll(y, -1)) - np.dot(y, np.roll(x, -1)))
+    following = _edge_pairs(len(outline))[0]
+    return 0.5 * float(np.dot(x, y[following]) - np.dot(y, x[following]))
 
 
 def edge_lengths(points):

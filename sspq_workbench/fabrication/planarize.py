@@ -264,13 +264,15 @@ def _crossing_faces(mesh):
     from .._native import helper
     from .panel_geometry import is_simple_polygon
     centroid, normal, _ = helper.polygon_planes(mesh.V, mesh.start, mesh.index)
+    faces = np.flatnonzero(mesh.corner_counts() > 3)
+    n = normal[faces]
+    e1 = np.cross(n, np.where((np.abs(n[:, 0]) < 0.9)[:, None], [1.0, 0, 0], [0, 1.0, 0]))
+    e1 /= np.linalg.norm(e1, axis=1)[:, None]
+    e2 = np.cross(n, e1)
     crossing = []
-    for f in np.flatnonzero(mesh.corner_counts() > 3):
-        n = normal[f]
-        e1 = np.cross(n, [1.0, 0, 0] if abs(n[0]) < 0.9 else [0, 1.0, 0])
-        e1 /= np.linalg.norm(e1)
-        P = mesh.V[mesh.index[mesh.start[f]:mesh.start[f + 1]]] - centroid[f]
-        if not is_simple_polygon(np.c_[P @ e1, P @ np.cross(n, e1)]):
+    for f, u, w, o in zip(faces, e1, e2, centroid[faces]):
+        P = mesh.V[mesh.index[mesh.start[f]:mesh.start[f + 1]]] - o
+        if not is_simple_polygon(np.stack([P @ u, P @ w], axis=1)):
             crossing.append(f)
     return np.asarray(crossing, dtype=int)
 

@@ -122,6 +122,7 @@ struct LocalStep {
   Vertices anchor;                // s_v or b_v
   Vertices position_target;       // t_v: x_in + n_v n_v^T (x_v - x_in)
   Scalars distance;               // to the reference surface
+  Vertices on_surface;            // the reference's closest point (the next step's hint)
   double max_deviation = 0;       // largest corner distance from a best-fit plane
   double worst_ratio = 0;         // largest deviation / limit over the faces
   double planarity_energy = 0;    // sum_f |C_f X_f - T_f|^2
@@ -200,6 +201,10 @@ void local_step(const Problem& problem, const Vertices& X, Vectors3& corner_targ
   out.anchor.resize(n, 3);
   out.position_target.resize(n, 3);
   out.distance.resize(n);
+  // The closest points of an earlier step at nearby positions (this buffer's last use)
+  // start the searches; the points found are the same.
+  const bool hinted = out.on_surface.rows() == n;
+  if (!hinted) out.on_surface.resize(n, 3);
   double anchor_energy = 0, position_energy = 0;
 #pragma omp parallel for schedule(static) if (n > parallel_size) \
     reduction(+ : anchor_energy, position_energy)
@@ -211,7 +216,10 @@ void local_step(const Problem& problem, const Vertices& X, Vectors3& corner_targ
       const Eigen::Vector3d target = x_in + normal.dot(x - x_in) * normal;
       out.position_target.row(v) = target.transpose();
       position_energy += problem.position_weight * (x - target).squaredNorm();
-      const Eigen::Vector3d on_surface = problem.reference.closest_point(x);
+      const Eigen::Vector3d on_surface =
+          hinted ? problem.reference.closest_point(x, out.on_surface.row(v).transpose())
+                 : problem.reference.closest_point(x);
+      out.on_surface.row(v) = on_surface.transpose();
       const Eigen::Vector3d anchor =
           problem.held[v] ? within(x, problem.boundary_point.row(v).transpose(),
                                    problem.boundary_slack)

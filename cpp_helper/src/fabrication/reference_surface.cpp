@@ -64,6 +64,11 @@ Eigen::Vector3d ReferenceSurface::closest_point(const Eigen::Vector3d& p) const 
   return vector(trees_->triangle_tree.closest_point(point(p)));
 }
 
+Eigen::Vector3d ReferenceSurface::closest_point(const Eigen::Vector3d& p,
+                                                const Eigen::Vector3d& hint) const {
+  return vector(trees_->triangle_tree.closest_point(point(p), point(hint)));
+}
+
 Eigen::Vector3d ReferenceSurface::closest_boundary_point(const Eigen::Vector3d& p) const {
   if (!has_boundary()) return closest_point(p);
   return vector(trees_->segment_tree.closest_point(point(p)));

@@ -3,7 +3,10 @@
 //
 // Input:  V (n x 3), F (m x 3), checked here by validate_mesh (length unit L, FreeCAD: mm).
 // Queries: the closest point (L) of the surface, or of its boundary edges, to a point; the
-// face (row of F) that holds the closest point of the surface.
+// face (row of F) that holds the closest point of the surface. closest_point(p, hint): the
+// same point, found faster when `hint` is a point of the surface near it (the closest point
+// to a nearby p: the tree search starts from the distance to the hint instead of searching
+// for a start point first).
 // A closed surface has no boundary: closest_boundary_point then returns closest_point.
 #pragma once
 #include <memory>
@@ -20,6 +23,7 @@ class ReferenceSurface {
   ReferenceSurface& operator=(const ReferenceSurface&) = delete;
 
   Eigen::Vector3d closest_point(const Eigen::Vector3d& p) const;
+  Eigen::Vector3d closest_point(const Eigen::Vector3d& p, const Eigen::Vector3d& hint) const;
   Eigen::Vector3d closest_boundary_point(const Eigen::Vector3d& p) const;
   int closest_face(const Eigen::Vector3d& p) const;
   bool has_boundary() const;
