@@ -210,6 +210,23 @@ TEST(ReferenceSurface, ClosestPointsAndBoundary) {
   expect_invalid_mesh([&] { ReferenceSurface surface(bad, plane.F); }, "NaN");
 }
 
+// A hint (a point of the surface) changes where the search starts, not the point found: near
+// hints (the answer for a point 0.05 away) and far ones (the answer for the antipode).
+TEST(ReferenceSurface, HintedClosestPointIsTheClosestPoint) {
+  const test::Mesh sphere = test::icosphere(3, 1.0);
+  const ReferenceSurface surface(sphere.V, sphere.F);
+  std::mt19937 random(7);
+  std::uniform_real_distribution<double> coordinate(-1.5, 1.5);
+  for (int i = 0; i < 200; ++i) {
+    const Eigen::Vector3d p(coordinate(random), coordinate(random), coordinate(random));
+    const Eigen::Vector3d expected = surface.closest_point(p);
+    const Eigen::Vector3d near = surface.closest_point(p + Eigen::Vector3d(0.03, -0.04, 0));
+    const Eigen::Vector3d far = surface.closest_point(-p);
+    EXPECT_NEAR((surface.closest_point(p, near) - expected).norm(), 0, 1e-12);
+    EXPECT_NEAR((surface.closest_point(p, far) - expected).norm(), 0, 1e-12);
+  }
+}
+
 // A cylinder of radius 3 m about the y axis over x in [0, 3000], y in [0, 2000]: its grid
 // (generators along y) has planar quads with every vertex on the surface.
 double cylinder(double x, double) {
