@@ -1,4 +1,4 @@
-"""The machine a benchmark ran on, for its report: one function for every bench script.
+"""The machine a benchmark ran on, and the report helpers the bench scripts share.
 
     from machine import machine_info, machine_summary   # bench/ is on sys.path when a
                                                          # script in bench/ runs
@@ -51,3 +51,22 @@ def machine_summary(info=None):
     info = info or machine_info()
     return (f"{info['cpu']}, {info['cores']} cores, Python {info['python']}, "
             f"numpy {info['numpy']}")
+
+
+def kept_tail(path, *headings):
+    """The hand-written end of a generated report: the text of `path` from the first of
+    `headings` found in it (in the order given), else an empty Discussion to be written."""
+    old = path.read_text() if path.exists() else ""
+    for heading in headings:
+        if heading in old:
+            return old[old.index(heading):]
+    return "## Discussion\n\n(to be written)\n"
+
+
+def load_summary(info):
+    """'load average a / b / c before and d / e / f after (1/5/15 min; ...)' of a run whose
+    machine_info() was taken at its start and os.getloadavg() at its end (info['load_after'])."""
+    def triple(load):
+        return " / ".join(f"{x:.2f}" for x in load)
+    return (f"load average {triple(info['load_average'])} before and "
+            f"{triple(info['load_after'])} after (1/5/15 min; the machine is shared)")
