@@ -50,7 +50,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from .panel_geometry import polygon_area
-from .panel_pairs import pair_panels
+from .panel_pairs import mirrored_outline, pair_panels
 
 DEFAULT_SHEET = (6000.0, 3210.0)  # mm: a "jumbo" float-glass sheet (EN 572-2 stock size)
 DEFAULT_MARGIN = 20.0             # mm: trim along the sheet's edges
@@ -167,7 +167,7 @@ def layout_cut_sheets(outlines, names, sheet_size=DEFAULT_SHEET, margin=DEFAULT_
     for f in np.flatnonzero(sheet < 0):
         shift[f] += (x, 0.0)
         x += boxes[f, 0] + SHEET_SPACING
-    laid = [_rotate(o * (-1.0, 1.0) if mirrored[f] else o, angle[f]) + shift[f]
+    laid = [_rotate(mirrored_outline(o) if mirrored[f] else o, angle[f]) + shift[f]
             for f, o in enumerate(outlines)]
     rotation = np.degrees(angle) % 360.0
     labels = label_points(laid)

@@ -70,10 +70,12 @@ def pair_panels(outlines, areas, single_boxes, kerf, usable, mirror=False):
     hulls = [_hull(np.asarray(o, dtype=np.float64)) for o in outlines]
     corners = np.array([len(h) for h in hulls])
     K = corners.max()
-    # hulls and their mirror images (x -> -x, corners reversed: counter-clockwise again)
-    H = np.array([[_padded(h, K), _padded(_mirrored(h)[::-1], K)] for h in hulls])
-    edges = np.stack([_longest_edges(H[:, 0], corners), _longest_edges(H[:, 1], corners)],
-                     axis=1)                                        # (n, 2, PAIR_EDGES)
+    # hulls and, with mirror, their mirror images (x -> -x, corners reversed:
+    # counter-clockwise again): (n, 1 or 2, K, 2)
+    H = np.array([[_padded(h, K)] + ([_padded(mirrored_outline(h)[::-1], K)] if mirror else [])
+                  for h in hulls])
+    edges = np.stack([_longest_edges(H[:, m], corners) for m in range(H.shape[1])],
+                     axis=1)                                        # (n, 1 or 2, PAIR_EDGES)
     grown = (single_boxes + kerf).prod(axis=1)
     combos = np.array(np.meshgrid(np.arange(PAIR_EDGES), np.arange(PAIR_EDGES), np.arange(3),
                                   np.arange(2 if mirror else 1),
@@ -123,8 +125,10 @@ def pair_panels(outlines, areas, single_boxes, kerf, usable, mirror=False):
     mirrored = np.c_[np.zeros(len(pairs), dtype=bool), flip.astype(bool)]
     boxes = np.zeros((len(pairs), 2))
     for q, members in enumerate(pairs):
-        placed = [_turn(_mirrored(outlines[f]) if m else np.asarray(outlines[f], np.float64),
-                        t) + s for f, t, s, m in zip(members, turns[q], shifts[q], mirrored[q])]
+        placed = []
+        for f, t, s, m in zip(members, turns[q], shifts[q], mirrored[q]):
+            outline = np.asarray(outlines[f], dtype=np.float64)
+            placed.append(_turn(mirrored_outline(outline) if m else outline, t) + s)
         lo = np.minimum(*(c.min(axis=0) for c in placed))
         W, Hh = np.maximum(*(c.max(axis=0) for c in placed)) - lo
         shifts[q] -= lo
@@ -136,9 +140,9 @@ def pair_panels(outlines, areas, single_boxes, kerf, usable, mirror=False):
     return ids[pairs], turns, shifts, mirrored, boxes
 
 
-def _mirrored(points):
-    """(k, 2) points mirrored in the y-axis: x -> -x (the order, and so the orientation of
-    a polygon, reversed)."""
+def mirrored_outline(points):
+    """(k, 2) points mirrored in the y-axis: x -> -x (the corner order kept, so a polygon's
+    orientation is reversed)."""
     return np.asarray(points, dtype=np.float64) * (-1.0, 1.0)
 
 

@@ -39,7 +39,7 @@ def make_panels(doc, quads, source=None, thickness=DEFAULT_THICKNESS, gap=DEFAUL
     from ..fabrication.planarize import DEFAULT_TOLERANCE
 
     sheet = check_sheet_options(sheet_size, sheet_margin, kerf)
-    check_mirror(mirror)
+    mirror = check_mirror(mirror)
     obj = doc.addObject("Part::FeaturePython", name)
     PanelSet(obj)
     set_quads(obj, quads)
@@ -50,7 +50,7 @@ def make_panels(doc, quads, source=None, thickness=DEFAULT_THICKNESS, gap=DEFAUL
     obj.SplitDistance = float(split_distance or 0.0)
     obj.BoundaryCut = boundary_cut
     obj.SheetWidth, obj.SheetHeight, obj.SheetMargin, obj.Kerf = sheet
-    obj.MirrorPanels = check_mirror(mirror)
+    obj.MirrorPanels = mirror
     doc.recompute()
     if "Invalid" in obj.State or obj.Status.startswith("error:"):
         raise InvalidMeshError(f"{obj.Label}: {obj.Status}")
