@@ -27,6 +27,11 @@ T with a rotation coefficient, so integers stay integers. Variables: root values
 mesh vertex class) and the remaining T's. Integer variables: the remaining T's and the
 values of interior singular vertices; one vertex per component is pinned at (0, 0).
 
+Creases (the groins of a cross vault, sspq_workbench.mesh.crease_edges): given crease edges,
+each gets a heavy row that keeps the parameter the field runs along it constant (_crease_rows),
+and one vertex per crease set is an integer variable, so that the crease is an integer
+iso-line: panels end at it instead of straddling it (a panel across a groin cannot be flat).
+
 Mixed-integer solve: the continuous variables are eliminated once with one sparse Cholesky
 factorisation (CHOLMOD, supernodal, in the helper) and k back-substitutions for the k integer
 variables, giving the dense k x k Schur complement; greedy rounding (closest to an integer
@@ -46,9 +51,12 @@ Units: h and V in model units; (s, t) in panels (dimensionless).
 
 from dataclasses import dataclass
 
+import math
+
 import numpy as np
 import scipy.linalg
 import scipy.sparse as sp
+import scipy.sparse.csgraph as csgraph
 
 from .cut_graph import CutGraph
 from ..errors import ParameterisationError, ResourceLimitError
@@ -75,6 +83,10 @@ MAX_STIFFENING = 1e6
 # helper's sparse factorisations: 2 GB, and 20 to 60 s of one core; about 1000 variables).
 # n grows with the field's cones and the shell's holes, not with the panel count; the
 # samples and the corpus have 0 to 98 (docs/robustness.md).
+# Weight of a crease row (integer_grid_map's creases) against one spacing row of its face:
+# 1e6 puts the cross vault's groins on their grid lines to 0.1 mm (1e4: to about 5 mm), with
+# as many panels split (docs/benchmarks/corpus.md, "The cross vault's split panels").
+CREASE_WEIGHT = 1e6
 MAX_SCHUR_BYTES = 2e9
 MAX_SCHUR_FLOPS = 1e11
 
@@ -294,8 +306,10 @@ def _check_schur_size(integer_count, factor_entries):
 
 
 def integer_grid_map(V, F, u, v, cut: CutGraph, panel_size, flip_rounds=10,
-                     acceptable_flips=0, direction_weight=DIRECTION_WEIGHT, progress=None):
+                     acceptable_flips=0, direction_weight=DIRECTION_WEIGHT, creases=None,
+                     progress=None):
     """The seamless integer-grid map (see the module docstring). Returns IntegerGridMap.
+    creases: (k, 2) edges of (V, F) to lie on integer iso-lines (_crease_rows; None: none).
     progress: a progress.Progress whose current stage this is; told after every solve (a few
     seconds at most at 200k faces), so cancelling raises Cancelled within one solve."""
     from .._native import helper
@@ -343,8 +357,10 @@ def integer_grid_map(V, F, u, v, cut: CutGraph, panel_size, flip_rounds=10,
         candidates = sorted(int(root[s]) for s in sectors if int(root[s]) in singular_roots)
         pick = candidates[0] if candidates else int(root[cut.sector[faces[0], 0]])
         pinned += [2 * col_of[("X", pick)], 2 * col_of[("X", pick)] + 1]
+    C_rows, C_face, anchors = _crease_rows(V, F, u, v, cut, creases, area, k)
     integer = [2 * col_of[key] + d for key in T_keys for d in (0, 1)]
-    integer += [2 * col_of[("X", r)] + d for r in sorted(singular_roots) for d in (0, 1)]
+    integer_roots = singular_roots | {int(root[s]) for s in anchors}
+    integer += [2 * col_of[("X", r)] + d for r in sorted(integer_roots) for d in (0, 1)]
     integer = sorted(set(integer) - set(pinned))
     continuous = sorted(set(range(nz)) - set(integer) - set(pinned))
     integer, continuous = np.array(integer, dtype=np.int64), np.array(continuous, dtype=np.int64)
@@ -367,15 +383,17 @@ def integer_grid_map(V, F, u, v, cut: CutGraph, panel_size, flip_rounds=10,
     # The weights scale whole rows (row 4f + i by sqrt(weight_f area_f), the direction rows
     # also by sqrt(direction_f)), so the rounds rescale the rows of M0 = D P, formed once and
     # split into its continuous and integer columns, instead of forming D P again.
-    M0 = (sp.csr_matrix((D_grad, (D_rows, D_cols)), shape=(4 * m, 2 * k)) @ P).tocsc()
+    D = sp.vstack([sp.csr_matrix((D_grad, (D_rows, D_cols)), shape=(4 * m, 2 * k)), C_rows])
+    M0 = (D.tocsr() @ P).tocsc()
     M0y, M0q = M0[:, continuous].tocsr(), M0[:, integer].tocsr()
-    row_y = np.repeat(np.arange(4 * m), np.diff(M0y.indptr))
-    row_q = np.repeat(np.arange(4 * m), np.diff(M0q.indptr))
+    n_rows = 4 * m + C_rows.shape[0]
+    row_y = np.repeat(np.arange(n_rows), np.diff(M0y.indptr))
+    row_q = np.repeat(np.arange(n_rows), np.diff(M0q.indptr))
     size_rows = np.concatenate([4 * np.arange(m), 4 * np.arange(m) + 2])
     target = np.zeros((m, 4))
     target[:, 0] = np.einsum("ij,ij->i", U, a) / panel_size
     target[:, 2] = np.einsum("ij,ij->i", W, b) / panel_size
-    target = target.reshape(-1)
+    target = np.concatenate([target.reshape(-1), np.zeros(C_rows.shape[0])])
 
     factor, pattern = None, None
 
@@ -394,9 +412,11 @@ def integer_grid_map(V, F, u, v, cut: CutGraph, panel_size, flip_rounds=10,
 
     def solve(weight, direction):
         sw = np.sqrt(weight * area)
-        rhs = target * np.repeat(sw, 4)
-        row_scale = np.repeat(sw, 4)
-        row_scale[1::2] *= np.repeat(np.sqrt(direction), 2)
+        row_scale = np.ones(n_rows)
+        row_scale[:4 * m] = np.repeat(sw, 4)
+        row_scale[4 * m:] = np.sqrt(weight[C_face])   # a stiffened face keeps its crease
+        row_scale[1:4 * m:2] *= np.repeat(np.sqrt(direction), 2)
+        rhs = target * row_scale
         My, Mq = M0y.copy(), M0q.copy()
         My.data *= row_scale[row_y]
         Mq.data *= row_scale[row_q]
@@ -481,6 +501,60 @@ def integer_grid_map(V, F, u, v, cut: CutGraph, panel_size, flip_rounds=10,
         raise ParameterisationError("the parameterisation solve gave non-finite values")
     return IntegerGridMap(uv=uv, flipped=flipped, flipped_initial=initial,
                           integer_variables=len(integer), energy=energy)
+
+
+def _crease_rows(V, F, u, v, cut, creases, area, k):
+    """Rows that put each crease edge on an iso-line, and the sectors whose values are made
+    integers so that those iso-lines are integer ones: ((c, 2 k) sparse rows over the sector
+    columns, sector indices). Per crease edge (i, j) and face f beside it, in f's chart: the
+    parameter that the field keeps constant along the edge (s where the edge runs closer to
+    the combed v, t where closer to the combed u) takes the same value at both ends; the row is that difference
+    times sqrt(CREASE_WEIGHT A_f) / |e|, a gradient row as heavy as CREASE_WEIGHT spacing
+    rows. One vertex per connected set of crease edges (its vertex with the most crease
+    edges, then the lowest index) is an integer variable, like a cone: with the crease rows
+    its iso-line values are integers along the whole set. Faces at a cone get no crease row
+    (the field turns there; the cone is an integer point already). Returns (rows, face of each row,
+    anchor sectors); the rows are scaled by the square root of their face's repair weight
+    as the face's own rows are."""
+    empty = sp.csr_matrix((0, 2 * k)), np.empty(0, dtype=np.int64), np.empty(0, dtype=np.int64)
+    if creases is None or len(creases) == 0:
+        return empty
+    creases = np.sort(np.asarray(creases, dtype=np.int64), axis=1)
+    base = len(V) + 1
+    wanted = set((creases[:, 0] * base + creases[:, 1]).tolist())
+    rows, cols, vals, ends = [], [], [], []
+    for f in range(len(F)):
+        for c in range(3):
+            a, b = int(F[f, c]), int(F[f, (c + 1) % 3])
+            key = min(a, b) * base + max(a, b)
+            if key not in wanted or cut.singular[F[f]].any():
+                continue
+            wanted.discard(key)    # one face per edge
+            e = V[b] - V[a]
+            length = float(np.linalg.norm(e))
+            # s is constant along the combed v (u and v trade places on odd turns)
+            comp = int(abs(e @ v[f]) >= abs(e @ u[f])) ^ int(cut.turns[f] % 2) ^ 1
+            weight = math.sqrt(CREASE_WEIGHT * area[f]) / length
+            r = len(rows) // 2
+            rows += [r, r]
+            cols += [2 * cut.sector[f, (c + 1) % 3] + comp, 2 * cut.sector[f, c] + comp]
+            vals += [weight, -weight]
+            ends.append((a, b, cut.sector[f, c], cut.sector[f, (c + 1) % 3], f))
+    if not ends:
+        return empty
+    C = sp.csr_matrix((vals, (rows, cols)), shape=(len(ends), 2 * k))
+    ends = np.array(ends, dtype=np.int64)
+    n = len(V)
+    graph = sp.coo_matrix((np.ones(len(ends)), (ends[:, 0], ends[:, 1])), shape=(n, n))
+    _, label = csgraph.connected_components(graph, directed=False)
+    degree = np.bincount(ends[:, :2].ravel(), minlength=n)
+    vertex_sector = {int(x): int(s) for x, s in zip(ends[:, :2].ravel(), ends[:, 2:4].ravel())}
+    anchors = []
+    for group in np.unique(label[ends[:, 0]]):
+        members = np.unique(ends[:, :2][label[ends[:, 0]] == group])
+        best = members[np.lexsort((members, -degree[members]))[0]]
+        anchors.append(vertex_sector[int(best)])
+    return C, ends[:, 4], np.array(anchors, dtype=np.int64)
 
 
 def _greedy_rounding(S, r):

@@ -23,7 +23,11 @@ degrees: slivers spoil the curvature and the map) is remeshed by CGAL's isotropi
 (helper.isotropic_remesh: vertices on the reference mesh, boundary kept on its boundary) to edges of panel_size / 3, or for a badly shaped but
 fine input to its own resolution (the edge of an equilateral triangle of its mean area, at
 least panel_size / 10); the measures say so (input_remeshed, input_remesh_edge,
-input_remesh_reason). Parameterisation: integer_grid_map with the direction rows of the MIQ
+input_remesh_reason). Creases of the input (sspq_workbench.mesh.crease_edges: a cross vault's
+groins) are kept sharp by the reference surface and laid on integer iso-lines of the map;
+the field and the map are made on the same fine mesh on the interpolant that rounds them
+(reference.rounded_V: its directions are defined across the crease), and the panel corners
+placed at the same points of the sharp reference. Parameterisation: integer_grid_map with the direction rows of the MIQ
 energy weighted direction_weight (default DIRECTION_WEIGHT) times the spacing rows; when its
 remaining folds make the panels non-manifold or cover more than 0.1% of the triangles (coarse
 panels, cones about a panel apart, a fast-turning field), again with weight 1 (plain MIQ),
@@ -183,10 +187,16 @@ def _reference_to_user(reference, frame, V, F):
     user's frame and unit, on the input's own vertices and faces."""
     if reference.levels:
         fine_V, fine_F = frame.to_user(reference.V), reference.F
+        rounded_V = frame.to_user(reference.rounded_V)
     else:
-        fine_V, fine_F = V, F
+        fine_V, fine_F, rounded_V = V, F, V
+    order = frame.vertex_order
+    creases = np.sort(order[reference.creases], axis=1)
+    creases = creases[np.lexsort((creases[:, 1], creases[:, 0]))]
     return ReferenceSurface(fine_V, fine_F, V, F, reference.levels,
-                            np.sort(frame.vertex_order[reference.corners]), reference.surface)
+                            np.sort(order[reference.corners]), reference.surface, creases,
+                            reference.fine_creases if reference.levels else creases,
+                            rounded_V)
 
 
 def _user_ids(message, frame, origin=None):
@@ -358,7 +368,7 @@ def remesh(V, F=None, panel_size=None, field="conjugate", eps=DEFAULT_EPS,
                 "the mesh has details finer than 2^-30 of its extent, which the remesher's "
                 f"rounded copy of it loses: {_user_ids(str(exc), frame)}") from None
         reference = reference_surface(frame.V, frame.F, h, surface)
-        V1, F1 = reference.V, reference.F
+        V1, F1 = reference.rounded_V, reference.F
         # origin: per face of the map mesh, the input face it lies on
         origin = parent_faces(len(F0), reference.levels, len(F1)) if reference.levels else None
         if reference.levels:
@@ -378,6 +388,9 @@ def remesh(V, F=None, panel_size=None, field="conjugate", eps=DEFAULT_EPS,
                     f"{exc}; choose a larger panel size or give a finer mesh") from None
             across = _made_mesh_topology(
                 V1, F1, f"the input remeshed to edges of {target_edge * frame.scale:g}")
+        # The input's creases lie on integer iso-lines of the map where the map mesh is the
+        # reference's (a remeshed map mesh has no edges along them).
+        map_creases = reference.fine_creases if target_edge is None else None
         timings["refine"] = time.perf_counter() - t0
 
         progress.stage("field")
@@ -417,7 +430,7 @@ def remesh(V, F=None, panel_size=None, field="conjugate", eps=DEFAULT_EPS,
             t = time.perf_counter()
             grid = _naming_user_faces(frame, origin, lambda: integer_grid_map(
                 V1, F1, u, v, cut, h, acceptable_flips=int(MAX_FOLDED_SHARE * len(F1)),
-                direction_weight=weight, progress=progress))
+                direction_weight=weight, creases=map_creases, progress=progress))
             timings["parameterisation"] += time.perf_counter() - t
             progress.stage("extraction")
             t = time.perf_counter()
@@ -445,6 +458,12 @@ def remesh(V, F=None, panel_size=None, field="conjugate", eps=DEFAULT_EPS,
             V1, F1 = V0, F0
             face, barycentric = frame.face_rows_to_user(face, barycentric)
             corners = np.einsum("ij,ijk->ik", barycentric, V0[F0[face]])
+        elif map_creases is not None and len(map_creases) and reference.levels:
+            # The map was made on the surface with the creases rounded: the corners go to
+            # the same place on the reference, which keeps them sharp.
+            corners = frame.to_user(np.einsum("ij,ijk->ik", barycentric,
+                                              reference.V[F1[face]]))
+            V1 = frame.to_user(V1)
         else:
             V1, corners = frame.to_user(V1), frame.to_user(quads.V)
         quads = PolygonMesh(corners, quads.start, quads.index)
