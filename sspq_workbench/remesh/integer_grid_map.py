@@ -49,9 +49,8 @@ Factorisation times and flip counts on the samples: docs/benchmarks/remesh.md, D
 Units: h and V in model units; (s, t) in panels (dimensionless).
 """
 
-from dataclasses import dataclass
-
 import math
+from dataclasses import dataclass
 
 import numpy as np
 import scipy.linalg
@@ -505,56 +504,56 @@ def integer_grid_map(V, F, u, v, cut: CutGraph, panel_size, flip_rounds=10,
 
 def _crease_rows(V, F, u, v, cut, creases, area, k):
     """Rows that put each crease edge on an iso-line, and the sectors whose values are made
-    integers so that those iso-lines are integer ones: ((c, 2 k) sparse rows over the sector
-    columns, sector indices). Per crease edge (i, j) and face f beside it, in f's chart: the
-    parameter that the field keeps constant along the edge (s where the edge runs closer to
-    the combed v, t where closer to the combed u) takes the same value at both ends; the row is that difference
-    times sqrt(CREASE_WEIGHT A_f) / |e|, a gradient row as heavy as CREASE_WEIGHT spacing
-    rows. One vertex per connected set of crease edges (its vertex with the most crease
-    edges, then the lowest index) is an integer variable, like a cone: with the crease rows
-    its iso-line values are integers along the whole set. Faces at a cone get no crease row
-    (the field turns there; the cone is an integer point already). Returns (rows, face of each row,
-    anchor sectors); the rows are scaled by the square root of their face's repair weight
-    as the face's own rows are."""
-    empty = sp.csr_matrix((0, 2 * k)), np.empty(0, dtype=np.int64), np.empty(0, dtype=np.int64)
+    integers so that those iso-lines are integer ones. Per crease edge (i, j) and a face f
+    beside it, in f's chart: the parameter that the field keeps constant along the edge (s
+    where the edge runs closer to the combed v, t where closer to the combed u) takes the
+    same value at both ends; the row is that difference times sqrt(CREASE_WEIGHT A_f) / |e|,
+    a gradient row as heavy as CREASE_WEIGHT spacing rows. Faces at a cone get no crease row
+    (the field turns there; the cone is an integer point already). One vertex per connected
+    set of crease edges (its vertex with the most crease edges, then the lowest index) is an
+    integer variable, like a cone: with the crease rows its iso-line values are integers
+    along the whole set. Returns ((c, 2 k) sparse rows over the sector columns, the face of
+    each row, the anchor sectors); the rows are scaled by the square root of their face's
+    repair weight, as the face's own rows are."""
+    none = np.empty(0, dtype=np.int64)
     if creases is None or len(creases) == 0:
-        return empty
+        return sp.csr_matrix((0, 2 * k)), none, none
     creases = np.sort(np.asarray(creases, dtype=np.int64), axis=1)
     base = len(V) + 1
-    wanted = set((creases[:, 0] * base + creases[:, 1]).tolist())
-    rows, cols, vals, ends = [], [], [], []
-    for f in range(len(F)):
-        for c in range(3):
-            a, b = int(F[f, c]), int(F[f, (c + 1) % 3])
-            key = min(a, b) * base + max(a, b)
-            if key not in wanted or cut.singular[F[f]].any():
-                continue
-            wanted.discard(key)    # one face per edge
-            e = V[b] - V[a]
-            length = float(np.linalg.norm(e))
-            # s is constant along the combed v (u and v trade places on odd turns)
-            comp = int(abs(e @ v[f]) >= abs(e @ u[f])) ^ int(cut.turns[f] % 2) ^ 1
-            weight = math.sqrt(CREASE_WEIGHT * area[f]) / length
-            r = len(rows) // 2
-            rows += [r, r]
-            cols += [2 * cut.sector[f, (c + 1) % 3] + comp, 2 * cut.sector[f, c] + comp]
-            vals += [weight, -weight]
-            ends.append((a, b, cut.sector[f, c], cut.sector[f, (c + 1) % 3], f))
-    if not ends:
-        return empty
-    C = sp.csr_matrix((vals, (rows, cols)), shape=(len(ends), 2 * k))
-    ends = np.array(ends, dtype=np.int64)
+    F = np.asarray(F, dtype=np.int64)
+    face = np.repeat(np.arange(len(F)), 3)
+    corner = np.tile([0, 1, 2], len(F))
+    a, b = F[face, corner], F[face, (corner + 1) % 3]
+    key = np.minimum(a, b) * base + np.maximum(a, b)
+    at_cone = cut.singular[F].any(axis=1)[face]
+    usable = np.isin(key, creases[:, 0] * base + creases[:, 1]) & ~at_cone
+    _, first = np.unique(key[usable], return_index=True)     # one face per edge
+    half = np.flatnonzero(usable)[np.sort(first)]
+    if len(half) == 0:
+        return sp.csr_matrix((0, 2 * k)), none, none
+    f, c, a, b = face[half], corner[half], a[half], b[half]
+    e = V[b] - V[a]
+    length = np.linalg.norm(e, axis=1)
+    # s is constant along the combed v (u and v trade places on odd turns)
+    along_v = np.abs(np.einsum("ij,ij->i", e, v[f])) >= np.abs(np.einsum("ij,ij->i", e, u[f]))
+    comp = (along_v.astype(np.int64) ^ (cut.turns[f] % 2) ^ 1).astype(np.int64)
+    weight = np.sqrt(CREASE_WEIGHT * area[f]) / length
+    start, end = cut.sector[f, c], cut.sector[f, (c + 1) % 3]
+    r = np.arange(len(half))
+    C = sp.csr_matrix((np.concatenate([weight, -weight]),
+                       (np.concatenate([r, r]),
+                        np.concatenate([2 * end + comp, 2 * start + comp]))),
+                      shape=(len(half), 2 * k))
     n = len(V)
-    graph = sp.coo_matrix((np.ones(len(ends)), (ends[:, 0], ends[:, 1])), shape=(n, n))
+    graph = sp.coo_matrix((np.ones(len(half)), (a, b)), shape=(n, n))
     _, label = csgraph.connected_components(graph, directed=False)
-    degree = np.bincount(ends[:, :2].ravel(), minlength=n)
-    vertex_sector = {int(x): int(s) for x, s in zip(ends[:, :2].ravel(), ends[:, 2:4].ravel())}
+    degree = np.bincount(np.concatenate([a, b]), minlength=n)
+    sector_of = dict(zip(np.concatenate([a, b]).tolist(), np.concatenate([start, end]).tolist()))
     anchors = []
-    for group in np.unique(label[ends[:, 0]]):
-        members = np.unique(ends[:, :2][label[ends[:, 0]] == group])
-        best = members[np.lexsort((members, -degree[members]))[0]]
-        anchors.append(vertex_sector[int(best)])
-    return C, ends[:, 4], np.array(anchors, dtype=np.int64)
+    for group in np.unique(label[a]):
+        members = np.unique(np.concatenate([a, b])[np.concatenate([label[a], label[b]]) == group])
+        anchors.append(sector_of[int(members[np.lexsort((members, -degree[members]))[0]])])
+    return C, f, np.array(anchors, dtype=np.int64)
 
 
 def _greedy_rounding(S, r):
