@@ -507,14 +507,12 @@ py::dict extract_quad_mesh(const py::array& V_in, const py::array& F_in,
 // --- Planarisation and panel measures (issue 5) ---
 
 py::dict planarize(const py::array& V_in, const py::array& start, const py::array& index,
-                   const py::array& reference_V, const py::array& reference_F,
-                   double tolerance, int max_iterations, double planarity_weight,
-                   double closeness_weight, double boundary_weight, double fairness_weight,
-                   double position_weight, int history, double distance_slack,
-                   double boundary_slack, const py::object& progress,
+                   const ReferenceSurface& reference, double tolerance, int max_iterations,
+                   double planarity_weight, double closeness_weight, double boundary_weight,
+                   double fairness_weight, double position_weight, int history,
+                   double distance_slack, double boundary_slack, const py::object& progress,
                    double progress_interval) {
   const PolygonMesh mesh = polygon_mesh_from(V_in, start, index);
-  const TriangleArrays reference_mesh = triangles_from(reference_V, reference_F);
   const PlanarizeParameters parameters{tolerance,       max_iterations,  planarity_weight,
                                        closeness_weight, boundary_weight, fairness_weight,
                                        position_weight, history,         distance_slack,
@@ -524,7 +522,6 @@ py::dict planarize(const py::array& V_in, const py::array& start, const py::arra
   reporter.run([&](const Progress& p) {
     py::gil_scoped_release release;
     p.report(0.0);
-    const ReferenceSurface reference(reference_mesh.V, reference_mesh.F);
     result = planarize_quad_mesh(mesh, reference, parameters, p);
     p.finish();
   });
@@ -588,26 +585,31 @@ py::tuple vertex_rings(const py::array& V_in, const py::array& start, const py::
                         bool_array_of(rings.on_boundary));
 }
 
-py::tuple reference_distances(const py::array& points_in, const py::array& reference_V,
-                              const py::array& reference_F) {
+// The trees of a reference surface (V, F), built without the GIL.
+std::unique_ptr<ReferenceSurface> reference_tree_of(const py::array& V_in, const py::array& F_in) {
+  const TriangleArrays reference_mesh = triangles_from(V_in, F_in);
+  py::gil_scoped_release release;
+  return std::make_unique<ReferenceSurface>(reference_mesh.V, reference_mesh.F);
+}
+
+py::tuple distances_with(const ReferenceSurface& reference, const py::array& points_in) {
   const Vertices P = vertices_from(points_in);
   for (Eigen::Index i = 0; i < P.rows(); ++i)
     if (!P.row(i).allFinite())
       throw InvalidMeshError("point " + std::to_string(i) + " has a NaN or infinite coordinate");
-  const TriangleArrays reference_mesh = triangles_from(reference_V, reference_F);
-  Scalars to_surface(P.rows()), to_boundary(P.rows());
+  Scalars to_surface, to_boundary;
   {
     py::gil_scoped_release release;
-    const ReferenceSurface reference(reference_mesh.V, reference_mesh.F);
     to_surface = distances_to_surface(reference, P);
-    for (Eigen::Index i = 0; i < P.rows(); ++i) {
-      const Eigen::Vector3d p = P.row(i).transpose();
-      to_boundary(i) = (reference.closest_boundary_point(p) - p).norm();
-    }
+    to_boundary = distances_to_boundary(reference, P);
   }
   return py::make_tuple(to_surface, to_boundary);
 }
 
+py::tuple reference_distances(const py::array& points_in, const py::array& reference_V,
+                              const py::array& reference_F) {
+  return distances_with(*reference_tree_of(reference_V, reference_F), points_in);
+}
 
 // The functions of a polygon mesh alone take the same three arguments.
 template <class Function>
@@ -773,19 +775,32 @@ PYBIND11_MODULE(_sspq, m) {
         "dropped from the faces. Returns a dict: V (k, 3), faces as start (faces + 1) and "
         "index (CSR, counter-clockwise), per vertex face (k,) and barycentric (k, 3) on the "
         "input triangles and on_boundary (k,) bool, dropped_faces (fold-overs).");
+  py::class_<ReferenceSurface>(m, "ReferenceTree",
+                               "The closest-point trees (CGAL AABB trees of the triangles and "
+                               "of the boundary edges, with the kd-tree that starts their "
+                               "searches) of a triangle surface, built once for many queries "
+                               "and planarisations. Raises InvalidMeshError for an unusable "
+                               "mesh.")
+      .def(py::init(&reference_tree_of), py::arg("V"), py::arg("F"),
+           "From the triangle surface (V (n, 3), F (m, 3)).")
+      .def("distances", &distances_with, py::arg("points"),
+           "Distances of points (k, 3) to the surface and to its boundary edges (the surface "
+           "itself when it has none): two (k,) arrays.")
+      .def_property_readonly("triangle_count", &ReferenceSurface::triangle_count)
+      .def_property_readonly("has_boundary", &ReferenceSurface::has_boundary);
   m.def("planarize_polygon_mesh", &planarize, py::arg("V"), py::arg("start"), py::arg("index"),
-        py::arg("reference_V"), py::arg("reference_F"), py::arg("tolerance"),
-        py::arg("max_iterations"), py::arg("planarity_weight"), py::arg("closeness_weight"),
-        py::arg("boundary_weight"), py::arg("fairness_weight"),
-        py::arg("position_weight"), py::arg("history"), py::arg("distance_slack") = 0.0,
-        py::arg("boundary_slack") = 0.0, py::arg("progress") = py::none(),
-        py::arg("progress_interval") = kProgressInterval,
+        py::arg("reference"), py::arg("tolerance"), py::arg("max_iterations"),
+        py::arg("planarity_weight"), py::arg("closeness_weight"), py::arg("boundary_weight"),
+        py::arg("fairness_weight"), py::arg("position_weight"), py::arg("history"),
+        py::arg("distance_slack") = 0.0, py::arg("boundary_slack") = 0.0,
+        py::arg("progress") = py::none(), py::arg("progress_interval") = kProgressInterval,
         with_progress(
             "Planarises a polygon mesh (V, face offsets, corner indices) near the triangle "
-            "surface (reference_V, reference_F; closeness pulls only beyond distance_slack "
-            "from it, the boundary beyond boundary_slack): dict with V and, per iteration (0: the input), max_deviation, mean_distance, max_distance (length unit of V) and "
-            "planarity_weight; stop_reason ('tolerance', 'stalled': no progress at the "
-            "largest planarity weight, 'folding': the next step would have folded a face, "
+            "surface of `reference` (a ReferenceTree; closeness pulls only beyond "
+            "distance_slack from it, the boundary beyond boundary_slack): dict with V and, per "
+            "iteration (0: the input), max_deviation, mean_distance, max_distance (length unit "
+            "of V) and planarity_weight; stop_reason ('tolerance', 'stalled': no progress at "
+            "the largest planarity weight, 'folding': the next step would have folded a face, "
             "'iteration limit'); held_boundary (n,) bool: the vertices kept on the "
             "reference's boundary.")
             .c_str());
@@ -800,8 +815,9 @@ PYBIND11_MODULE(_sspq, m) {
                       "neighbour), and on_boundary (n,) bool.");
   m.def("reference_distances", &reference_distances, py::arg("points"), py::arg("reference_V"),
         py::arg("reference_F"),
-        "Distances of points (k, 3) to the triangle surface and to its boundary edges "
-        "(the surface itself when it has none): two (k,) arrays.");
+        "Distances of points (k, 3) to the triangle surface (reference_V, reference_F) and "
+        "to its boundary edges (the surface itself when it has none): two (k,) arrays; "
+        "ReferenceTree(reference_V, reference_F).distances(points).");
   py::class_<SparseCholesky>(m, "SparseCholesky",
                              "CHOLMOD factorisation of a sparse symmetric positive definite "
                              "matrix, for many solves. Raises RuntimeError when the matrix "

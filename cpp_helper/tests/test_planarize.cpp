@@ -234,6 +234,52 @@ double cylinder(double x, double) {
   return std::sqrt(radius * radius - (x - 1500) * (x - 1500));
 }
 
+TEST(ReferenceSurface, DistancesToTheSurfaceAndItsBoundary) {
+  const test::Mesh plane = reference_grid(4, 2, 2, [](double, double) { return 0.0; });
+  const ReferenceSurface surface(plane.V, plane.F);
+  EXPECT_EQ(surface.triangle_count(), plane.F.rows());
+  Vertices P(3, 3);
+  P << 0.5, 0.7, 3.0,   // above the plane: 3 from it, its boundary point (0, 0.7, 0)
+      1.0, 1.0, 0.0,    // in it: 0 from it, 1 from the boundary
+      3.0, 1.0, 0.0;    // beside it: 1 from both
+  const Scalars to_surface = distances_to_surface(surface, P);
+  const Scalars to_boundary = distances_to_boundary(surface, P);
+  EXPECT_NEAR(to_surface(0), 3.0, 1e-12);
+  EXPECT_NEAR(to_boundary(0), std::sqrt(0.25 + 9.0), 1e-12);
+  EXPECT_NEAR(to_surface(1), 0.0, 1e-12);
+  EXPECT_NEAR(to_boundary(1), 1.0, 1e-12);
+  EXPECT_NEAR(to_surface(2), 1.0, 1e-12);
+  EXPECT_NEAR(to_boundary(2), 1.0, 1e-12);
+  const test::Mesh sphere = test::icosphere(2, 1.0);
+  const ReferenceSurface closed(sphere.V, sphere.F);
+  EXPECT_NEAR(distances_to_boundary(closed, P)(0), distances_to_surface(closed, P)(0), 1e-15);
+}
+
+// A surface's trees keep no state between uses: planarisations in turn with one surface
+// (two tolerances, then the first again) end where each ends with a surface of its own.
+TEST(ReferenceSurface, OneSurfaceServesManyPlanarisations) {
+  PolygonMesh mesh = quad_grid(15, 10, 3000, 2000, cylinder);
+  const VertexRings rings = polygon_vertex_rings(mesh);
+  std::mt19937 random(5);
+  std::uniform_real_distribution<double> noise(-2.0, 2.0);
+  for (Eigen::Index v = 0; v < mesh.V.rows(); ++v)
+    if (!rings.on_boundary[v]) mesh.V(v, 2) += noise(random);
+  const test::Mesh surface = reference_grid(60, 3000, 2000, cylinder);
+  const ReferenceSurface shared(surface.V, surface.F);
+  for (const double tolerance : {0.5, 0.1, 0.5}) {
+    PlanarizeParameters parameters;
+    parameters.tolerance = tolerance;
+    const ReferenceSurface own(surface.V, surface.F);
+    const PlanarizeResult with_shared = planarize_quad_mesh(mesh, shared, parameters);
+    const PlanarizeResult with_own = planarize_quad_mesh(mesh, own, parameters);
+    ASSERT_EQ(with_shared.history.size(), with_own.history.size()) << tolerance;
+    EXPECT_LT((with_shared.V - with_own.V).cwiseAbs().maxCoeff(), 1e-9) << tolerance;
+    EXPECT_EQ(with_shared.stop, PlanarizeStop::tolerance) << tolerance;
+    const Scalars distance = distances_to_surface(shared, with_shared.V);
+    EXPECT_NEAR(distance.maxCoeff(), with_shared.history.back().max_distance, 1e-9) << tolerance;
+  }
+}
+
 TEST(PlanarizeQuadMesh, PerturbedPlanarGridReachesTolerance) {
   const auto flat = [](double, double) { return 0.0; };
   PolygonMesh mesh = quad_grid(12, 10, 1200, 1000, flat);

@@ -133,10 +133,12 @@ def fabricate(quads, reference_V, reference_F, out_dir=None, thickness=DEFAULT_T
     with progress.run(STAGES):
         progress.stage("planarize")
         clock = time.perf_counter()
-        start_distance, _ = helper.reference_distances(before.V, reference.V, reference.F)
+        tree = helper.ReferenceTree(reference.V, reference.F)  # for every query below
+        start_distance, _ = tree.distances(before.V)
         _check_on_reference(start_distance, reference.V)
         planarization = planarize(before, reference.V, reference.F, tolerance, max_iterations,
-                                  weights, split_distance, progress=progress)
+                                  weights, split_distance, progress=progress,
+                                  reference_tree=tree)
         after = planarization.mesh
         before = PolygonMesh(before.V, after.start, after.index)  # the faces split, if any
         timings["planarize"] = time.perf_counter() - clock
@@ -146,8 +148,7 @@ def fabricate(quads, reference_V, reference_F, out_dir=None, thickness=DEFAULT_T
         planes = panel_planes(after)
         cuts = panel_cuts(after, planes, gap, thickness, boundary_cut)
         outlines = cuts.blank
-        distance, boundary_distance = helper.reference_distances(after.V, reference.V,
-                                                                 reference.F)
+        distance, boundary_distance = tree.distances(after.V)
         facet_distance = (distance if np.array_equal(reference.F, reference_F) and
                           np.array_equal(reference.V, reference_V) else
                           helper.reference_distances(after.V, reference_V, reference_F)[0])

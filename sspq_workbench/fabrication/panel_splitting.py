@@ -1,6 +1,8 @@
 """Splitting panels into triangles where no planar panel can stay on the shell.
 
-    mesh, split_from = split_into_triangles(quads, faces=[103, 113], reference_V, reference_F)
+    from sspq_workbench._native import helper
+    reference = helper.ReferenceTree(reference_V, reference_F)
+    mesh, split_from = split_into_triangles(quads, faces=[103, 113], reference)
 
 Where a shell curves too sharply for the panel size (the L-shape's re-entrant corner, where
 the shell rises with unbounded slope, z ~ r^(2/3)), a planar quad cannot keep its corners
@@ -55,21 +57,18 @@ def _triangulation(P, midpoint_distance):
     return triangles
 
 
-def split_into_triangles(mesh, faces, reference_V, reference_F):
+def split_into_triangles(mesh, faces, reference):
     """The PolygonMesh `mesh` with each face in `faces` (indices of faces of four or more
     corners) cut into triangles (see the module docstring), and split_from (per face of the
-    result, the face of `mesh` it comes from). reference_V, reference_F: the shell (same
-    length unit), which the diagonals should stay close to."""
-    from .._native import helper
-
+    result, the face of `mesh` it comes from). reference: the helper's ReferenceTree of the
+    shell (same length unit), which the diagonals should stay close to."""
     polygons = mesh.faces()
     faces = sorted({int(f) for f in faces if len(polygons[f]) > 3})
     diagonals = [(f, i, j) for f in faces for i in range(len(polygons[f]))
                  for j in range(i + 2, len(polygons[f])) if (i, j) != (0, len(polygons[f]) - 1)]
     midpoints = np.array([0.5 * (mesh.V[polygons[f][i]] + mesh.V[polygons[f][j]])
                           for f, i, j in diagonals]).reshape(-1, 3)
-    distance = (helper.reference_distances(midpoints, reference_V, reference_F)[0]
-                if len(midpoints) else np.empty(0))
+    distance = reference.distances(midpoints)[0] if len(midpoints) else np.empty(0)
     by_face = {f: {} for f in faces}
     for (f, i, j), d in zip(diagonals, distance):
         by_face[f][(i, j)] = d

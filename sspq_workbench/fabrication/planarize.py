@@ -177,7 +177,8 @@ class Planarization(NamedTuple):
 
 def planarize(mesh, reference_V, reference_F, tolerance=DEFAULT_TOLERANCE,
               max_iterations=DEFAULT_MAX_ITERATIONS, weights=PlanarizeWeights(),
-              split_distance=None, distance_slack=None, boundary_slack=None, progress=None):
+              split_distance=None, distance_slack=None, boundary_slack=None, progress=None,
+              reference_tree=None):
     """Planarise the PolygonMesh `mesh` near the triangle surface (reference_V, reference_F),
     all in the same length unit (mm), until every panel deviates at most `tolerance` from
     its best-fit plane or max_iterations iterations have run; panels with a corner ending
@@ -192,10 +193,13 @@ def planarize(mesh, reference_V, reference_F, tolerance=DEFAULT_TOLERANCE,
     progress: an optional sspq_workbench.progress.Progress, told per iteration the share done
     (the largest deviation's way down to the tolerance, on a log scale) as the fraction of
     its current stage.
+    reference_tree: the helper's ReferenceTree of (reference_V, reference_F) when the caller
+    has one for other queries too (fabricate); None: one is built here, once for every
+    planarisation and distance of the split rounds.
     Raises InvalidMeshError for an unusable mesh or reference (empty, NaN, bad indices,
     non-manifold, degenerate faces), ValueError for a bad tolerance, iteration count,
-    slack or weight, TypeError for weights that are not a PlanarizeWeights or a progress that is not
-    a Progress, Cancelled when progress was cancelled (or what its reporter raised)."""
+    slack or weight or a reference_tree of another surface, TypeError for weights that are
+    not a PlanarizeWeights or a progress that is not a Progress, Cancelled when progress was cancelled (or what its reporter raised)."""
     if not isinstance(mesh, PolygonMesh):
         raise TypeError(f"mesh must be a PolygonMesh, got {type(mesh).__name__}")
     if not isinstance(weights, PlanarizeWeights):
@@ -217,12 +221,17 @@ def planarize(mesh, reference_V, reference_F, tolerance=DEFAULT_TOLERANCE,
     boundary_slack = check_length(distance_slack if boundary_slack is None else boundary_slack,
                                   "boundary_slack")
     from .._native import helper
+    if reference_tree is None:
+        reference_tree = helper.ReferenceTree(reference_V, reference_F)
+    elif reference_tree.triangle_count != len(reference_F):
+        raise ValueError("reference_tree was not made from this reference (its triangle count "
+                         f"is {reference_tree.triangle_count}, not {len(reference_F)})")
     split_from = np.arange(mesh.face_count)
     split_reasons = {}
     with reporting(progress) as report:
         for split_round in range(SPLIT_ROUNDS + 1):
             out = helper.planarize_polygon_mesh(
-                mesh.V, mesh.start, mesh.index, reference_V, reference_F, tolerance,
+                mesh.V, mesh.start, mesh.index, reference_tree, tolerance,
                 int(max_iterations), weights.planarity, weights.closeness, weights.boundary,
                 weights.fairness, weights.position, weights.history, float(distance_slack),
                 float(boundary_slack), progress=report)
@@ -231,8 +240,7 @@ def planarize(mesh, reference_V, reference_F, tolerance=DEFAULT_TOLERANCE,
                            helper.polygon_planes(out["V"], mesh.start, mesh.index)[2] > tolerance)
             if split_distance == np.inf or split_round == SPLIT_ROUNDS:
                 break
-            distance, to_boundary = helper.reference_distances(out["V"], reference_V,
-                                                               reference_F)
+            distance, to_boundary = reference_tree.distances(out["V"])
             far = (distance > split_distance) | (out["held_boundary"] &
                                                  (to_boundary > split_distance))
             crossing = _crossing_faces(PolygonMesh(out["V"], mesh.start, mesh.index))
@@ -248,7 +256,7 @@ def planarize(mesh, reference_V, reference_F, tolerance=DEFAULT_TOLERANCE,
                 split_reasons[int(split_from[f])] = "crossing"
             for f in far:
                 split_reasons[int(split_from[f])] = "distance"
-            mesh, origin = split_into_triangles(mesh, to_split, reference_V, reference_F)
+            mesh, origin = split_into_triangles(mesh, to_split, reference_tree)
             split_from = split_from[origin]
     after = PolygonMesh(out["V"], mesh.start, mesh.index)
     return Planarization(after,

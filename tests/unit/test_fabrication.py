@@ -344,14 +344,17 @@ def test_a_quad_is_split_along_the_diagonal_on_the_surface():
     from sspq_workbench.fabrication.panel_splitting import split_into_triangles
     V = np.array([[0.0, 0, 0], [1000, 0, 100], [1000, 1000, 0], [0, 1000, 100]])
     quad = sspq.PolygonMesh.from_faces(V, [[0, 1, 2, 3]])
-    mesh, split_from = split_into_triangles(quad, [0], V, np.array([[0, 1, 2], [0, 2, 3]]))
+    folded = helper.ReferenceTree(V, np.array([[0, 1, 2], [0, 2, 3]]))
+    mesh, split_from = split_into_triangles(quad, [0], folded)
     assert mesh.faces() == [[0, 1, 2], [0, 2, 3]]
     np.testing.assert_array_equal(split_from, [0, 0])
-    mesh, _ = split_into_triangles(quad, [0], V, np.array([[0, 1, 3], [1, 2, 3]]))
+    mesh, _ = split_into_triangles(quad, [0], helper.ReferenceTree(V, np.array([[0, 1, 3],
+                                                                                 [1, 2, 3]])))
     assert sorted(map(sorted, mesh.faces())) == [[0, 1, 3], [1, 2, 3]]
     L = np.array([[0.0, 0, 0], [2, 0, 0], [2, 1, 0], [1, 1, 0], [1, 2, 0], [0, 2, 0]]) * 1000
     hexagon = sspq.PolygonMesh.from_faces(L, [[0, 1, 2, 3, 4, 5]])
-    mesh, split_from = split_into_triangles(hexagon, [0], L, np.array([[0, 1, 2], [0, 2, 5]]))
+    mesh, split_from = split_into_triangles(hexagon, [0], helper.ReferenceTree(
+        L, np.array([[0, 1, 2], [0, 2, 5]])))
     assert len(mesh.faces()) == 4 and list(split_from) == [0, 0, 0, 0]
     assert mesh.areas().sum() == pytest.approx(3e6)       # the L's area: no triangle outside
     assert np.all(mesh.vector_areas()[:, 2] > 0)         # all oriented like the polygon
@@ -382,6 +385,18 @@ def test_a_bad_slack_is_a_clear_error(slack, value):
     V, F = grid_triangles(4, 400, 400)
     with pytest.raises(ValueError, match=f"{slack} must be a length in mm >= 0"):
         planarize(grid, V, F, **{slack: value})
+
+
+def test_a_given_reference_tree_gives_the_same_planarisation():
+    grid = perturb(quad_grid(6, 6, 1200, 1200), 3.0, seed=5)
+    V, F = grid_triangles(12, 1200, 1200)
+    own = planarize(grid, V, F, tolerance=0.5)
+    given = planarize(grid, V, F, tolerance=0.5, reference_tree=helper.ReferenceTree(V, F))
+    assert given.iterations == own.iterations
+    np.testing.assert_allclose(given.mesh.V, own.mesh.V, rtol=0, atol=1e-9)
+    coarse = helper.ReferenceTree(*grid_triangles(6, 1200, 1200))
+    with pytest.raises(ValueError, match=f"triangle count is {coarse.triangle_count}, not {len(F)}"):
+        planarize(grid, V, F, reference_tree=coarse)
 
 
 # --- panel outlines ------------------------------------------------------------------------

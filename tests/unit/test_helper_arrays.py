@@ -162,9 +162,9 @@ def test_planarize_a_grid_on_a_sphere():
     _, _, before = helper.polygon_planes(V, start, index)
     assert before.max() > 1e-3      # the grid's squares are not planar on the sphere
     w = PlanarizeWeights()
-    out = helper.planarize_polygon_mesh(V, start, index, V, F, 1e-4, 200, w.planarity,
-                                        w.closeness, w.boundary, w.fairness, w.position,
-                                        w.history)
+    out = helper.planarize_polygon_mesh(V, start, index, helper.ReferenceTree(V, F), 1e-4, 200,
+                                        w.planarity, w.closeness, w.boundary, w.fairness,
+                                        w.position, w.history)
     assert out["V"].shape == V.shape and out["held_boundary"].dtype == np.bool_
     _, normal, after = helper.polygon_planes(out["V"], start, index)
     assert out["stop_reason"] == "tolerance" and after.max() <= 1e-4
@@ -193,10 +193,18 @@ def test_planes_measures_and_rings_of_a_flat_grid():
 def test_reference_distances_to_a_plane():
     V, _, F = grid()
     points = np.array([[3.0, 3.0, 0.25], [1.0, 2.0, -2.0]])
-    to_surface, to_boundary = helper.reference_distances(points, V, F)
-    np.testing.assert_allclose(to_surface, [0.25, 2.0], atol=1e-12)
-    np.testing.assert_allclose(to_boundary, [np.hypot(3.0, 0.25), np.hypot(1.0, 2.0)],
-                               atol=1e-12)
+    tree = helper.ReferenceTree(V, F)
+    assert tree.triangle_count == len(F) and tree.has_boundary
+    # One tree serves any number of queries; reference_distances builds one per call.
+    for to_surface, to_boundary in (helper.reference_distances(points, V, F),
+                                    tree.distances(points), tree.distances(points)):
+        np.testing.assert_allclose(to_surface, [0.25, 2.0], atol=1e-12)
+        np.testing.assert_allclose(to_boundary, [np.hypot(3.0, 0.25), np.hypot(1.0, 2.0)],
+                                   atol=1e-12)
+    with pytest.raises(InvalidMeshError, match="point 1"):
+        tree.distances(np.array([[0.0, 0, 0], [np.nan, 0, 0]]))
+    with pytest.raises(InvalidMeshError):
+        helper.ReferenceTree(V, F + len(V))
 
 
 def test_isotropic_remesh_keeps_the_plane_and_the_boundary():

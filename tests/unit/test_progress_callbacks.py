@@ -36,8 +36,9 @@ def cross_field(dome, **options):
 
 def planarize_polygons(panels, **options):
     quads, V, F = panels
-    return helper.planarize_polygon_mesh(quads.V, quads.start, quads.index, V, F, 0.5, 1000,
-                                         100.0, 1.0, 1000.0, 0.01, 0.1, 5, **options)
+    return helper.planarize_polygon_mesh(quads.V, quads.start, quads.index,
+                                         helper.ReferenceTree(V, F), 0.5, 1000, 100.0, 1.0,
+                                         1000.0, 0.01, 0.1, 5, **options)
 
 
 class Recorder:

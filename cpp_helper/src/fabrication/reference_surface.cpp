@@ -81,17 +81,35 @@ int ReferenceSurface::closest_face(const Eigen::Vector3d& p) const {
 
 bool ReferenceSurface::has_boundary() const { return !trees_->segments.empty(); }
 
-Scalars distances_to_surface(const ReferenceSurface& surface, const Vertices& P) {
+Eigen::Index ReferenceSurface::triangle_count() const {
+  return static_cast<Eigen::Index>(trees_->triangles.size());
+}
+
+namespace {
+
+// |closest(p) - p| for each row p of P, in parallel.
+template <class Closest>
+Scalars distances(const Vertices& P, const Closest& closest) {
   Scalars distance(P.rows());
   ParallelExceptions errors;
 #pragma omp parallel for schedule(static)
   for (Eigen::Index i = 0; i < P.rows(); ++i)
     errors.run([&] {
       const Eigen::Vector3d p = P.row(i).transpose();
-      distance(i) = (surface.closest_point(p) - p).norm();
+      distance(i) = (closest(p) - p).norm();
     });
   errors.rethrow();
   return distance;
+}
+
+}  // namespace
+
+Scalars distances_to_surface(const ReferenceSurface& surface, const Vertices& P) {
+  return distances(P, [&](const Eigen::Vector3d& p) { return surface.closest_point(p); });
+}
+
+Scalars distances_to_boundary(const ReferenceSurface& surface, const Vertices& P) {
+  return distances(P, [&](const Eigen::Vector3d& p) { return surface.closest_boundary_point(p); });
 }
 
 }  // namespace sspq

@@ -8,6 +8,9 @@
 // to a nearby p: the tree search starts from the distance to the hint instead of searching
 // for a start point first).
 // A closed surface has no boundary: closest_boundary_point then returns closest_point.
+// Built once, it serves any number of queries and planarisations (the Python binding
+// sspq_workbench._sspq.ReferenceTree keeps one across helper calls: building the trees of a
+// 200k-triangle surface takes about 0.25 s, as long as a few planariser iterations).
 #pragma once
 #include <memory>
 
@@ -27,13 +30,16 @@ class ReferenceSurface {
   Eigen::Vector3d closest_boundary_point(const Eigen::Vector3d& p) const;
   int closest_face(const Eigen::Vector3d& p) const;
   bool has_boundary() const;
+  Eigen::Index triangle_count() const;
 
  private:
   struct Trees;
   std::unique_ptr<Trees> trees_;
 };
 
-// Distances (L) from each row of P to the surface.
+// Distances (L) from each row of P to the surface, and to its boundary edges (to the surface
+// itself when it has none).
 Scalars distances_to_surface(const ReferenceSurface& surface, const Vertices& P);
+Scalars distances_to_boundary(const ReferenceSurface& surface, const Vertices& P);
 
 }  // namespace sspq
