@@ -102,9 +102,12 @@ def overlap_depths(halfspaces, offsets, pairs, bisector, node, reach, interior):
         points, shift = _vertices(planes, bound, triples)
         tolerance = ROUNDING * size[:, None]
         feasible, on_box = _inside(planes, bound, points, tolerance)
-        # the vertices with every half-space moved `interior` inwards
-        inner, _ = _inside(planes, bound - interior, points - interior * shift, tolerance)
-        overlapping[s:s + PAIRS_PER_BATCH] = inner.any(axis=1)
+        # the vertices with every half-space moved `interior` inwards, of the pairs whose
+        # intersection has a point at all (the shrunk one lies inside it)
+        met = feasible.any(axis=1)
+        inner, _ = _inside(planes[met], bound[met] - interior,
+                           points[met] - interior * shift[met], tolerance[met])
+        overlapping[s:s + PAIRS_PER_BATCH][met] = inner.any(axis=1)
         for corner in (a, c):
             value = np.einsum("ptk,pk->pt", points, bisector[corner])
             value = np.where(feasible, value, -np.inf).max(axis=1)

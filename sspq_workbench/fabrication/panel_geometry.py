@@ -433,11 +433,11 @@ def _cut_normals(t, within, normal):
 
 
 def _check_simple(mesh, planes, names):
-    crossed = []
+    outlines = []
     for f, (a, b) in enumerate(zip(mesh.start[:-1], mesh.start[1:])):
         P = mesh.V[mesh.index[a:b]] - planes.origin[f]
-        if not is_simple_polygon(np.c_[P @ planes.e1[f], P @ planes.e2[f]]):
-            crossed.append(names[f])
+        outlines.append(np.c_[P @ planes.e1[f], P @ planes.e2[f]])
+    crossed = [names[f] for f in np.flatnonzero(~simple_polygons(outlines))]
     if crossed:
         raise InvalidMeshError(
             f"{len(crossed)} panels cross themselves when laid into their planes ("
@@ -472,7 +472,7 @@ def _panel_faces(planes, f, m, point, gap, thickness, name, lengths, inset=None)
             polygons = None
             break
         del active[i]
-    if polygons is None or not all(is_simple_polygon(p) for p in polygons):
+    if polygons is None or not simple_polygons(polygons).all():
         raise ValueError(f"a joint gap of {gap:g} mm is too large for panel {name}: its "
                          f"outline would vanish (its shortest edge is {lengths.min():.1f} mm)")
     return np.array(active), polygons
@@ -480,25 +480,45 @@ def _panel_faces(planes, f, m, point, gap, thickness, name, lengths, inset=None)
 
 def _meet_lines(base, u, active):
     """Corners of the polygon of the lines (base[i], u[i]), i in `active`: corner j where
-    line active[j - 1] meets line active[j]."""
-    return np.array([_meet(base[a], u[a], base[b], u[b])
-                     for a, b in zip(active[-1:] + active[:-1], active)])
+    line active[j - 1] meets line active[j] (the second line's base point where the two are
+    parallel: the two edges continue each other)."""
+    this = np.asarray(active)
+    previous = np.roll(this, 1)
+    pa, a, pb, b = base[previous], u[previous], base[this], u[this]
+    cross = a[:, 0] * b[:, 1] - a[:, 1] * b[:, 0]
+    parallel = np.abs(cross) < 1e-9
+    d = pb - pa
+    along = (d[:, 0] * b[:, 1] - d[:, 1] * b[:, 0]) / np.where(parallel, 1.0, cross)
+    return np.where(parallel[:, None], pb, pa + along[:, None] * a)
 
 
 def is_simple_polygon(outline):
     """True if no two non-neighbouring edges of the closed (k, 2) outline meet and it turns
     counter-clockwise."""
-    a = outline
-    following, i, j = _edge_pairs(len(outline))
-    b = a[following]
+    return bool(simple_polygons([outline])[0])
 
-    def side(p, q, r):
-        return (q[..., 0] - p[..., 0]) * (r[..., 1] - p[..., 1]) - \
-               (q[..., 1] - p[..., 1]) * (r[..., 0] - p[..., 0])
 
-    crosses = ((side(a[i], b[i], a[j]) * side(a[i], b[i], b[j]) <= 0) &
-               (side(a[j], b[j], a[i]) * side(a[j], b[j], b[i]) <= 0))
-    return not crosses.any() and polygon_area(outline) > 0
+def simple_polygons(outlines):
+    """(len(outlines),) bool: is_simple_polygon of each closed (k, 2) outline of the sequence,
+    tested together per corner count (thousands of panels in a few array operations)."""
+    simple = np.zeros(len(outlines), dtype=bool)
+    counts = np.array([len(o) for o in outlines], dtype=int)
+    for k in np.unique(counts):
+        which = np.flatnonzero(counts == k)
+        a = np.stack([np.asarray(outlines[w], dtype=float) for w in which])   # (g, k, 2)
+        following, i, j = _edge_pairs(int(k))
+        b = a[:, following]
+
+        def side(p, q, r):
+            return (q[..., 0] - p[..., 0]) * (r[..., 1] - p[..., 1]) - \
+                   (q[..., 1] - p[..., 1]) * (r[..., 0] - p[..., 0])
+
+        ai, bi, aj, bj = a[:, i], b[:, i], a[:, j], b[:, j]
+        crosses = ((side(ai, bi, aj) * side(ai, bi, bj) <= 0) &
+                   (side(aj, bj, ai) * side(aj, bj, bi) <= 0)).any(axis=1)
+        twice_area = (a[..., 0] * b[..., 1]).sum(axis=1) - (a[..., 1] * b[..., 0]).sum(axis=1)
+        simple[which] = ~crosses & (twice_area > 0)
+    return simple
 
 
 @functools.lru_cache(maxsize=None)
@@ -526,13 +546,3 @@ def edge_lengths(points):
 def check_gap(gap):
     """gap as a float; ValueError unless it is a finite length >= 0 (mm)."""
     return check_length(gap, "the joint gap")
-
-
-def _meet(pa, a, pb, b):
-    """Where the line through pa along a meets the line through pb along b (pb if they are
-    parallel: the two edges continue each other)."""
-    cross = a[0] * b[1] - a[1] * b[0]
-    if abs(cross) < 1e-9:
-        return pb
-    d = pb - pa
-    return pa + (d[0] * b[1] - d[1] * b[0]) / cross * a

@@ -270,19 +270,18 @@ def _crossing_faces(mesh):
     """The faces of four or more corners whose outline, laid into their best-fit plane,
     crosses itself (no glass panel has such an outline)."""
     from .._native import helper
-    from .panel_geometry import is_simple_polygon
+    from .panel_geometry import simple_polygons
     centroid, normal, _ = helper.polygon_planes(mesh.V, mesh.start, mesh.index)
     faces = np.flatnonzero(mesh.corner_counts() > 3)
     n = normal[faces]
     e1 = np.cross(n, np.where((np.abs(n[:, 0]) < 0.9)[:, None], [1.0, 0, 0], [0, 1.0, 0]))
     e1 /= np.linalg.norm(e1, axis=1)[:, None]
     e2 = np.cross(n, e1)
-    crossing = []
+    outlines = []
     for f, u, w, o in zip(faces, e1, e2, centroid[faces]):
         P = mesh.V[mesh.index[mesh.start[f]:mesh.start[f + 1]]] - o
-        if not is_simple_polygon(np.stack([P @ u, P @ w], axis=1)):
-            crossing.append(f)
-    return np.asarray(crossing, dtype=int)
+        outlines.append(np.stack([P @ u, P @ w], axis=1))
+    return faces[~simple_polygons(outlines)].astype(int)
 
 
 def _faces_to_split(mesh, far):

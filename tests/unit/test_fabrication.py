@@ -23,8 +23,10 @@ from sspq_workbench.errors import FreeCADMissingError, InvalidMeshError
 from sspq_workbench.fabrication.fabrication import fabricate
 from sspq_workbench.fabrication.freecad_import import freecad_modules
 from sspq_workbench.fabrication.joint_table import joint_table
-from sspq_workbench.fabrication.panel_geometry import (panel_cuts, panel_names, panel_outlines,
-                                                       panel_planes, polygon_area)
+from sspq_workbench.fabrication.panel_geometry import (is_simple_polygon, panel_cuts,
+                                                       panel_names, panel_outlines,
+                                                       panel_planes, polygon_area,
+                                                       simple_polygons)
 from sspq_workbench.fabrication.planarize import PlanarizeWeights, planarize
 
 
@@ -400,6 +402,21 @@ def test_a_given_reference_tree_gives_the_same_planarisation():
 
 
 # --- panel outlines ------------------------------------------------------------------------
+
+def test_simple_polygons_are_told_apart_together_and_one_by_one():
+    square = np.array([[0.0, 0], [1, 0], [1, 1], [0, 1]])
+    outlines = [square, square[[0, 1, 3, 2]],                  # a bow tie crosses itself
+                square[::-1],                                  # clockwise
+                np.array([[0.0, 0], [2, 0], [2, 1], [1, 0.2], [0, 1]]),   # non-convex
+                np.array([[0.0, 0], [2, 0], [2, 2], [1, -1], [0, 2]]),    # edges 1-2, 3-4 cross
+                square[:3], square[[0, 2, 1]],                 # a triangle, turned over
+                np.array([[0.0, 0], [1, 0], [1, 1], [1, 1], [0, 1]])]     # repeated corner
+    expected = [True, False, False, True, False, True, False, False]
+    assert simple_polygons(outlines).tolist() == expected
+    assert [is_simple_polygon(o) for o in outlines] == expected
+    assert simple_polygons([]).shape == (0,)
+
+
 
 def test_a_sliver_narrower_than_the_gap_is_cut_flush_and_listed():
     """A 2 mm sliver beside two 800 mm panels takes no 10 mm joint: it is cut without the gap
