@@ -480,16 +480,9 @@ def _panel_faces(planes, f, m, point, gap, thickness, name, lengths, inset=None)
 
 def _meet_lines(base, u, active):
     """Corners of the polygon of the lines (base[i], u[i]), i in `active`: corner j where
-    line active[j - 1] meets line active[j] (the second line's base point where the two are
-    parallel: the two edges continue each other)."""
-    this = np.asarray(active)
-    previous = np.roll(this, 1)
-    pa, a, pb, b = base[previous], u[previous], base[this], u[this]
-    cross = a[:, 0] * b[:, 1] - a[:, 1] * b[:, 0]
-    parallel = np.abs(cross) < 1e-9
-    d = pb - pa
-    along = (d[:, 0] * b[:, 1] - d[:, 1] * b[:, 0]) / np.where(parallel, 1.0, cross)
-    return np.where(parallel[:, None], pb, pa + along[:, None] * a)
+    line active[j - 1] meets line active[j]."""
+    return np.array([_meet(base[a], u[a], base[b], u[b])
+                     for a, b in zip(active[-1:] + active[:-1], active)])
 
 
 def is_simple_polygon(outline):
@@ -546,3 +539,13 @@ def edge_lengths(points):
 def check_gap(gap):
     """gap as a float; ValueError unless it is a finite length >= 0 (mm)."""
     return check_length(gap, "the joint gap")
+
+
+def _meet(pa, a, pb, b):
+    """Where the line through pa along a meets the line through pb along b (pb if they are
+    parallel: the two edges continue each other)."""
+    cross = a[0] * b[1] - a[1] * b[0]
+    if abs(cross) < 1e-9:
+        return pb
+    d = pb - pa
+    return pa + (d[0] * b[1] - d[1] * b[0]) / cross * a
