@@ -30,12 +30,24 @@ unconstrained (Tikhonov-shifted) solution clipped to positive values, goes 0.999
 to the boundary of the box at every step (the duality gap falls about a thousandfold per
 step near the end) and takes about 4-10 steps on an exact network and 8-16 on a shell that
 cannot stand. The result is then polished: on the edges that the interior point leaves
-inside the bounds, proximal (iterated Tikhonov) least-squares steps remove what the
-stopping tolerance left of the residual, dropping the edges they push out of the box (one
-factorisation per round, at most POLISH_ROUNDS; the dropped edges are decoupled from the
-others on the same pattern rather than removed from it), so that an exact thrust network
-comes out with a relative residual of about 1e-13. Everything is computed in units of the mean edge length and the
-mean free load, so the result does not depend on the units of the input.
+inside the bounds, the least-squares problem is solved again without the barrier, which
+removes what the stopping tolerance left of the residual, dropping the edges that it
+pushes out of the box (at most POLISH_ROUNDS rounds), so that an exact thrust network
+comes out with a relative residual of about 1e-13. A round solves by conjugate gradients
+on the normal equations, preconditioned with the last factorisation (that of the last
+Newton step: near the end of the method Sigma is small on the edges inside the bounds and
+huge on the others, so it is close to the restricted A^T A), which takes a few iterations
+(4 on the 200k-face dome), one solve each, instead of a factorisation. The rule: the
+iteration stops once an iteration lowers the residual norm |A w - b| by less than 10%
+(POLISH_PROGRESS), and its result is kept if that residual is at rounding (within
+POLISH_ROUNDING of eps |(|A| |w| + |b|)|: an exact network); if it settles above that (a
+shell that cannot stand, or CG creeping where the last Newton matrix is far from the
+restricted one, as on free edges) or has not stopped after POLISH_CG_ITERATIONS, the round
+refactorises instead, the restricted matrix on the same pattern (the dropped edges
+decoupled from the others rather than removed from it), and takes proximal (iterated
+Tikhonov) steps on it, which then also precondition the later rounds. Everything
+is computed in units of the mean edge length and the mean free load, so the result does
+not depend on the units of the input.
 """
 
 from dataclasses import dataclass
@@ -61,8 +73,13 @@ MAX_ITERATIONS = 80
 MAX_STALLED_STEPS = 4         # steps without a better iterate after which it stops, counted
 STALL_ZONE = 1e3              # once the merit (1 at the tolerance) is below this
 MAX_CORRECTORS = 3            # Gondzio centrality correctors per step, at most
-POLISH_STEPS = 2              # proximal steps per factorisation of the polish
-POLISH_ROUNDS = 4             # factorisations of the polish, at most
+POLISH_ROUNDS = 4             # rounds of the polish, at most
+POLISH_PROGRESS = 0.9         # a polish round's conjugate gradients stop at an iteration that
+                              # leaves more than this fraction of the residual norm
+POLISH_CG_ITERATIONS = 10     # iterations after which a polish round refactorises instead
+POLISH_ROUNDING = 1e3         # ... as it does when they settle above this times the rounding
+                              # of |A w - b|
+POLISH_STEPS = 2              # proximal steps on such a refactorisation
 
 
 @dataclass(frozen=True)
@@ -133,6 +150,7 @@ class NormalMatrix:
     with keep (k,) bool, that of the block diagonal matrix with the kept rows and columns of
     it and the identity on the others (whose entries of y must be 0, and of the solution
     are then 0), i.e. of the fit restricted to the kept columns on the same pattern.
+    solve(y): the solve of the latest factorisation, whichever it was.
     A matrix that CHOLMOD finds not positive definite (rounding, where the diagonal spans
     many orders of magnitude over a rank-deficient A^T A) is factorised again with
     `shift` added to the diagonal, SHIFT_GROWTH times more at each of at most
@@ -195,6 +213,9 @@ class NormalMatrix:
                 step = self.shift * SHIFT_GROWTH ** retry - added
                 values[self.diagonal] += step
                 added += step
+
+    def solve(self, y):
+        return self._cholesky.solve(y)
 
 
 def bounded_least_squares(A, b, upper):
@@ -338,12 +359,14 @@ class _Box:
 
 
 def _polish(A, b, x, bound, normal):
-    """Proximal least-squares steps, (A_P^T A_P + shift I) d = A_P^T (b - A x), on the set P
-    of components the interior point leaves inside the bounds, the others put on their
-    bound. Components that the steps push out of the box are clipped and leave P, and P is
-    refactorised (at most POLISH_ROUNDS times): where the optimum is degenerate (an exact
-    network whose unloaded edges end with both x and z near 0) the interior point cannot
-    tell all of them from loaded ones. normal: the NormalMatrix of A.
+    """Least-squares steps on the set P of components the interior point leaves inside the
+    bounds, the others put on their bound: min |A (x + d) - b| over d supported on P.
+    Components that the steps push out of the box are clipped and leave P, and the problem
+    is solved again (at most POLISH_ROUNDS rounds): where the optimum is degenerate (an
+    exact network whose unloaded edges end with both x and z near 0) the interior point
+    cannot tell all of them from loaded ones. A round takes conjugate gradients
+    preconditioned with the latest factorisation of `normal` (the NormalMatrix of A), or,
+    when they do not settle at rounding, refactorises (module docstring).
     Returns the iterate with the smallest residual: a polished one, or x itself."""
     inside = bound.inside(x)
     upper = np.inf if bound.upper is None else bound.upper
@@ -353,11 +376,15 @@ def _polish(A, b, x, bound, normal):
     for _ in range(POLISH_ROUNDS):
         if not inside.any():
             break
-        solve = normal.factor(normal.shift, keep=inside)
-        for _ in range(POLISH_STEPS):
-            gradient = A.T @ (b - A @ polished)
-            gradient[~inside] = 0.0
-            polished[inside] += solve(gradient)[inside]
+        solved = restricted_least_squares(A, b, polished, inside, normal.shift, normal.solve)
+        if solved is not None:
+            polished = solved
+        else:
+            solve = normal.factor(normal.shift, keep=inside)
+            for _ in range(POLISH_STEPS):
+                gradient = A.T @ (b - A @ polished)
+                gradient[~inside] = 0.0
+                polished[inside] += solve(gradient)[inside]
         leaving = inside & ((polished < 0.0) | (polished > upper))
         polished = np.clip(polished, 0.0, upper)
         residual = np.linalg.norm(A @ polished - b)
@@ -367,6 +394,52 @@ def _polish(A, b, x, bound, normal):
             break
         inside &= ~leaving
     return best
+
+
+def restricted_least_squares(A, b, x, inside, shift, precondition):
+    """x + d for the step d (k,), zero off `inside`, that minimises
+    |A (x + d) - b|^2 + shift |d|^2, by conjugate gradients on its normal equations
+    (A_P^T A_P + shift I) d_P = A_P^T (b - A x) preconditioned with `precondition` (a solve
+    with an SPD (k, k) matrix close to A^T A + diag(Sigma)) restricted to P = inside.
+
+    A (p, k) sparse, b (p,), x (k,), inside (k,) bool, shift >= 0.
+    Stops at the first iteration that leaves more than POLISH_PROGRESS of the residual
+    norm |A (x + d) - b|, evaluated at the rounded x + d (CG lowers it at every iteration
+    in exact arithmetic), and returns the best x + d if that residual is within
+    POLISH_ROUNDING of its rounding, eps |(|A| |x| + |b|)|: the least-squares problem is then
+    solved as far as double precision goes. Returns None if it has settled above that (the
+    optimum may be there, or CG may be creeping on a poorly preconditioned system: on a
+    shell with free edges the last Newton matrix is far from the restricted one), or has
+    not settled after POLISH_CG_ITERATIONS."""
+    def preconditioned(g):
+        return np.where(inside, precondition(np.where(inside, g, 0.0)), 0.0)
+
+    best, best_norm = x, np.linalg.norm(A @ x - b)
+    rounding = np.finfo(float).eps * np.linalg.norm(abs(A) @ np.abs(x) + np.abs(b))
+    d = np.zeros(len(x))
+    gradient = A.T @ (b - A @ x)
+    gradient[~inside] = 0.0
+    s = preconditioned(gradient)
+    direction, gs = s, gradient @ s
+    for _ in range(POLISH_CG_ITERATIONS):
+        if gs <= 0.0:  # the gradient is 0: x + d is the least-squares solution
+            return best
+        Ad = A @ direction
+        alpha = gs / (Ad @ Ad + shift * (direction @ direction))
+        d += alpha * direction
+        trial = x + d
+        norm = np.linalg.norm(A @ trial - b)
+        settled = norm > POLISH_PROGRESS * best_norm
+        if norm < best_norm:
+            best, best_norm = trial, norm
+        if settled:
+            return best if best_norm <= POLISH_ROUNDING * rounding else None
+        gradient -= alpha * (A.T @ Ad + shift * direction)
+        gradient[~inside] = 0.0
+        s = preconditioned(gradient)
+        gs_next = gradient @ s
+        direction, gs = s + (gs_next / gs) * direction, gs_next
+    return None
 
 
 def equilibrium_heights(V, edges, force_density, loads, supported):
