@@ -72,6 +72,10 @@ where the job would otherwise stop). Those that stay crossed are counted (crosse
 Thin boundary triangles whose short edge joins two interior vertices (the fan of the
 singular vertex at the L-shape's re-entrant corner) are left and counted: merging two
 interior vertices turns interior quads into triangles.
+Then the trimmed polygons that no collapse makes quads (around openings smaller than a
+panel or two, whose every vertex is a corner) are cut into quads along diagonals where that
+is valid: those with 6, 8, ... corners alone, those with odd counts two at a time across an
+edge or a quad (boundary_quadrangulation; it adds edges, no vertex).
 Vertices are only removed, never moved: every remaining vertex keeps its position and its
 (face, barycentric) point on the input surface, so the mesh stays on the surface, has no
 duplicate vertices and no T-junctions, and covers what it covered up to chords of the
@@ -83,8 +87,8 @@ counter-clockwise, manifold), the target panel size h in the same unit, and opti
 Output: a SliverCleanup with the cleaned PolygonMesh, the kept vertices' face and
 barycentric rows (None if none were given), kept_vertices (old index of each new vertex),
 the numbers of collapsed (and among them, collapsed to make boundary quads) and dissolved
-vertices and of removed panels, and the slivers and the panels with short edges that are
-left.
+vertices, of removed panels and of polygons (and groups of two odd ones) cut into quads, and
+the slivers and the panels with short edges that are left.
 """
 
 import math
@@ -96,6 +100,7 @@ import numpy as np
 from ..errors import InvalidMeshError
 from ..fabrication.panel_geometry import is_simple_polygon
 from ..mesh.polygon_mesh import PolygonMesh
+from .boundary_quadrangulation import quadrangulate_boundary_polygons
 from .quad_extraction import BOUNDARY_CORNER_DEG   # turning more than this: a shell corner
 
 MIN_WIDTH_RATIO = 1.0 / 3.0   # a boundary panel narrower than this x h is a sliver
@@ -124,6 +129,8 @@ class SliverCleanup:
     collapsed_vertices: int     # vertices removed by the collapses
     dissolved_vertices: int     # vertices left with two edges, dropped from their faces
     quad_collapses: int         # of the collapsed vertices, those that made boundary quads
+    polygons_cut: int           # boundary polygons of 6, 8, ... corners cut into quads
+    groups_cut: int             # two odd polygons (and a quad between) cut into quads
     removed_faces: int          # panels that the collapses reduced to nothing
     slivers_left: int           # boundary panels still narrower than the threshold
     short_edges_left: int       # panels with an edge (a boundary end) still below min_edge
@@ -587,6 +594,12 @@ def remove_boundary_slivers(mesh, panel_size, face=None, barycentric=None,
                       "the panels are kept as the extraction made them", stacklevel=2)
         work, kept_vertices = _Mesh(mesh, COLLINEAR_RATIO * panel_size), np.arange(len(mesh.V))
         cleaned, collapsed, dissolved, quad_collapses, uncrossed = mesh, 0, 0, 0, 0
+    removed = mesh.face_count - cleaned.face_count
+    cut, polygons_cut, groups_cut = quadrangulate_boundary_polygons(cleaned, panel_size)
+    if cut is not cleaned and not _is_manifold(cut):   # its checks keep it manifold; should
+        polygons_cut = groups_cut = 0                   # they miss a case, no cut is kept
+    else:
+        cleaned = cut
     left = sum(work.is_sliver(f, min_width) for f in range(len(work.faces)))
     short_left = len(work.short_edges(min_edge))
     return SliverCleanup(
@@ -595,6 +608,7 @@ def remove_boundary_slivers(mesh, panel_size, face=None, barycentric=None,
         barycentric=None if barycentric is None else np.asarray(barycentric)[kept_vertices],
         kept_vertices=kept_vertices, collapsed_vertices=collapsed, dissolved_vertices=dissolved,
         quad_collapses=quad_collapses,
-        removed_faces=mesh.face_count - cleaned.face_count, slivers_left=int(left),
+        polygons_cut=polygons_cut, groups_cut=groups_cut, removed_faces=removed,
+        slivers_left=int(left),
         short_edges_left=short_left, crossed_fixed=uncrossed,
         crossed_left=sum(work.is_crossed(f) for f in range(len(work.faces))))

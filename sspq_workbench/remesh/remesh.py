@@ -471,6 +471,8 @@ def remesh(V, F=None, panel_size=None, field="conjugate", eps=DEFAULT_EPS,
             "dropped_faces": extracted.dropped_faces,
             "slivers_removed": cleanup.removed_faces, "slivers_left": cleanup.slivers_left,
             "boundary_quad_collapses": cleanup.quad_collapses,
+            "boundary_polygons_cut": cleanup.polygons_cut,
+            "boundary_polygon_groups_cut": cleanup.groups_cut,
             "crossed_panels_fixed": cleanup.crossed_fixed,
             "crossed_panels_left": cleanup.crossed_left,
         })
