@@ -1,8 +1,9 @@
 """Cutting the trimmed boundary polygons of a panel mesh into quads along diagonals: those with
-an even number of corners (6, 8, ...) alone, those with an odd number in pairs across an edge.
+an even number of corners (6, 8, ...) alone, those with an odd number two at a time, across an
+edge or on either side of a quad.
 
     from sspq_workbench.remesh.boundary_quadrangulation import quadrangulate_boundary_polygons
-    mesh, cut, paired = quadrangulate_boundary_polygons(mesh, panel_size=1600.0)
+    mesh, cut_alone, groups_cut = quadrangulate_boundary_polygons(mesh, panel_size=1600.0)
 
 Why: where an opening is smaller than about two panels, or a grid cell's corner is cut off by
 an opening, the extraction leaves trimmed cells of 5 to 11 corners: an opening's outline is a
@@ -12,33 +13,37 @@ so a cell keeps every opening vertex in it (on the perforated corpus shell at it
 the non-quads are"). No collapse makes them quads without cutting the opening's corners off,
 and the planariser splits most of them into 3 to 9 triangles. A polygon of 2k + 2 corners is k
 quads joined along k - 1 diagonals; two polygons of odd corner counts that share an edge are,
-without that edge, one polygon of an even count. Each quad is a smaller, flatter panel than
-the polygon it comes from, and the outline (the opening's) is kept.
+without that edge, one polygon of an even count (so are two on either side of a quad, with
+it). Each quad is a smaller, flatter panel than the polygon it comes from, and the outline (the
+opening's) is kept.
 
-Method:
+Method, in three passes, each taking its groups flattest cut first and each panel in one
+group at most:
 1. Pairs: for every edge shared by two panels with odd corner counts, at least one of them
-   with a corner on the mesh boundary, the union of the two (the edge removed; no vertex in
-   both but the edge's ends) is cut into quads as in 2; the pairs whose cut exists are taken
-   flattest cut first, each panel in one pair at most.
-2. Cuts: a polygon of 2k + 2 corners (k >= 1 for a pair, k >= 2 alone, at most MAX_CORNERS)
-   is cut into k quads whose corners are its corners, choosing among all such cuts (by
-   repeatedly cutting off four consecutive corners) the one whose most twisted quad is least
-   twisted (twist: corner distance from the least-squares plane over the largest corner
-   distance). A quad is valid if it is simple and turns like the polygon (seen along its vector
-   area), every corner turns by at least the extraction's corner angle BOUNDARY_CORNER_DEG,
-   either way (no straight corner: a quad with a corner at 180 degrees is a triangle; a
-   re-entrant corner is allowed, as on the trimmed panels around openings), it is
-   at least MIN_WIDTH_RATIO x h wide (no new sliver), no wider than MAX_SPAN_RATIO x h corner
-   to corner (or than the polygon), and no more twisted than max(QUAD_TWIST_RATIO, the twist
-   of the panels it comes from); a diagonal must be at least MIN_EDGE_RATIO x h long and not an
-   edge of the mesh already. A polygon with no valid cut is left as it is.
-No vertex is added or moved; the mesh stays manifold (each new edge is in two quads of one
-polygon).
+   with a corner on the mesh boundary, the union of the two (the edge removed; they may share
+   no other edge nor vertex) is cut into quads as below.
+2. The panels with a corner on the boundary and 6, 8, ... corners, alone.
+3. Triples: two panels with odd corner counts (one on the boundary) that each share an edge
+   with one quad, the union of the three.
+Cuts: a polygon of 2k + 2 corners (k >= 1 for a group, k >= 2 alone, at most MAX_CORNERS) is
+cut into k quads whose corners are its corners, choosing among all such cuts (by repeatedly
+cutting off four consecutive corners) the one whose most twisted quad is least twisted
+(twist: corner distance from the least-squares plane over the largest corner distance). A
+quad is valid if it is simple and turns like the polygon (seen along its vector area), every
+corner turns by at least the extraction's corner angle BOUNDARY_CORNER_DEG, either way (no
+straight corner: a quad with a corner at 180 degrees is a triangle; a re-entrant corner is
+allowed, as on the trimmed panels around openings), it is at least MIN_WIDTH_RATIO x h wide
+(no new sliver), no wider than MAX_SPAN_RATIO x h corner to corner (or than the panels it
+comes from), and no more twisted than max(QUAD_TWIST_RATIO, the twist of the panels it comes
+from); a diagonal must be at least MIN_EDGE_RATIO x h long and not an edge of the mesh
+already. A polygon with no valid cut is left as it is.
+The edges a group's union removed may be diagonals of its cut again. No vertex is added or
+moved; the mesh stays manifold (each new edge is in two quads of one polygon).
 
 Inputs: a PolygonMesh (manifold, counter-clockwise faces), the panel size h in its unit.
 Output: the PolygonMesh (the first quad of a cut polygon keeps the index of its first panel,
 the others are appended; panels merged away leave no gap: faces are renumbered in order), the
-number of panels cut alone and of pairs cut.
+number of panels cut alone and of groups (pairs and triples) cut.
 """
 
 import math
@@ -206,11 +211,11 @@ def quadrangulate_boundary_polygons(mesh, panel_size, min_width_ratio=MIN_WIDTH_
     used, appended = set(), []
 
     def place(candidates):
-        """Cut the candidate groups, flattest first, each face in one group at most; a
-        diagonal that an earlier cut has made an edge since is re-checked. Returns how
-        many were cut."""
+        """Cut the candidate groups, flattest first (then by face numbers), each face in one
+        group at most; a diagonal that an earlier cut has made an edge since is re-checked.
+        Returns how many were cut."""
         made = 0
-        for _, sources, quads, allowed in sorted(candidates, key=lambda item: item[0]):
+        for _, sources, quads, allowed in sorted(candidates, key=lambda item: item[:2]):
             if used.intersection(sources):
                 continue
             new = set().union(*(_sides(q) for q in quads)) - allowed

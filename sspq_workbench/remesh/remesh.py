@@ -53,7 +53,9 @@ panel's longest diagonal (max over panels), area_ratio (panel area / input area)
 flipped_faces (triangles with non-positive (s, t) area left after the repair), singularities,
 slivers_removed and slivers_left (boundary_cleanup: trimmed panels narrower than h / 3),
 boundary_quad_collapses (boundary_cleanup: collapses that made trimmed boundary polygons
-quads), crossed_panels_fixed and crossed_panels_left (boundary_cleanup: boundary panels that
+quads), boundary_polygons_cut and boundary_polygon_groups_cut (boundary_quadrangulation:
+boundary polygons of 6, 8, ... corners, and groups of two odd ones, cut into quads along
+diagonals), crossed_panels_fixed and crossed_panels_left (boundary_cleanup: boundary panels that
 crossed themselves in their plane, made simple, and those left).
 Errors: ParameterisationError for a panel size the shell cannot hold (larger than half its
 extent, so small that it would make more than MAX_PANELS panels, or no interior quad comes

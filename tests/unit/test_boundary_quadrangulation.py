@@ -109,6 +109,19 @@ def test_two_pentagons_across_an_edge_become_three_quads():
     check_cut(mesh, out, 1.0)
 
 
+def test_two_pentagons_on_either_side_of_a_quad_become_four_quads():
+    # A row of three unit cells whose two outer bottom corners are cut off by the boundary:
+    # pentagon, quad, pentagon; no two odd panels share an edge, so the three are one
+    # decagon, four quads, with a diagonal at each of the quad's straight corners.
+    V = np.array([[0, 0.3, 0], [0.3, 0, 0], [1, 0, 0], [2, 0, 0], [2.7, 0, 0], [3, 0.3, 0],
+                  [3, 1, 0], [2, 1, 0], [1, 1, 0], [0, 1, 0]], dtype=float)
+    mesh = PolygonMesh.from_faces(V, [[0, 1, 2, 8, 9], [2, 3, 7, 8], [3, 4, 5, 6, 7]])
+    out, alone, groups = quadrangulate_boundary_polygons(mesh, 1.0)
+    assert (alone, groups) == (0, 1)
+    assert out.face_count == 4 and np.all(out.corner_counts() == 4)
+    check_cut(mesh, out, 1.0)
+
+
 def test_no_cut_leaves_a_quad_narrower_than_a_third_of_the_panel_size():
     # The notch's two pentagons at h = 4: every cut into quads leaves one narrower than h / 3
     mesh = notched_strip()
