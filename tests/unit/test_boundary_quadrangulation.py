@@ -153,8 +153,8 @@ def test_a_mesh_without_boundary_polygons_is_returned_as_it_is():
 def test_the_lattice_of_36_openings_keeps_most_of_its_panels_quads(tmp_path):
     """lattice_holes (corpus, 36 openings) at convert's default panel size: 46.8% of the
     final panels were quads before the trimmed polygons around its openings were cut into
-    quads; 67.0% after (70.5% and 74.6% at 0.95 and 1.05 x that size; perforated 67.0% to
-    75.6%). Every panel within the tolerance."""
+    quads; 66.8% to 67.0% after (70.5% and 74.6% at 0.95 and 1.05 x that size; perforated
+    67.0% to 75.6%). Every panel within the tolerance."""
     from sspq_workbench import convert, samples, write_mesh
 
     shell = samples.corpus_shell("lattice_holes")
