@@ -100,7 +100,8 @@ def one_run(name, faces, panels):
     timings = s["timings_s"]
     return {
         "faces": int(len(F)), "panels": int(result.fabricated.mesh.face_count),
-        "wall": wall, "stages": {k: timings[k] for k in ("read",) + STAGES},
+        "wall": wall, "overlap": s.get("overlap"),
+        "stages": {k: timings[k] for k in ("read",) + STAGES},
         "parameterisation": timings.get("remesh_parameterisation"),
         "step": timings.get("step"),
         "checks": {k: {"seconds": s["self_support"][k]["seconds"],

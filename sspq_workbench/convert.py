@@ -10,17 +10,21 @@ fabricate (planarisation, panel solids, reports, STEP, cut sheets) and the self-
 check of the input shell and of the panels, side by side in report.json (paper Table 3):
 "input", "panels" (bars on the joints only) and "panels_as_plates" (each panel's diagonals
 are bars too: rigid glass plates carry in-plane shear; docs/self_support.md says why a PQ
-mesh rarely stands on its joints alone).
+mesh rarely stands on its joints alone). The input shell's check needs neither the remesh
+nor the panels: it runs on a worker thread beside them (see `overlap`).
 Every output is in millimetres; `units` names the input's length unit. The reference surface
 (surface="smooth": the interpolating Loop surface through the input's vertices; "facets":
 the input's triangles) is made once by the remesh stage and used by the planariser too.
 """
 
+import contextlib
 import math
 import os
 import time
+from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass
 
+from .blas_threads import blas_thread_safety
 from .errors import ResourceLimitError
 from .fabrication.cut_sheets import (DEFAULT_KERF, DEFAULT_MARGIN, DEFAULT_SHEET,
                                       check_mirror, check_sheet_options)
@@ -99,6 +103,59 @@ def _check_size(F, panel_size):
             "need only a few triangles each")
 
 
+def overlap_rule():
+    """(overlap, reason): whether convert, left to choose (overlap=None), checks the input
+    shell on a worker thread beside the remesh and fabricate. Only where the BLAS may be
+    called from two threads at once (blas_threads) and this process may use two CPUs or
+    more (os.sched_getaffinity: a job pinned to one core gains nothing and the two
+    branches would take turns)."""
+    safe, reason = blas_thread_safety()
+    if not safe:
+        return False, reason
+    cpus = (len(os.sched_getaffinity(0)) if hasattr(os, "sched_getaffinity")
+            else os.cpu_count() or 1)
+    if cpus < 2:
+        return False, f"this process may use {cpus} CPU"
+    return True, f"{reason}, and {cpus} CPUs"
+
+
+def _choose_overlap(overlap):
+    """The overlap convert uses for the argument `overlap` (None, True or False)."""
+    if overlap is None:
+        return overlap_rule()[0]
+    if overlap is not True and overlap is not False:
+        raise TypeError(f"overlap must be None, True or False, got {overlap!r}")
+    if overlap:
+        safe, reason = blas_thread_safety()
+        if not safe:
+            raise ValueError(f"overlap=True needs a BLAS that two threads may call at once: "
+                             f"{reason}; use overlap=None or False, or a threaded OpenBLAS")
+    return overlap
+
+
+@contextlib.contextmanager
+def _input_check(V, F, overlap):
+    """Yields a function that returns the self-support check of the input shell (V, F):
+    with `overlap`, the check starts now on a worker thread (on copies of V and F, so
+    nothing the caller does can change its input) and the function waits for it; without,
+    the function computes it in the calling thread. The check reports no progress (the
+    worker calls nothing of the caller's: FreeCAD's progress bar is GUI code) and cannot be
+    interrupted, so on leaving, also by an exception or a cancel of the caller's work, the
+    worker has finished; its own exception is raised by the function, as the sequential
+    order would raise it, and is dropped when the caller's work failed first (the
+    sequential order would not have checked)."""
+    if not overlap:
+        yield lambda: check_self_supporting(V, F, material="shell")
+        return
+    executor = ThreadPoolExecutor(max_workers=1, thread_name_prefix="sspq-input-check")
+    future = executor.submit(check_self_supporting, V.copy(), F.copy(), material="shell")
+    try:
+        yield future.result
+    finally:
+        future.cancel()              # not started yet: never starts
+        executor.shutdown(wait=True)
+
+
 def _read_shell(source):
     """(V, F) of a mesh file path, a FreeCAD mesh (Mesh.Mesh or Mesh::Feature) or a (V, F)
     pair."""
@@ -117,7 +174,7 @@ def _read_shell(source):
 def convert(source, out_dir, panel_size=None, thickness=DEFAULT_THICKNESS, gap=DEFAULT_GAP,
             tolerance=DEFAULT_TOLERANCE, split_distance=None, units="mm", field="conjugate",
             surface="smooth", sheet_size=DEFAULT_SHEET, sheet_margin=DEFAULT_MARGIN,
-            kerf=DEFAULT_KERF, mirror=False, step=True, progress=None):
+            kerf=DEFAULT_KERF, mirror=False, step=True, progress=None, overlap=None):
     """Turn the shell `source` (see _read_shell) into glass panels written to `out_dir`:
     quads.obj, panels.step, report.json, report.csv, report.html, cutsheets.dxf and
     cutsheets.svg, all in mm. panel_size: target panel edge length in mm (default: about
@@ -127,7 +184,10 @@ def convert(source, out_dir, panel_size=None, thickness=DEFAULT_THICKNESS, gap=D
     unit ("mm" or "m"); field: "conjugate" or "principal"; surface: "smooth" or "facets"
     (the reference surface, see sspq_workbench.remesh); sheet_size (w, h), sheet_margin and
     kerf (mm): the stock glass sheets of the cut sheets (fabricate); mirror: whether a
-    panel may be laid mirrored on them (uncoated glass only). Returns a
+    panel may be laid mirrored on them (uncoated glass only); overlap: check the input shell
+    on a worker thread while the remesh and fabricate run (True; ValueError if the loaded
+    BLAS may not be called from two threads), in order after them (False), or where
+    overlap_rule() allows (None); the results are the same, bit for bit. Returns a
     ConvertResult. Raises InvalidMeshError, ParameterisationError, ValueError, TypeError (a
     source of another kind), FreeCADMissingError or ResourceLimitError (a shell of more than
     MAX_INPUT_FACES triangles, refused before the remesh) with a message that says what to
@@ -151,38 +211,42 @@ def convert(source, out_dir, panel_size=None, thickness=DEFAULT_THICKNESS, gap=D
         if panel_size is None:
             panel_size = default_panel_size(V, F)
         _check_size(F, panel_size)       # before the remesh, not after it
+        overlap = _choose_overlap(overlap)
         timings["read"] = time.perf_counter() - clock
 
-        progress.stage("remesh")
-        clock = time.perf_counter()
-        remeshed = remesh(V, F, panel_size=panel_size, field=field, surface=surface)
-        timings["remesh"] = time.perf_counter() - clock
+        with _input_check(V, F, overlap) as shell_check:
+            progress.stage("remesh")
+            clock = time.perf_counter()
+            remeshed = remesh(V, F, panel_size=panel_size, field=field, surface=surface)
+            timings["remesh"] = time.perf_counter() - clock
 
-        progress.stage("fabricate")
-        clock = time.perf_counter()
-        with staged_output(out_dir) as staging:
-            fabricated = fabricate(remeshed.quads, V, F, out_dir=staging, thickness=thickness,
-                                   gap=gap, tolerance=tolerance, split_distance=split_distance,
-                                   sheet_size=sheet_size, sheet_margin=sheet_margin, kerf=kerf,
-                                   mirror=mirror, step=step, surface=remeshed.reference)
-            timings["fabricate"] = time.perf_counter() - clock
-            summary = _checked_summary(V, F, fabricated, remeshed, panel_size, field,
-                                       thickness, progress, timings)
-            # fabricate wrote the panels' report; add the remesh and the checks to it.
-            write_report_json(fabricated.files["json"], summary, fabricated.panels,
-                              fabricated.joints, fabricated.nodes)
+            progress.stage("fabricate")
+            clock = time.perf_counter()
+            with staged_output(out_dir) as staging:
+                fabricated = fabricate(remeshed.quads, V, F, out_dir=staging,
+                                       thickness=thickness, gap=gap, tolerance=tolerance,
+                                       split_distance=split_distance, sheet_size=sheet_size,
+                                       sheet_margin=sheet_margin, kerf=kerf, mirror=mirror,
+                                       step=step, surface=remeshed.reference)
+                timings["fabricate"] = time.perf_counter() - clock
+                summary = _checked_summary(shell_check, fabricated, remeshed, panel_size,
+                                           field, thickness, overlap, progress, timings)
+                # fabricate wrote the panels' report; add the remesh and the checks to it.
+                write_report_json(fabricated.files["json"], summary, fabricated.panels,
+                                  fabricated.joints, fabricated.nodes)
     files = {key: os.path.join(out_dir, os.path.basename(path))
              for key, path in fabricated.files.items()}
     return ConvertResult(remeshed, fabricated, summary, files)
 
 
-def _checked_summary(V, F, fabricated, remeshed, panel_size, field, thickness, progress,
-                     timings):
+def _checked_summary(shell_check, fabricated, remeshed, panel_size, field, thickness,
+                     overlap, progress, timings):
     """report.json's contents: the fabrication summary with the remesh measures and the
-    self-support checks of the shell and of the panels."""
+    self-support checks of the shell (shell_check() gives it, see _input_check) and of the
+    panels."""
     progress.stage("self_support")
     clock = time.perf_counter()
-    shell_check = check_self_supporting(V, F, material="shell")
+    shell_check = shell_check()
     panel_checks = {
         key: check_self_supporting(fabricated.mesh.V, fabricated.mesh.faces(),
                                    material="glass", thickness=thickness,
@@ -193,6 +257,7 @@ def _checked_summary(V, F, fabricated, remeshed, panel_size, field, thickness, p
     summary = dict(fabricated.summary)
     summary["panel_size_mm"] = float(panel_size)
     summary["field"] = field
+    summary["overlap"] = overlap
     summary["remesh"] = {key: value for key, value in remeshed.measures.items()
                          if isinstance(value, (int, float, str, bool))}
     summary["self_support"] = {"input": shell_check.to_dict(),

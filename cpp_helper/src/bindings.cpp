@@ -15,6 +15,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <mutex>
 #include <sstream>
 
 #include "curvature_normal_fit.h"
@@ -641,6 +642,12 @@ std::unique_ptr<SparseCholesky> sparse_cholesky_of(int n, const py::array& indpt
                                                    const py::array& data) {
   const CscArrays csc = csc_arrays(n, indptr, indices, data);
   py::gil_scoped_release release;
+  // CHOLMOD's METIS ordering draws from the C library's rand(), which METIS seeds at each
+  // call: two analyses at once (convert checks the input shell on a worker thread beside
+  // the map's factorisation) would interleave the draws, and the orderings, hence the last
+  // bits of the results, would differ from a run one after the other. One at a time.
+  static std::mutex analysis;
+  const std::lock_guard<std::mutex> one_analysis_at_a_time(analysis);
   return std::make_unique<SparseCholesky>(n, csc.start.data(), csc.row.data(), csc.value.data());
 }
 

@@ -181,10 +181,11 @@ def test_convert_refuses_a_shell_finer_than_its_limit_before_the_remesh(tmp_path
         sspq.convert((V, F), out, panel_size=500.0, step=False, progress=progress)
     assert f"{len(F):,} triangles" in str(e.value) and "166.7 mm" in str(e.value)
     assert "remesh" not in stages and not out.exists()
-    # one triangle fewer than the limit goes on to the remesh
+    # one triangle fewer than the limit goes on to the remesh (in order: beside it, the
+    # check of 300,000 triangles would run on and convert wait for it)
     with pytest.raises(Remeshed):
         sspq.convert((V, F[:convert_module.MAX_INPUT_FACES]), out, panel_size=500.0,
-                     step=False)
+                     step=False, overlap=False)
 
 
 def test_an_invalid_mesh_made_by_the_remesh_names_no_face_of_its_own(monkeypatch):
