@@ -12,16 +12,19 @@ builds lock (USE_THREAD implies USE_LOCKING); the reference BLAS keeps no shared
 and MKL are documented as thread-safe.
 
 The loaded libraries are read from /proc/self/maps (Linux); elsewhere the BLAS is not known
-and counts as unsafe. Nothing here imports FreeCAD.
+and counts as unsafe. Every loaded copy counts: NumPy and SciPy from PyPI bring their own
+threaded OpenBLAS, while the helper's CHOLMOD uses the system's libblas.so.3. Nothing here
+imports FreeCAD.
 """
 
 import ctypes
 import os
 
 # OpenBLAS's build query (0: single-threaded, 1: pthreads, 2: OpenMP) under the names its
-# builds export: plain, 64-bit integer (Debian's libopenblas64), NumPy/SciPy wheels' own.
+# builds export: plain, 64-bit integer (Debian's libopenblas64), the NumPy and SciPy
+# wheels' own (scipy-openblas64 and scipy-openblas32).
 _PARALLEL_QUERIES = ("openblas_get_parallel", "openblas_get_parallel64_",
-                     "scipy_openblas_get_parallel64_")
+                     "scipy_openblas_get_parallel64_", "scipy_openblas_get_parallel")
 
 
 def loaded_libraries():

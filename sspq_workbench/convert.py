@@ -198,6 +198,7 @@ def convert(source, out_dir, panel_size=None, thickness=DEFAULT_THICKNESS, gap=D
         raise ValueError(f"units must be one of {', '.join(MM_PER_UNIT)}, got {units!r}")
     check_sheet_options(sheet_size, sheet_margin, kerf)  # before the work, not after it
     check_mirror(mirror)
+    overlap = _choose_overlap(overlap)
     progress = as_progress(progress)
     timings = {}
     with progress.run(STAGES):
@@ -211,7 +212,6 @@ def convert(source, out_dir, panel_size=None, thickness=DEFAULT_THICKNESS, gap=D
         if panel_size is None:
             panel_size = default_panel_size(V, F)
         _check_size(F, panel_size)       # before the remesh, not after it
-        overlap = _choose_overlap(overlap)
         timings["read"] = time.perf_counter() - clock
 
         with _input_check(V, F, overlap) as shell_check:

@@ -20,7 +20,9 @@ from sspq_workbench.progress import CallbackProgress
 from sspq_workbench.samples import bundled_sample_path
 
 convert_module = sys.modules["sspq_workbench.convert"]
-ROOT = Path(__file__).resolve().parents[2]
+# The folder this process imports sspq_workbench from (a checkout, or a venv's
+# site-packages), for the subprocesses.
+PACKAGE_PARENT = str(Path(sspq.__file__).resolve().parents[1])
 # Debian's reference BLAS and LAPACK (libblas3, liblapack3): safe from any number of threads.
 REFERENCE_BLAS = ("/usr/lib/x86_64-linux-gnu/blas", "/usr/lib/x86_64-linux-gnu/lapack")
 WORKER = "sspq-input-check"
@@ -49,7 +51,7 @@ print(json.dumps(summaries, sort_keys=True))
 def _both_orders_env():
     """The environment for BOTH_ORDERS: this one if its BLAS may be called from two threads,
     else one on the reference BLAS; None where there is none."""
-    env = dict(os.environ, PYTHONPATH=str(ROOT))
+    env = dict(os.environ, PYTHONPATH=PACKAGE_PARENT)
     if blas_threads.blas_thread_safety()[0]:
         return env
     if not all(os.path.isdir(path) for path in REFERENCE_BLAS):
@@ -78,7 +80,7 @@ def test_the_reference_blas_may_be_called_from_two_threads():
             "from sspq_workbench.blas_threads import blas_thread_safety\n"
             "print(blas_thread_safety()[0])")
     run = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
-                         env=dict(os.environ, PYTHONPATH=str(ROOT),
+                         env=dict(os.environ, PYTHONPATH=PACKAGE_PARENT,
                                   LD_LIBRARY_PATH=os.pathsep.join(REFERENCE_BLAS)),
                          timeout=120)
     assert run.returncode == 0, run.stderr[-2000:]
