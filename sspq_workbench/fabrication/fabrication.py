@@ -10,13 +10,13 @@ cut sheets, in one call (issue 5). The `panels` command and, after remeshing, `c
     result.files["step"]              # out_dir/panels.step
 
 With out_dir, it writes there: quads.obj (the planarised mesh), panels.step (one named solid
-per panel, needs FreeCAD), report.json, report.csv, joints.csv and nodes.csv (joint_table:
+per panel: panel_step), report.json, report.csv, joints.csv and nodes.csv (joint_table:
 per edge its length, bevels and dihedral angle, per node its panels and torsion),
 report.html, cutsheets.dxf, cutsheets.svg; all or none of them (output_folder.staged_output:
-on an error out_dir is as it was). Without out_dir nothing is written and FreeCAD is not
-needed. The panels are nested on stock sheets (cut_sheets) in either case: result.layout,
-and summary["cut_sheets"] with the utilisation and the oversize panels (larger than a sheet
-in every orientation: listed, left off the sheets, never an error). Every output is in mm
+on an error out_dir is as it was). FreeCAD is not needed. The panels are nested on stock
+sheets (cut_sheets) in either case: result.layout, and summary["cut_sheets"] with the
+utilisation and the oversize panels (larger than a sheet in every orientation: listed, left
+off the sheets, never an error). Every output is in mm
 whatever `units` the input is given in ("mm" or "m": both quads and reference).
 
 The planariser keeps the panels near the reference surface: with surface="smooth" (the
@@ -38,7 +38,6 @@ from ..mesh.mesh_arrays import as_triangle_mesh
 from .cut_sheets import (DEFAULT_KERF, DEFAULT_MARGIN, DEFAULT_SHEET, check_mirror,
                          check_sheet_options, layout_cut_sheets, write_cut_sheets_dxf,
                          write_cut_sheets_svg)
-from .freecad_import import freecad_modules
 from .joint_table import (JOINT_COLUMNS, NODE_COLUMNS, corner_clip_summary, joint_summary,
                           joint_table, write_table_csv)
 from .output_folder import staged_output
@@ -46,6 +45,7 @@ from .panel_geometry import DEFAULT_BOUNDARY_CUT, check_gap, panel_cuts, panel_p
 from .panel_report import (GLASS_DENSITY, fabrication_summary, panel_table, write_report_csv,
                            write_report_html, write_report_json)
 from .panel_solids import DEFAULT_GAP, DEFAULT_THICKNESS, check_thickness
+from .panel_step import write_panels_step
 from .planarize import (DEFAULT_MAX_ITERATIONS, DEFAULT_TOLERANCE, PlanarizeWeights,
                         check_positive_length, planarize)
 from ..mesh.polygon_mesh import PolygonMesh, write_polygon_mesh
@@ -57,7 +57,7 @@ MM_PER_UNIT = {"mm": 1.0, "m": 1000.0}
 # The quads must lie on the reference: a vertex farther than this share of the reference's
 # bounding-box diagonal means the two are not the same shell (or not in the same units).
 MAX_START_DISTANCE = 0.05
-STAGES = ("planarize", "measures", "cut_sheets", "solids", "step", "report")
+STAGES = ("planarize", "measures", "cut_sheets", "step", "report")
 
 OUTPUT_FILES = {"quads": "quads.obj", "step": "panels.step", "json": "report.json",
                 "csv": "report.csv", "joints": "joints.csv", "nodes": "nodes.csv",
@@ -106,8 +106,7 @@ def fabricate(quads, reference_V, reference_F, out_dir=None, thickness=DEFAULT_T
     `progress`: a progress.Progress (stages STAGES). Returns a FabricationResult.
     Raises InvalidMeshError for unusable meshes or quads that are not on the reference,
     ValueError for a bad parameter (non-positive thickness, negative gap, a gap larger than
-    a panel, a bad sheet), FreeCADMissingError when a STEP file is asked for without
-    FreeCAD. With out_dir, nothing is written into it unless every file is."""
+    a panel, a bad sheet). With out_dir, nothing is written into it unless every file is."""
     if not isinstance(quads, PolygonMesh):
         raise TypeError(f"quads must be a PolygonMesh, got {type(quads).__name__}")
     if units not in MM_PER_UNIT:
@@ -123,8 +122,6 @@ def fabricate(quads, reference_V, reference_F, out_dir=None, thickness=DEFAULT_T
     before = PolygonMesh(quads.V * scale, quads.start, quads.index)
     reference = _reference(surface, reference_V, reference_F, quads)
     reference, reference_V = reference.scaled(scale), reference_V * scale
-    if out_dir is not None and step:
-        freecad_modules("FreeCAD", "Part", "Import")  # before the work, not after it
     progress = as_progress(progress)
     timings = {}
     files = {}
@@ -197,16 +194,9 @@ def _write_files(folder, mesh, planes, cuts, layout, table, joints, nodes, summa
     write_cut_sheets_svg(files["svg"], layout)
     timings["cut_sheets"] += time.perf_counter() - clock
     if step:
-        from .panel_export import export_step
-        from .panel_solids import panel_solids
-
-        progress.stage("solids")
-        clock = time.perf_counter()
-        solids = panel_solids(planes, cuts)
-        timings["solids"] = time.perf_counter() - clock
         progress.stage("step")
         clock = time.perf_counter()
-        export_step(files["step"], solids, table.names)
+        write_panels_step(files["step"], planes, cuts, table.names)
         timings["step"] = time.perf_counter() - clock
     progress.stage("report")
     clock = time.perf_counter()

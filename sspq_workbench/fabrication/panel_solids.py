@@ -24,6 +24,8 @@ of it in the full validity check Part.Shell runs on every shell
 and bench/step_overlaps.py check them with OCCT).
 """
 
+from dataclasses import dataclass
+
 import numpy as np
 
 from .freecad_import import freecad_modules
@@ -59,27 +61,57 @@ def panel_solids(planes, cuts):
     return compound.Solids
 
 
-def panels_brep(planes, cuts):
-    """The panel solids of panel_solids as one compound in OCCT's BRep text format (str)."""
-    m = len(cuts.bottom)
+@dataclass(frozen=True)
+class PanelBoundaries:
+    """The panel solids' boundaries as arrays, shared by the BRep text (panels_brep) and the
+    STEP file (panel_step). m panels, n corners in all; corner c belongs to panel face[c],
+    panel f's corners are first[f]:first[f + 1] and nxt[c] is the next corner of the same
+    panel. Points (mm): low (n, 3) the bottom corners, high (n, 3) the top ones. Curves
+    (lines), 3n: c low[c] -> low[nxt c], n + c the same on top, 2n + c low[c] -> high[c];
+    start, end (3n, 3), length (3n,). Surfaces (planes), 2m + n: f panel f's bottom (normal
+    -n, through its first corner), m + f its top, 2m + c the side on edge c (through low[c]),
+    outward normals `axis`, in-plane axes x_axis, y_axis (x x y = axis), `origin`."""
+
+    face: np.ndarray
+    first: np.ndarray
+    nxt: np.ndarray
+    low: np.ndarray
+    high: np.ndarray
+    start: np.ndarray
+    end: np.ndarray
+    length: np.ndarray
+    origin: np.ndarray
+    axis: np.ndarray
+    x_axis: np.ndarray
+    y_axis: np.ndarray
+
+
+def panel_boundaries(planes, cuts):
+    """The PanelBoundaries of the panels of PanelPlanes `planes` and PanelCuts `cuts`."""
     k = np.array([len(b) for b in cuts.bottom])
-    face = np.repeat(np.arange(m), k)        # corners in all: n; corner c of panel face[c]
-    first = np.r_[0, np.cumsum(k)]           # panel f's corners: first[f]:first[f + 1]
+    face = np.repeat(np.arange(len(k)), k)
+    first = np.r_[0, np.cumsum(k)]
     n = int(first[-1])
-    nxt = np.arange(n) + 1                   # the next corner of the same panel
+    nxt = np.arange(n) + 1
     nxt[first[1:] - 1] = first[:-1]
     low = _to_3d(planes, face, np.concatenate(cuts.bottom))
     high = _to_3d(planes, face, np.concatenate(cuts.top)) + cuts.thickness * planes.normal[face]
-    side = np.concatenate(cuts.sides)
-    # Curves (lines) per corner c: c low[c] -> low[nxt c], n + c the same on top,
-    # 2n + c low[c] -> high[c]. Surfaces (planes): f panel f's bottom (normal -n, through
-    # its first corner), m + f its top, 2m + c the side on edge c (through low[c]).
     start = np.concatenate([low, high, low])
     end = np.concatenate([low[nxt], high[nxt], high])
     length = np.linalg.norm(end - start, axis=1)
     origin = np.concatenate([low[first[:-1]], high[first[:-1]], low])
-    axis = np.concatenate([-planes.normal, planes.normal, side])
+    axis = np.concatenate([-planes.normal, planes.normal, np.concatenate(cuts.sides)])
     x_axis, y_axis = _plane_axes(axis)
+    return PanelBoundaries(face, first, nxt, low, high, start, end, length, origin, axis,
+                           x_axis, y_axis)
+
+
+def panels_brep(planes, cuts):
+    """The panel solids of panel_solids as one compound in OCCT's BRep text format (str)."""
+    b = panel_boundaries(planes, cuts)
+    m, n, first, nxt = len(cuts.bottom), len(b.low), b.first, b.nxt
+    low, high, start, end, length = b.low, b.high, b.start, b.end, b.length
+    origin, axis, x_axis, y_axis = b.origin, b.axis, b.x_axis, b.y_axis
     # Shapes, children before parents, numbered from 1 in the order written: vertices
     # (low, high: 2n), edges (one per curve: 3n), wires and then faces (one per surface:
     # 2m + n each), shells (m), solids (m), the compound. BRep refers to the shape

@@ -57,7 +57,13 @@ def test_step_has_one_valid_named_solid_per_panel(freecad, dome_case, tmp_path):
         assert solid.Volume == pytest.approx(12.0 / 6 * (areas[0] + 4 * areas[1] + areas[2]),
                                              rel=1e-6)
     summary = json.loads((tmp_path / "report.json").read_text())
-    assert "solids" in summary["timings_s"] and "step" in summary["timings_s"]
+    assert "step" in summary["timings_s"]
+    # the solids OCCT reads are the panel solids made in memory, corner for corner
+    for read, made in zip(shape.Solids, panel_solids(result.planes, cuts)):
+        assert [len(f.Edges) for f in read.Faces] == [len(f.Edges) for f in made.Faces]
+        np.testing.assert_allclose([v.Point for v in read.Vertexes],
+                                   [v.Point for v in made.Vertexes], rtol=0, atol=1e-9)
+        assert read.Volume == pytest.approx(made.Volume, rel=1e-12)
 
 
 def test_panel_solids_lie_on_the_panel_planes(freecad, dome_case):
