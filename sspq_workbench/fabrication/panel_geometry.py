@@ -245,8 +245,21 @@ def panel_cuts(mesh, planes, gap=0.0, thickness=0.0, boundary_cut=DEFAULT_BOUNDA
 
     m = _cut_normals(t, within, normal)
     panels = [None] * mesh.face_count
-    square = []
+    # First every panel with the gap, its outlines tested at once; cut() again (the same
+    # result, or flush, square or the error) where that fails.
     for f in range(mesh.face_count):
+        s, e = mesh.start[f], mesh.start[f + 1]
+        try:
+            panels[f] = (*_panel_faces(planes, f, m[s:e], midpoint[s:e], gap, thickness,
+                                       names[f], length[s:e], check=False), False)
+        except ValueError:
+            pass
+    done = [f for f, p in enumerate(panels) if p is not None]
+    simple = simple_polygons([q for f in done for q in panels[f][1]]).reshape(-1, 3).all(axis=1)
+    for f in np.array(done, dtype=int)[~simple].tolist():
+        panels[f] = None
+    square = []
+    for f in [f for f, p in enumerate(panels) if p is None]:
         try:
             panels[f] = cut(f, m)
         except ValueError:
@@ -446,10 +459,11 @@ def _check_simple(mesh, planes, names):
             "fold narrow panels")
 
 
-def _panel_faces(planes, f, m, point, gap, thickness, name, lengths, inset=None):
+def _panel_faces(planes, f, m, point, gap, thickness, name, lengths, inset=None, check=True):
     """(kept cut ids, (bottom, top, blank)) of face f: its cut planes (unit outward normals
     m (k, 3) through `point` (k, 3)) met with its plane at heights 0 and thickness, each
-    moved inwards by `inset` (k,) (default gap / 2), as lines in f's frame."""
+    moved inwards by `inset` (k,) (default gap / 2), as lines in f's frame. ValueError if
+    the outline vanishes or (with `check`) the three are not all simple polygons."""
     e1, e2, n, o = planes.e1[f], planes.e2[f], planes.normal[f], planes.origin[f]
     q = np.c_[m @ e1, m @ e2]     # the lines' normals in the frame (not unit: cos of the bevel)
     size = np.linalg.norm(q, axis=1)
@@ -472,7 +486,7 @@ def _panel_faces(planes, f, m, point, gap, thickness, name, lengths, inset=None)
             polygons = None
             break
         del active[i]
-    if polygons is None or not simple_polygons(polygons).all():
+    if polygons is None or (check and not simple_polygons(polygons).all()):
         raise ValueError(f"a joint gap of {gap:g} mm is too large for panel {name}: its "
                          f"outline would vanish (its shortest edge is {lengths.min():.1f} mm)")
     return np.array(active), polygons
