@@ -10,6 +10,10 @@ STEP file back with names through FreeCAD's Import.insert/open crashes FreeCAD 0
 headless (ImportOCAF2), so `step_product_names` reads the names from the file's PRODUCT
 entities, and Part.read gives the solids.
 
+fabricate writes its panels.step with panel_step instead (the same structure, straight from
+the panels' arrays, a tenth of the time); this writer serves solids that exist only as Part
+shapes (the panel document object's).
+
 Speed: nearly all the time is OCCT's STEP writer. By default OCCT also writes every edge as
 a curve in the parameter space of each of its faces (pcurves); the panels' faces are planes
 bounded by lines, which a reader rebuilds exactly, so they are left out, which halves the
