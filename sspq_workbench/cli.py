@@ -134,7 +134,7 @@ def _add_panel_options(parser, inputs):
     parser.add_argument("--units", choices=sorted(MM_PER_UNIT), default="mm",
                         help=f"length unit of {inputs} (default: mm); outputs are in mm")
     parser.add_argument("--no-step", action="store_true",
-                        help="do not write panels.step (which needs FreeCAD)")
+                        help="do not write panels.step")
     parser.add_argument("--sheet", type=float, nargs=2, metavar=("WIDTH", "HEIGHT"),
                         default=DEFAULT_SHEET,
                         help="stock glass sheet the panels are nested on, mm (default: "

@@ -29,7 +29,6 @@ from .errors import ResourceLimitError
 from .fabrication.cut_sheets import (DEFAULT_KERF, DEFAULT_MARGIN, DEFAULT_SHEET,
                                       check_mirror, check_sheet_options)
 from .fabrication.fabrication import MM_PER_UNIT, fabricate
-from .fabrication.freecad_import import freecad_modules
 from .fabrication.output_folder import staged_output
 from .fabrication.panel_report import GLASS_DENSITY, write_report_json
 from .fabrication.panel_solids import DEFAULT_GAP, DEFAULT_THICKNESS
@@ -189,7 +188,7 @@ def convert(source, out_dir, panel_size=None, thickness=DEFAULT_THICKNESS, gap=D
     BLAS may not be called from two threads), in order after them (False), or where
     overlap_rule() allows (None); the results are the same, bit for bit. Returns a
     ConvertResult. Raises InvalidMeshError, ParameterisationError, ValueError, TypeError (a
-    source of another kind), FreeCADMissingError or ResourceLimitError (a shell of more than
+    source of another kind) or ResourceLimitError (a shell of more than
     MAX_INPUT_FACES triangles, refused before the remesh) with a message that says what to
     change;
     the files appear in out_dir all together at the end, and on an error out_dir is as it
@@ -207,8 +206,6 @@ def convert(source, out_dir, panel_size=None, thickness=DEFAULT_THICKNESS, gap=D
         V, F = _read_shell(source)
         V = V * MM_PER_UNIT[units]
         _check_span(V, units)
-        if step:
-            freecad_modules("FreeCAD", "Part", "Import")   # before the remesh, not after it
         if panel_size is None:
             panel_size = default_panel_size(V, F)
         _check_size(F, panel_size)       # before the remesh, not after it
