@@ -543,6 +543,7 @@ py::dict planarize(const py::array& V_in, const py::array& start, const py::arra
                      : result.stop == PlanarizeStop::folding ? "folding"
                                                              : "iteration limit";
   d["held_boundary"] = bool_array_of(result.held);
+  d["folding_faces"] = array_of(result.folding_faces);
   return d;
 }
 
@@ -802,7 +803,8 @@ PYBIND11_MODULE(_sspq, m) {
             "of V) and planarity_weight; stop_reason ('tolerance', 'stalled': no progress at "
             "the largest planarity weight, 'folding': the next step would have folded a face, "
             "'iteration limit'); held_boundary (n,) bool: the vertices kept on the "
-            "reference's boundary.")
+            "reference's boundary; folding_faces: the faces that step would have folded "
+            "(empty unless 'folding').")
             .c_str());
   def_on_polygon_mesh(m, "polygon_planes", &planes_of_polygons,
                       "Best-fit plane of every face: (centroid (m, 3), unit normal (m, 3), "

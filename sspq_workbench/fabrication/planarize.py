@@ -32,12 +32,13 @@ reference (default: the span / 500, the span being the reference's largest bound
 extent), or a held boundary vertex that far from the reference's boundary, the panel around
 it (of four or more corners) that deviates most from its plane in the input, the one that
 pulled it off, is cut into triangles (always planar; panel_splitting); so is every panel
-still above the tolerance when the planariser stalls or stops before a fold, and every
-panel whose outline crosses itself in its plane. Then the mesh is planarised again from its
-input positions, up to SPLIT_ROUNDS times (a panel at a time per far vertex splits about
-half as many panels as all of its panels at once). split_from says which input face each
-output face comes from, split_reasons why it was split. Why panels were split on coarse
-shells, and what the slack changed: docs/benchmarks/fabrication.md.
+still above the tolerance when the planariser stalls, every panel that its next step would
+have folded when it stops before that step (where only triangles would, the panels around
+them), and every panel whose outline crosses itself in its plane. Then the mesh is
+planarised again from its input positions, up to SPLIT_ROUNDS times (a panel at a time per
+far vertex splits about half as many panels as all of its panels at once). split_from says
+which input face each output face comes from, split_reasons why it was split. Why panels
+were split on coarse shells, and what the slack changed: docs/benchmarks/fabrication.md.
 
 Planarity deviation of a panel: the largest distance of a corner from the panel's
 least-squares plane, in the mesh's length unit (mm).
@@ -64,7 +65,12 @@ SLACK_PER_SPLIT_DISTANCE = 0.5
 # more than this share of the tolerance (the solver holds such a face to its input deviation +
 # 5% of the tolerance; Planarization.less_flat lists the exceptions).
 LESS_FLAT_MARGIN = 0.1
-SPLIT_ROUNDS = 8               # split and planarise again at most this many times
+FOLD_RINGS = 8                 # rings searched for the panels pushing a folding triangle
+# Split and planarise again at most this many times. A folding stop splits one or a few
+# panels per round (_unreachable_faces): the cross vault at 1.005 h and 1.01 h needed 5
+# folding rounds and then 3 to 5 for its far corners; with 8 rounds corners stayed up to
+# 41 mm off the shell (split distance 24 mm). A shell needs as many only where it folds.
+SPLIT_ROUNDS = 16
 
 
 @dataclass(frozen=True)
@@ -125,8 +131,8 @@ class Planarization(NamedTuple):
     comes from (the identity unless panels were split); split_reasons: per split input face
     why: "distance" (a corner of it ended farther than split_distance from the reference, or
     from the reference's boundary), "stalled" (above the tolerance where the planariser
-    stalled or stopped before a fold: "folding") or "crossing" (its outline crossed itself in
-    its plane). less_flat: the
+    stalled, or that its next step would have folded: "folding") or "crossing" (its
+    outline crossed itself in its plane). less_flat: the
     faces of mesh that came within the tolerance and end less flat than they came by more
     than LESS_FLAT_MARGIN x the tolerance, with why: "boundary" (a corner of it is held on
     the reference's boundary) or "closeness" (held near the surface). The per-iteration
@@ -235,9 +241,7 @@ def planarize(mesh, reference_V, reference_F, tolerance=DEFAULT_TOLERANCE,
                 int(max_iterations), weights.planarity, weights.closeness, weights.boundary,
                 weights.fairness, weights.position, weights.history, float(distance_slack),
                 float(boundary_slack), progress=report)
-            unreachable = (np.zeros(mesh.face_count, dtype=bool)
-                           if out["stop_reason"] not in ("stalled", "folding") else
-                           helper.polygon_planes(out["V"], mesh.start, mesh.index)[2] > tolerance)
+            unreachable = _unreachable_faces(mesh, out, tolerance)
             if split_distance == np.inf or split_round == SPLIT_ROUNDS:
                 break
             distance, to_boundary = reference_tree.distances(out["V"])
@@ -264,6 +268,34 @@ def planarize(mesh, reference_V, reference_F, tolerance=DEFAULT_TOLERANCE,
                          out["mean_distance"], out["max_distance"], out["planarity_weight"],
                          out["held_boundary"], float(split_distance), split_from,
                          split_reasons, _less_flat(mesh, after, out["held_boundary"], tolerance))
+
+
+def _unreachable_faces(mesh, out, tolerance):
+    """(faces,) bool: the panels to split after the planariser's run `out` on `mesh`: where
+    it stalled, every panel above the tolerance; where it stopped before a step that would
+    fold panels, those of them with four or more corners, or where only triangles would
+    fold, the nearest panels of four or more corners around them (rings of faces sharing a
+    corner, at most FOLD_RINGS); every panel above the tolerance when there is none of
+    those; else none. The folding stop comes early, before most panels are flat: splitting
+    every panel above the tolerance there split hundreds at once (the cross vault at 1.005 h:
+    433 of 552 quads; docs/benchmarks/corpus.md, "Where the split panels are")."""
+    from .._native import helper
+    unreachable = np.zeros(mesh.face_count, dtype=bool)
+    if out["stop_reason"] == "folding":
+        polygon = mesh.corner_counts() > 3
+        unreachable[np.asarray(out["folding_faces"], dtype=np.int64)] = True
+        face_of_corner = np.repeat(np.arange(mesh.face_count), mesh.corner_counts())
+        for _ in range(FOLD_RINGS):   # only triangles fold: the panels around them push them
+            if (unreachable & polygon).any():
+                break
+            pushed = np.zeros(len(mesh.V), dtype=bool)
+            pushed[mesh.index[unreachable[face_of_corner]]] = True
+            unreachable[face_of_corner[pushed[mesh.index]]] = True
+        unreachable &= polygon
+    if out["stop_reason"] == "stalled" or (out["stop_reason"] == "folding" and
+                                           not unreachable.any()):
+        unreachable = helper.polygon_planes(out["V"], mesh.start, mesh.index)[2] > tolerance
+    return unreachable
 
 
 def _crossing_faces(mesh):

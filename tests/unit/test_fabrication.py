@@ -1097,3 +1097,81 @@ def test_a_reference_beyond_the_coordinate_range_is_an_invalid_mesh_not_an_overf
     quads, V, F = small_case()
     with pytest.raises(InvalidMeshError, match="has a coordinate beyond"):
         fabricate(quads, V * 1e300 / np.abs(V).max(), F, step=False)
+
+
+def _grid_with_split_quad():
+    """A 4 x 4 grid of 100 mm quads (faces 0..15, face 5 at row 1, column 1) with quad 5 cut
+    into two triangles (5 and 16): its corners are vertices 6, 7, 12, 11."""
+    from sspq_workbench.fabrication.panel_splitting import split_into_triangles
+    grid = quad_grid(4, 4, 400.0, 400.0)
+    V, F = grid_triangles(4, 400.0, 400.0)
+    mesh, _ = split_into_triangles(grid, [5], helper.ReferenceTree(V, F))
+    return mesh
+
+
+def _run(mesh, stop, folding=(), deviation=None):
+    """A planariser's result dict as planarize reads it: the corners moved so that face f
+    deviates deviation[f] mm (lifted corner 0) when given."""
+    V = mesh.V.copy()
+    if deviation is not None:
+        for f in np.flatnonzero(deviation):
+            V[mesh.index[mesh.start[f]], 2] += 2 * deviation[f]
+    return {"V": V, "stop_reason": stop, "folding_faces": np.asarray(folding, dtype=np.int64)}
+
+
+def test_a_folding_stop_splits_the_panel_that_would_fold_not_every_unfinished_one():
+    from sspq_workbench.fabrication.planarize import _unreachable_faces
+    mesh = _grid_with_split_quad()
+    assert mesh.face_count == 17 and mesh.corner_counts()[5] == 3
+    rough = np.zeros(mesh.face_count)
+    rough[[0, 10, 15]] = 5.0                      # lifted corners: far above 0.5 mm
+    above = _unreachable_faces(mesh, _run(mesh, "stalled", deviation=rough), 0.5)
+    # Stalled: every panel above the tolerance (a lifted corner tilts its neighbours too).
+    assert above[[0, 10, 15]].all() and above.sum() >= 3
+    # Folding at quad 10: that panel alone, not the others above the tolerance.
+    folding = _unreachable_faces(mesh, _run(mesh, "folding", [10], rough), 0.5)
+    np.testing.assert_array_equal(np.flatnonzero(folding), [10])
+    # Folding at triangle 5 (half of the split panel, corners 6, 7, 11): the quads sharing
+    # a corner with it.
+    assert sorted(mesh.faces()[5]) == [6, 7, 11]
+    folding = _unreachable_faces(mesh, _run(mesh, "folding", [5], rough), 0.5)
+    np.testing.assert_array_equal(np.flatnonzero(folding), [0, 1, 2, 4, 6, 8, 9])
+    # Reached the tolerance: nothing.
+    assert not _unreachable_faces(mesh, _run(mesh, "tolerance", deviation=rough), 0.5).any()
+
+
+def test_a_folding_triangle_far_from_any_panel_splits_what_is_above_the_tolerance():
+    # A strip of 20 quads, the first 18 split into triangles: triangle 0 would fold, and no
+    # panel of four corners lies within FOLD_RINGS rings of it, so the panels above the
+    # tolerance are split (quad 19, one corner lifted), not the nearest quad (18).
+    from sspq_workbench.fabrication.panel_splitting import split_into_triangles
+    from sspq_workbench.fabrication.planarize import FOLD_RINGS, _unreachable_faces
+    strip = quad_grid(20, 1, 2000.0, 100.0)
+    V, F = grid_triangles(20, 2000.0, 100.0)
+    mesh, _ = split_into_triangles(strip, list(range(18)), helper.ReferenceTree(V, F))
+    assert FOLD_RINGS < 17 and list(mesh.corner_counts()[18:20]) == [4, 4]
+    out = {"V": mesh.V + np.where(np.arange(len(mesh.V)) == 20, 10.0, 0.0)[:, None] * [0, 0, 1],
+           "stop_reason": "folding", "folding_faces": np.array([0])}
+    np.testing.assert_array_equal(np.flatnonzero(_unreachable_faces(mesh, out, 0.5)), [19])
+
+
+def test_perforated_shell_keeps_its_quads_where_the_planariser_stops_before_a_fold():
+    # The corpus' perforated shell at 1.01 times convert's default panel size: the planariser
+    # stops before a fold in two of its rounds. Splitting every panel above the tolerance there
+    # left 34% quads (165 split); splitting the panels that would fold leaves 50% (62 split;
+    # 50 to 52% over 0.98 to 1.02 times the size), every panel within the tolerance and
+    # every corner within the split distance (docs/benchmarks/corpus.md, "Where the split
+    # panels are").
+    from sspq_workbench.convert import default_panel_size
+    from sspq_workbench.remesh.remesh import remesh
+    from sspq_workbench.samples import corpus_shell
+    shell = corpus_shell("perforated")
+    V, F = shell.V * 1000.0, shell.F
+    remeshed = remesh(V, F, panel_size=1.01 * default_panel_size(V, F))
+    reference = remeshed.reference
+    result = planarize(remeshed.quads, reference.V, reference.F, tolerance=0.5)
+    mesh = result.mesh
+    assert np.mean(mesh.corner_counts() == 4) > 0.45
+    assert helper.polygon_planes(mesh.V, mesh.start, mesh.index)[2].max() <= 0.5
+    distance, _ = helper.ReferenceTree(reference.V, reference.F).distances(mesh.V)
+    assert distance.max() <= result.split_distance_mm

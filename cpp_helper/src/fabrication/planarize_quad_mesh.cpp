@@ -129,6 +129,7 @@ struct LocalStep {
   double anchor_energy = 0;       // sum_v w_v |x_v - anchor_v|^2
   double position_energy = 0;     // w_x sum_v |x_v - t_v|^2
   int folded_faces = 0;           // input faces now turned over or crossing themselves
+  std::vector<char> folded;       // per face: one of those
 };
 
 struct Problem {
@@ -162,6 +163,7 @@ void local_step(const Problem& problem, const Vertices& X, Vectors3& corner_targ
   const int m = mesh.face_count(), n = static_cast<int>(X.rows());
   double max_deviation = 0, worst_ratio = 0, planarity_energy = 0;
   int folded_faces = 0;
+  out.folded.assign(m, 0);
   ParallelExceptions errors;
 #pragma omp parallel for schedule(static) if (m > parallel_size) \
     reduction(max : max_deviation, worst_ratio) reduction(+ : planarity_energy, folded_faces)
@@ -179,8 +181,10 @@ void local_step(const Problem& problem, const Vertices& X, Vectors3& corner_targ
       max_deviation = std::max(max_deviation, deviation);
       worst_ratio = std::max(worst_ratio, deviation / problem.limit(f));
       if (problem.input_simple[f] && (normal.dot(problem.input_normal.row(f)) <= 0 ||
-                                      polygon_crosses_itself(P, normal)))
+                                      polygon_crosses_itself(P, normal))) {
         ++folded_faces;
+        out.folded[f] = 1;
+      }
       Eigen::VectorXd excess(k);
       for (int c = 0; c < k; ++c)
         excess(c) = height(c) - std::clamp(height(c), -problem.slab(f), problem.slab(f));
@@ -392,6 +396,8 @@ PlanarizeResult planarize_quad_mesh(const PolygonMesh& mesh, const ReferenceSurf
     }
     if (trial.folded_faces > 0) {  // X is the last iterate with every face intact
       result.stop = PlanarizeStop::folding;
+      for (int f = 0; f < mesh.face_count(); ++f)
+        if (trial.folded[f]) result.folding_faces.push_back(f);
       break;
     }
     if (step.cwiseAbs().maxCoeff() < (G - X).cwiseAbs().maxCoeff()) {

@@ -62,8 +62,8 @@
 // boundary curve lies in that curve's plane. The reported distances say what planarity cost.
 // Where an input is far from planar, narrow faces can fold (a collapsed face is planar):
 // a step that would turn a face over or make it cross itself is halved (up to 6 times), and
-// if it still would, the iteration stops there ("folding"); no face that was a simple
-// polygon comes out turned over or crossing itself.
+// if it still would, the iteration stops there ("folding", with the faces it would fold);
+// no face that was a simple polygon comes out turned over or crossing itself.
 // Stops when every face deviates at most `tolerance` from its best-fit plane (deviation as in
 // polygon_planes) and every face that came within the tolerance at most its input deviation +
 // 10% of the tolerance (planarisation does not make a panel less flat than it came), or 30
@@ -116,6 +116,7 @@ struct PlanarizeResult {
   std::vector<PlanarizeIteration> history;  // history.size() - 1 iterations were made
   PlanarizeStop stop = PlanarizeStop::iteration_limit;
   std::vector<char> held;                   // per vertex: kept on the reference's boundary
+  std::vector<int> folding_faces;           // stop "folding": the faces the step would fold
 };
 
 PlanarizeResult planarize_quad_mesh(const PolygonMesh& mesh, const ReferenceSurface& reference,
