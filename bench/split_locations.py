@@ -51,7 +51,6 @@ def analyse(shell, direction_weight=None):
     from sspq_workbench.convert import default_panel_size
     from sspq_workbench.fabrication.planarize import planarize
     from sspq_workbench.field.conjugate_field import conjugate_field
-    from sspq_workbench.mesh.polygon_mesh import PolygonMesh
     from sspq_workbench.remesh.remesh import remesh
 
     V, F = _shell(shell)
@@ -74,7 +73,6 @@ def analyse(shell, direction_weight=None):
     fn = np.cross(V1[F1[:, 1]] - V1[F1[:, 0]], V1[F1[:, 2]] - V1[F1[:, 0]])
     fn /= np.linalg.norm(fn, axis=1, keepdims=True)
     tree = cKDTree(fc)
-    bmesh = PolygonMesh.from_faces(V1, F1)
     edges = np.sort(np.concatenate([F1[:, [0, 1]], F1[:, [1, 2]], F1[:, [2, 0]]]), axis=1)
     uniq, counts = np.unique(edges, axis=0, return_counts=True)
     bverts = np.unique(uniq[counts == 1])
@@ -155,15 +153,19 @@ def summary(res):
         return 100.0 * np.mean([test(r) for r in group]) if group else float("nan")
 
     for name, group in (("split", s), ("kept", k)):
+        near_boundary = share(group, lambda r: r["boundary"] < 1)
+        near_cone = share(group, lambda r: r["cone"] < 1)
+        twisted = share(group, lambda r: r["twist_mm"] > lim / 2)
+        parabolic = share(group, lambda r: abs(r["k_ratio"]) < 0.2)
         out.append(
-            f"  {name:5s} n={len(group):4d} boundary<1h {share(group, lambda r: r['boundary'] < 1):5.1f}% "
-            f"cone<1h {share(group, lambda r: r['cone'] < 1):5.1f}% "
-            f"med boundary {med(group, 'boundary'):.2f}h cone {med(group, 'cone'):.2f}h "
-            f"edge angle {med(group, 'edge_angle'):.1f} deg field conj {med(group, 'field_conj'):.3f} "
-            f"twist {med(group, 'twist_mm'):.1f} mm (>{lim / 2:.0f}: "
-            f"{share(group, lambda r: r['twist_mm'] > lim / 2):.0f}%) size {med(group, 'size_max'):.2f}/"
-            f"{med(group, 'size_min'):.2f} skew {med(group, 'skew'):.1f} offplane {med(group, 'offplane_mm'):.1f} "
-            f"k_ratio {med(group, 'k_ratio'):.2f} (|k_ratio|<0.2: {share(group, lambda r: abs(r['k_ratio']) < 0.2):.0f}%)")
+            f"  {name:5s} n={len(group):4d} boundary<1h {near_boundary:5.1f}% "
+            f"cone<1h {near_cone:5.1f}% med boundary {med(group, 'boundary'):.2f}h "
+            f"cone {med(group, 'cone'):.2f}h edge angle {med(group, 'edge_angle'):.1f} deg "
+            f"field conj {med(group, 'field_conj'):.3f} twist {med(group, 'twist_mm'):.1f} mm "
+            f"(>{lim / 2:.0f}: {twisted:.0f}%) size {med(group, 'size_max'):.2f}/"
+            f"{med(group, 'size_min'):.2f} skew {med(group, 'skew'):.1f} "
+            f"offplane {med(group, 'offplane_mm'):.1f} k_ratio {med(group, 'k_ratio'):.2f} "
+            f"(|k_ratio|<0.2: {parabolic:.0f}%)")
     for name, group in (("split", s), ("kept", k)):
         a = np.array([r["aniso_mm"] for r in group])
         out.append(f"  {name:5s} aniso h^2|k1-k2|/4 mm: p25 {np.percentile(a, 25):.1f} median "
@@ -175,7 +177,8 @@ def summary(res):
         cells = []
         for lo, hi in zip(bins[:-1], bins[1:]):
             m = (x >= lo) & (x < hi)
-            cells.append(f"[{lo:g}, {hi:g}) {m.sum()}: {100 * sp[m].mean() if m.any() else 0:.0f}%")
+            rate = 100 * sp[m].mean() if m.any() else 0
+            cells.append(f"[{lo:g}, {hi:g}) {m.sum()}: {rate:.0f}%")
         out.append(f"  split share by {key}: " + ", ".join(cells))
     reasons = {}
     for r in s:
