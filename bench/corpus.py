@@ -41,7 +41,9 @@ or a blow-up is one row of the table. Recorded per run:
 Raw results go to docs/benchmarks/corpus_LABEL.json (written after every run, so that a
 partial run keeps what finished); corpus.md shows every label found (before, after, ...):
 the headline numbers of each, and one table of every run whose cells hold the labels' values
-one under the other. A re-run keeps the hand-written `## Discussion` of corpus.md.
+one under the other. A re-run keeps the hand-written `## Discussion` of corpus.md. The runs
+of a single branch against its base, once written up, move to docs/benchmarks/corpus_runs/
+(kept, not shown in the table), so that the table holds the states of main only.
 """
 
 import argparse
