@@ -587,9 +587,22 @@ py::tuple vertex_rings(const py::array& V_in, const py::array& start, const py::
                         bool_array_of(rings.on_boundary));
 }
 
+// Coordinates beyond this are refused by the distance queries, as by the Python side
+// (polygon_mesh.MAX_COORDINATE): their squared distances would overflow to infinity.
+constexpr double kMaxCoordinate = 1e150;
+
+void check_coordinate_range(const Vertices& P, const char* what) {
+  for (Eigen::Index i = 0; i < P.rows(); ++i)
+    if (P.row(i).cwiseAbs().maxCoeff() > kMaxCoordinate)
+      throw InvalidMeshError(std::string(what) + " " + std::to_string(i) +
+                             " has a coordinate beyond 1e150: squared distances would "
+                             "overflow double precision; check the length unit or rescale");
+}
+
 // The trees of a reference surface (V, F), built without the GIL.
 std::unique_ptr<ReferenceSurface> reference_tree_of(const py::array& V_in, const py::array& F_in) {
   const TriangleArrays reference_mesh = triangles_from(V_in, F_in);
+  check_coordinate_range(reference_mesh.V, "vertex");
   py::gil_scoped_release release;
   return std::make_unique<ReferenceSurface>(reference_mesh.V, reference_mesh.F);
 }
@@ -599,6 +612,7 @@ py::tuple distances_with(const ReferenceSurface& reference, const py::array& poi
   for (Eigen::Index i = 0; i < P.rows(); ++i)
     if (!P.row(i).allFinite())
       throw InvalidMeshError("point " + std::to_string(i) + " has a NaN or infinite coordinate");
+  check_coordinate_range(P, "point");
   Scalars to_surface, to_boundary;
   {
     py::gil_scoped_release release;

@@ -229,6 +229,9 @@ def planarize(mesh, reference_V, reference_F, tolerance=DEFAULT_TOLERANCE,
     from .._native import helper
     if reference_tree is None:
         reference_tree = helper.ReferenceTree(reference_V, reference_F)
+    elif not isinstance(reference_tree, helper.ReferenceTree):
+        raise TypeError("reference_tree must be the helper's ReferenceTree of the reference "
+                        f"(or None), got {type(reference_tree).__name__}")
     elif reference_tree.triangle_count != len(reference_F):
         raise ValueError("reference_tree was not made from this reference (its triangle count "
                          f"is {reference_tree.triangle_count}, not {len(reference_F)})")

@@ -266,7 +266,8 @@ SCALE_MUTATIONS = ("scale 1e-84", "scale 1e156", "scale 1e100", "scale (1e6, 1, 
                    "one vertex moved by 1e6", "scale 1e-6")
 SHAPES = ("sliver grid 40 x 40", "fan of 10000 triangles")
 FUNCTIONS = ("curvature", "conjugate_field", "check_self_supporting", "remesh", "planarize",
-             "fabricate", "convert", "write_mesh", "polygon_mesh")
+             "fabricate", "convert", "write_mesh", "polygon_mesh", "reference_tree",
+             "reference_tree_points")
 PARAMETERS = {
     "curvature": ("method",),
     "conjugate_field": ("eps", "mode", "alignment", "cancel_distance", "curvature_method",
@@ -275,11 +276,12 @@ PARAMETERS = {
                               "max_force_density", "length_unit", "material",
                               "panel_diagonals"),
     "remesh": ("panel_size", "field", "eps", "direction_weight", "alignment", "progress"),
-    "planarize": ("tolerance", "max_iterations", "weights", "split_distance", "progress"),
+    "planarize": ("tolerance", "max_iterations", "weights", "split_distance", "progress",
+                  "reference_tree"),
     "fabricate": ("thickness", "gap", "tolerance", "split_distance", "units", "density",
                   "progress"),
     "convert": ("panel_size", "thickness", "gap", "tolerance", "split_distance", "units",
-                "field", "progress", "source"),
+                "field", "progress", "source", "overlap"),
 }
 EXTRA_SUPPORTS = ("[]", "[2**40]", "[-1]", "[1.5]", "mask of wrong length", "all vertices",
                   "'top'", "[[0, 1]]")

@@ -289,6 +289,14 @@ def run_api(function, args, tmp):
         return sspq.read_mesh(path)
     if function == "polygon_mesh":
         return sspq.PolygonMesh.from_faces(V, F).areas()
+    if function in ("reference_tree", "reference_tree_points"):
+        # The helper's reference surface kept across calls (fabricate's planariser and
+        # measures): bad meshes into the tree, or bad query points into a good tree.
+        from sspq_workbench._native import helper
+        good_V, good_F = base_mesh()
+        if function == "reference_tree":
+            return helper.ReferenceTree(V, F).distances(good_V)
+        return helper.ReferenceTree(good_V, good_F).distances(V)
     raise KeyError(function)
 
 

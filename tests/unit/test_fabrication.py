@@ -399,6 +399,8 @@ def test_a_given_reference_tree_gives_the_same_planarisation():
     coarse = helper.ReferenceTree(*grid_triangles(6, 1200, 1200))
     with pytest.raises(ValueError, match=f"triangle count is {coarse.triangle_count}, not {len(F)}"):
         planarize(grid, V, F, reference_tree=coarse)
+    with pytest.raises(TypeError, match="reference_tree must be the helper's ReferenceTree"):
+        planarize(grid, V, F, reference_tree=(V, F))
 
 
 # --- panel outlines ------------------------------------------------------------------------

@@ -205,6 +205,14 @@ def test_reference_distances_to_a_plane():
         tree.distances(np.array([[0.0, 0, 0], [np.nan, 0, 0]]))
     with pytest.raises(InvalidMeshError):
         helper.ReferenceTree(V, F + len(V))
+    # Coordinates whose squared distances overflow are refused, like the Python side's
+    # MAX_COORDINATE (1e150), naming the vertex or point.
+    with pytest.raises(InvalidMeshError, match="point 0 has a coordinate beyond 1e150"):
+        tree.distances(np.array([[1e200, 0.0, 0.0]]))
+    huge = V.copy()
+    huge[2] = 1e300
+    with pytest.raises(InvalidMeshError, match="vertex 2 has a coordinate beyond 1e150"):
+        helper.ReferenceTree(huge, F)
 
 
 def test_isotropic_remesh_keeps_the_plane_and_the_boundary():
