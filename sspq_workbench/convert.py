@@ -11,7 +11,8 @@ check of the input shell and of the panels, side by side in report.json (paper T
 "input", "panels" (bars on the joints only) and "panels_as_plates" (each panel's diagonals
 are bars too: rigid glass plates carry in-plane shear; docs/self_support.md says why a PQ
 mesh rarely stands on its joints alone). The input shell's check needs neither the remesh
-nor the panels: it runs on a worker thread beside them (see `overlap`).
+nor the panels: where the loaded BLAS allows it, it runs on a worker thread beside them
+(see `overlap` and overlap_rule; with Debian's serial OpenBLAS it runs after them).
 Every output is in millimetres; `units` names the input's length unit. The reference surface
 (surface="smooth": the interpolating Loop surface through the input's vertices; "facets":
 the input's triangles) is made once by the remesh stage and used by the planariser too.

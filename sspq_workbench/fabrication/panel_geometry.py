@@ -113,6 +113,15 @@ def panel_planes(mesh):
     return PanelPlanes(origin, normal, e1, np.cross(normal, e1), deviation)
 
 
+def plane_axes(axis):
+    """(x, y): per unit normal in `axis` (n, 3), unit in-plane axes with x x y = axis."""
+    helper = np.zeros_like(axis)
+    helper[np.arange(len(axis)), np.argmin(np.abs(axis), axis=1)] = 1.0
+    x = np.cross(helper, axis)
+    x /= np.linalg.norm(x, axis=1)[:, None]
+    return x, np.cross(axis, x)
+
+
 def panel_names(count):
     """Names of `count` panels: "P" and the face index, zero-padded to equal width."""
     width = len(str(max(count - 1, 0)))

@@ -29,6 +29,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from .freecad_import import freecad_modules
+from .panel_geometry import plane_axes
 from .planarize import check_positive_length
 
 DEFAULT_THICKNESS = 10.0  # mm
@@ -101,7 +102,7 @@ def panel_boundaries(planes, cuts):
     length = np.linalg.norm(end - start, axis=1)
     origin = np.concatenate([low[first[:-1]], high[first[:-1]], low])
     axis = np.concatenate([-planes.normal, planes.normal, np.concatenate(cuts.sides)])
-    x_axis, y_axis = _plane_axes(axis)
+    x_axis, y_axis = plane_axes(axis)
     return PanelBoundaries(face, first, nxt, low, high, start, end, length, origin, axis,
                            x_axis, y_axis)
 
@@ -171,11 +172,3 @@ def _to_3d(planes, face, points):
     return (planes.origin[face] + points[:, :1] * planes.e1[face] +
             points[:, 1:2] * planes.e2[face])
 
-
-def _plane_axes(axis):
-    """(x, y): per unit normal in `axis` (n, 3), unit in-plane axes with x x y = axis."""
-    helper = np.zeros_like(axis)
-    helper[np.arange(len(axis)), np.argmin(np.abs(axis), axis=1)] = 1.0
-    x = np.cross(helper, axis)
-    x /= np.linalg.norm(x, axis=1)[:, None]
-    return x, np.cross(axis, x)

@@ -305,13 +305,10 @@ def _crossing_faces(mesh):
     """The faces of four or more corners whose outline, laid into their best-fit plane,
     crosses itself (no glass panel has such an outline)."""
     from .._native import helper
-    from .panel_geometry import simple_polygons
+    from .panel_geometry import plane_axes, simple_polygons
     centroid, normal, _ = helper.polygon_planes(mesh.V, mesh.start, mesh.index)
     faces = np.flatnonzero(mesh.corner_counts() > 3)
-    n = normal[faces]
-    e1 = np.cross(n, np.where((np.abs(n[:, 0]) < 0.9)[:, None], [1.0, 0, 0], [0, 1.0, 0]))
-    e1 /= np.linalg.norm(e1, axis=1)[:, None]
-    e2 = np.cross(n, e1)
+    e1, e2 = plane_axes(normal[faces])
     outlines = []
     for f, u, w, o in zip(faces, e1, e2, centroid[faces]):
         P = mesh.V[mesh.index[mesh.start[f]:mesh.start[f + 1]]] - o
